@@ -289,6 +289,32 @@ void Simulation::add_external_force(std::shared_ptr<ExternalForce> force) {
   forces_current_ = false;
 }
 
+void Simulation::add_prescribed_motion(std::shared_ptr<const PrescribedMotion> motion) {
+  for (std::uint32_t i : motion->points())
+    if (i >= points_.size())
+      throw geom::InputError("prescribed motion: point " + std::to_string(i) + " of " +
+                             std::to_string(points_.size()));
+  motions_.push_back(std::move(motion));
+}
+
+void Simulation::impose_motion(double t0, double t1, double dt) {
+  double* u = state_.u.data();
+  double* v = state_.v.data();
+  records_->visit(options_, [&](auto& rec, auto&) {
+    using Real = std::decay_t<decltype(rec[0].x[0])>;
+    for (const auto& m : motions_) {
+      const auto d0 = m->displacement(t0), d1 = m->displacement(t1);
+      for (std::uint32_t i : m->points())
+        for (int c = 0; c < 3; ++c) {
+          u[3 * i + c] = d1[c];
+          // The half-step velocity the drift implies: (u(t1) − u(t0))/Δt.
+          v[3 * i + c] = (d1[c] - d0[c]) / dt;
+          rec[i].u[c] = static_cast<Real>(d1[c]);
+        }
+    }
+  });
+}
+
 void Simulation::finalize_time_step() {
   if (dt_fixed_) return;
   const std::size_t N = points_.size();
@@ -408,6 +434,7 @@ void Simulation::step() {
   state_.step += 1;
   // t from the step count, not accumulated, so that a restart reproduces it exactly.
   state_.time = static_cast<double>(state_.step) * dt;
+  if (!motions_.empty()) impose_motion(static_cast<double>(state_.step - 1) * dt, state_.time, dt);
   evaluate(state_.time, dt, true, false);
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i)
@@ -415,6 +442,11 @@ void Simulation::step() {
       a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
       v[k] += 0.5 * dt * a[k];
     }
+  for (const auto& m : motions_) {
+    const auto vel = m->velocity(state_.time);
+    for (std::uint32_t i : m->points())
+      for (int c = 0; c < 3; ++c) v[3 * i + c] = vel[c];
+  }
 }
 
 double Simulation::kinetic_energy() const {

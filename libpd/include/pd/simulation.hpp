@@ -12,6 +12,7 @@
 #include "pd/external_force.hpp"
 #include "pd/influence.hpp"
 #include "pd/model.hpp"
+#include "pd/prescribed_motion.hpp"
 
 namespace pd {
 
@@ -110,6 +111,11 @@ class Simulation {
   /// includes its stiffness. @throws std::logic_error afterwards
   void add_external_force(std::shared_ptr<ExternalForce> force);
 
+  /// Prescribes the motion of a set of points (platen grips, supports): from then on every
+  /// step sets their u(t) and v(t) from the motion instead of integrating them (their force
+  /// still enters a and the outputs). @throws geom::InputError for a point index out of range
+  void add_prescribed_motion(std::shared_ptr<const PrescribedMotion> motion);
+
   /// One velocity-Verlet step (DESIGN §3.5): v += Δt/2 a; u += Δt v; bonds break and forces
   /// are evaluated at the new u; v += Δt/2 a.
   void step();
@@ -172,6 +178,8 @@ class Simulation {
   // Bond breaking, f_internal_ and f_external_ at the current u (records packed if `pack`).
   void evaluate(double time, double dt, bool allow_breaking, bool pack);
   void pack_displacements();
+  // u and the half-step v of the prescribed points for the step from t0 to t1 (and records).
+  void impose_motion(double t0, double t1, double dt);
 
   SolverOptions options_;
   double horizon_ = 0;
@@ -186,6 +194,7 @@ class Simulation {
   SolverState state_;
   std::vector<double> f_internal_, f_external_, theta_;
   std::vector<std::shared_ptr<ExternalForce>> forces_;
+  std::vector<std::shared_ptr<const PrescribedMotion>> motions_;
   std::vector<double> stable_bulk_modulus_;  // #N K for the stable step (with correction)
   std::vector<std::uint8_t> affine_lps_mode_;  // #N 1: plain LPS in the affine model
   std::vector<double> affine_p_inv_;           // #N×21

@@ -1,0 +1,228 @@
+#pragma once
+/// @file contact.hpp
+/// Touch-aware contact with damping and stick–slip friction between bodies of material points
+/// (DESIGN.md §3.4, the paper's eqs. 11–16), and the short-range repulsion across broken bonds
+/// inside a body. The core works on plain arrays (positions, velocities, radii, volumes, body
+/// ids, surface flags, families as CSR), so that the PD solver (contact_force.hpp) and a
+/// rigid-body model can share it. docs/contact.md gives the discrete equations and choices.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "pd/model.hpp"
+
+namespace pd {
+
+/// Where the terms of a direct contact act (docs/contact.md §2).
+enum class ContactDistribution {
+  /// The contact's total force Σ_kj F_kj (eqs. 12–13 summed over k ∈ {i} ∪ H_i and
+  /// j ∈ L_i ∩ L_k) acts on the direct pair (i, j*), with its damping and friction: a
+  /// symmetric, energy-conserving stiffness. The default.
+  direct,
+  /// Each term F_kj acts on its own pair (k, j), as the paper's eq. 13 reads. Its stiffness
+  /// is not symmetric (indirect points feel the overlap of i, i feels nothing of theirs): the
+  /// linearised block-on-plate system has a divergent mode and the energy grows even with
+  /// ζ = 0.3 (docs/contact.md). Kept for comparison only.
+  indirect,
+};
+
+/// Parameters of the contact model. Defaults: the paper's Table 3, except r_c (see below).
+struct ContactOptions {
+  double stiffness = 550e6;      ///< s [N/m]: c = 18 s/(π δ⁴) (paper eq. 12)
+  double friction = 0.5;         ///< Coulomb μ between bodies, ≥ 0
+  /// μ of a pair that involves a platen body; < 0: `friction`
+  double platen_friction = -1;
+  double damping_ratio = 0.05;   ///< ζ of each contact's normal mode, in [0, 1)
+  /// r_c [m], the radius of the contact neighbourhoods L_i (the paper: r_c = δ). 0:
+  /// `contact_radius_factor` × the median point spacing V^(1/3) of the surface points, at
+  /// least 2.5 r_max: the paper's r_c = δ makes the contact ~10× stiffer and the time step
+  /// ~4–13× smaller (docs/contact.md). Must exceed the largest touch distance 2 r_max.
+  double contact_radius = 0;
+  double contact_radius_factor = 1.5;  ///< used when contact_radius = 0
+  /// Verlet skin [m]: the candidate lists are rebuilt when some point has moved more than
+  /// this since the last build. 0: half the median point radius.
+  double skin = 0;
+  /// Repulsion between points of one body whose bond has broken (fragments must not pass
+  /// through each other; Peridigm issue #96).
+  bool repulsion = true;
+  ContactDistribution distribution = ContactDistribution::direct;
+};
+
+/// The points as the contact model sees them (structure of arrays, N points, one order).
+struct ContactPoints {
+  std::span<const double> x;             ///< #N×3 reference positions [m] (broken-bond |ξ|)
+  std::span<const double> y;             ///< #N×3 current positions [m]
+  std::span<const double> v;             ///< #N×3 velocities [m/s]
+  std::span<const double> radius;        ///< #N point radius r [m], > 0
+  std::span<const double> volume;        ///< #N point volume V [m³], > 0
+  std::span<const double> density;       ///< #N ρ [kg/m³]
+  std::span<const double> bulk_modulus;  ///< #N K [Pa] (stiffness of the repulsion)
+  std::span<const int> body;             ///< #N body index 0..B−1
+  std::span<const std::uint8_t> surface; ///< #N 1 on the surface of its body
+  std::size_t size() const { return volume.size(); }
+};
+
+/// Families H_i and bonds as CSR in the layout of pd::Bonds: row i lists the neighbours of
+/// point i, the intact ones first ([offset[i], offset[i] + intact_count[i]), ascending in the
+/// neighbour index), then the broken ones. The intact entries of the same body are the family
+/// H_i of the indirect contact points; an intact entry of another body is a bond that turns
+/// contact off for that pair; broken entries of the same body are the repulsion pairs. A
+/// rigid-body model passes the same-body neighbours within δ, all intact.
+struct ContactFamilies {
+  std::span<const std::uint64_t> offset;        ///< #N+1
+  std::span<const std::uint32_t> intact_count;  ///< #N
+  std::span<const std::uint32_t> neighbor;      ///< #entries
+};
+
+/// The bodies: their kind (platen pairs may take another μ) and the body pairs that may share
+/// bonds (only their point pairs need a "bonded?" query).
+struct ContactBodies {
+  std::span<const BodyKind> kind;       ///< #B
+  std::span<const int> bondable_pairs;  ///< #P×2 body pairs that may hold bonds (rock–cement)
+};
+
+/// Fills the current outward unit normals of the listed points.
+/// @param[in]  points   #P point indices (ascending, distinct)
+/// @param[out] normals  #P×3 unit normals; a zero row means "unknown" (the contact then uses
+///                      the direction to the touching point)
+using NormalFunction = std::function<void(std::span<const std::uint32_t> points, std::span<double> normals)>;
+
+/// A direct contact of the last evaluation: point i of body A touching body B.
+struct DirectContact {
+  std::uint32_t point = 0;    ///< i
+  std::uint32_t partner = 0;  ///< j*, the nearest touching point of B
+  int body = 0;               ///< B
+  double normal_force = 0;    ///< N ≥ 0 of this contact's terms (elastic + damping) [N]
+};
+
+/// What the last evaluation did (for readings, benchmarks and tests).
+struct ContactStats {
+  std::uint64_t evaluations = 0;     ///< calls of evaluate()
+  std::uint64_t searches = 0;        ///< candidate searches (cell lists) run so far
+  std::size_t direct_contacts = 0;   ///< (direct point, other body) contacts now
+  std::size_t contact_points = 0;    ///< distinct direct contact points now
+  std::uint64_t pair_terms = 0;      ///< (k, j) terms with |y_k − y_j| < r_c now
+  std::uint64_t pair_checks = 0;     ///< (k, j) distances computed now
+  std::uint64_t total_pair_terms = 0;  ///< Σ pair_terms over all evaluations
+  std::size_t repulsion_pairs = 0;   ///< broken-bond pairs (directed) pushing apart now
+  std::size_t touch_candidates = 0;  ///< entries of the touch lists (last search)
+  std::size_t neighbourhood_candidates = 0;  ///< entries of the L candidate lists (last search)
+  std::size_t slots_exhausted = 0;   ///< contacts without a free friction slot now
+  double max_overlap_ratio = 0;      ///< max (r_i + r_j* − d)/(r_i + r_j*) over contacts now
+};
+
+/// The touch-aware contact of DESIGN §3.4. For each surface point i of body A and each other
+/// body B: j* = the nearest surface point of B not bonded to i; if d = |y_i − y_j*| < r_i + r_j*,
+/// i is a direct contact point with Δ_i = (r_i + r_j* − d)/d (eq. 11). Its terms are the pairs
+/// (k, j), k ∈ {i} ∪ H_i (A), j ∈ L_i ∩ L_k (B, within r_c of i and of k), not bonded:
+/// F_kj = ½ c Δ_i V_k V_j/|y_k − y_j| (eqs. 12–13), pushing k along −n_i and j along +n_i.
+/// Damping and friction act on the contact as a whole and are shared by its terms in the same
+/// proportions, so every term is an equal and opposite pair (linear momentum exact).
+/// Deterministic: the result does not depend on the number of threads.
+class TouchAwareContact {
+ public:
+  /// @param[in] opt      parameters
+  /// @param[in] horizon  δ [m] of c = 18 s/(π δ⁴)
+  /// @param[in] bodies   body kinds and bondable pairs (copied)
+  /// @param[in] points   the points (radius, volume, body, surface are read and checked)
+  /// @throws geom::InputError for bad parameters, sizes, radii or volumes
+  TouchAwareContact(const ContactOptions& opt, double horizon, const ContactBodies& bodies,
+                    const ContactPoints& points);
+
+  /// Contact forces at the current configuration.
+  /// @param[in] p        points (y, v current)
+  /// @param[in] f        families and bonds
+  /// @param[in] normals  current outward normals of the direct contact points
+  /// @param[in] dt       time since the last evaluation [s]; 0 re-evaluates the same
+  ///                     configuration without touching the friction history
+  void evaluate(const ContactPoints& p, const ContactFamilies& f, const NormalFunction& normals, double dt);
+
+  /// #N×3 contact force on each point [N] at the last evaluation (zero where none).
+  std::span<const double> force() const { return force_; }
+  /// Points whose force() may be non-zero (ascending).
+  std::span<const std::uint32_t> loaded_points() const { return loaded_; }
+  /// #B×3 total contact force on each body [N], summed in a fixed order.
+  std::span<const double> body_force() const { return body_force_; }
+  /// The direct contacts, ascending in (point, body).
+  std::span<const DirectContact> contacts() const { return direct_; }
+
+  /// Adds to kappa an estimate of the stiffness density [N/m⁴] the contact can give each point
+  /// (for the stable time step, DESIGN §3.5), assuming every surface point near it is pressed
+  /// against a flat body of the same point density (docs/contact.md).
+  /// @param[in]     p      points at the reference configuration (x, radius, body, surface)
+  /// @param[in]     f      families
+  /// @param[in]     reference_normal  #N×3 outward normals of the surface points, or empty
+  /// @param[in,out] kappa  #N
+  void add_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
+                     std::span<double> kappa) const;
+
+  /// The friction springs: per point kSlots slots of (t_x, t_y, t_z [N], partner body or −1),
+  /// #N × kSlots × 4, fixed size. A slot belongs to the contact of the point with one body.
+  std::span<double> history() { return springs_; }
+  static constexpr int kSlots = 2;
+
+  const ContactStats& stats() const { return stats_; }
+  double contact_radius() const { return rc_; }
+  double skin() const { return skin_; }
+  /// c = 18 s/(π δ⁴) [N/m⁵]
+  double c() const { return c_; }
+
+ private:
+  // A direct contact (i, B) and its terms' buffers during an evaluation.
+  struct Contact {
+    std::uint32_t point = 0;    // direct contact point i (body A)
+    std::uint32_t partner = 0;  // j*: nearest touching point of body B
+    int body = 0;               // B
+    std::uint32_t active = 0;   // index into active_ (the L candidates of i)
+    std::uint32_t unique = 0;   // index of i among the distinct contact points (its normal)
+    double d = 0;               // gap along n: (y_j* − y_i)·n [m]
+    double R = 0;               // r_i + r_j* [m]
+    std::uint64_t s_off = 0;    // S_ik of k = i, then of the intact entries of row i
+    std::uint64_t l_off = 0;    // (j, Q_ij) of L_i
+    std::uint32_t l_count = 0;
+    double G[3] = {0, 0, 0};    // force on A per unit S: f_k = V_k S_ik G, f_j = −V_j Q_ij G
+    double normal_force = 0;    // N ≥ 0 [N]
+    double n[3] = {0, 0, 0};    // unit normal, outward of A at i
+  };
+  void search(const ContactPoints& p, const ContactFamilies& f);
+  bool needs_search(const ContactPoints& p, const ContactFamilies& f) const;
+  bool bondable(int a, int b) const;
+  double mu(int a, int b) const;
+
+  ContactOptions opt_;
+  double horizon_ = 0, rc_ = 0, skin_ = 0, c_ = 0, r_max_ = 0;
+  std::vector<BodyKind> kind_;
+  std::vector<std::uint64_t> bondable_;  // sorted keys a·B + b, a < b
+  std::size_t n_ = 0;
+
+  // Candidate lists of the last search (DESIGN §3.4: rebuilt when a point moved > skin).
+  std::vector<double> y_search_;                // #N×3 positions at the search
+  std::vector<std::uint32_t> capable_;          // points that can be direct contact points
+  std::vector<std::uint32_t> intact_search_;    // #capable intact_count at the search
+  std::vector<std::uint64_t> touch_offset_;     // #capable+1
+  std::vector<std::uint32_t> touch_;            // surface points of other bodies
+  std::vector<std::uint8_t> touch_bonded_;      // bonded at the search
+  std::vector<std::uint32_t> active_;           // indices into capable_ with touch candidates
+  std::vector<std::uint64_t> near_offset_;      // #active+1
+  std::vector<std::uint32_t> near_;             // points of other bodies within r_c + 2 skin
+  std::size_t capable_count_ = 0;               // capable points at the search (for re-search)
+
+  // Per evaluation.
+  std::vector<Contact> contacts_;
+  struct Candidate {
+    std::uint32_t partner;
+    int body;
+    double d2;
+  };
+  std::vector<Candidate> found_;       // scratch: per active point, kMaxBodies candidates
+  std::vector<std::uint8_t> nfound_;
+  std::vector<DirectContact> direct_;
+  std::vector<double> force_, body_force_;
+  std::vector<std::uint32_t> loaded_;
+  std::vector<std::uint8_t> loaded_mark_;
+  std::vector<double> springs_;
+  ContactStats stats_;
+};
+
+}  // namespace pd

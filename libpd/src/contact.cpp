@@ -1,0 +1,736 @@
+#include "pd/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "geom/error.hpp"
+#include "parallel.hpp"
+
+namespace pd {
+
+namespace {
+
+using geom::InputError;
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+double dist2(const double* a, const double* b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// Whether k and j share an intact bond: j in the intact (ascending) part of row k.
+bool intact_bond(const ContactFamilies& f, std::uint32_t k, std::uint32_t j) {
+  const std::uint32_t* b = f.neighbor.data() + f.offset[k];
+  return std::binary_search(b, b + f.intact_count[k], j);
+}
+
+// A point that can be a direct contact point (or the j* it touches): on its body's surface,
+// or exposed by a broken bond (a crack face).
+bool capable(const ContactPoints& p, const ContactFamilies& f, std::size_t i) {
+  return p.surface[i] || f.intact_count[i] < f.offset[i + 1] - f.offset[i];
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+/// Points binned into cubic cells (sorted by cell key, then index): fixed-radius queries whose
+/// results come out ascending, whatever the thread count.
+class CellGrid {
+ public:
+  CellGrid(std::span<const double> y, double cell) : cell_(cell) {
+    const std::size_t n = y.size() / 3;
+    for (int c = 0; c < 3; ++c) {
+      lo_[c] = std::numeric_limits<double>::infinity();
+      double hi = -lo_[c];
+      for (std::size_t i = 0; i < n; ++i) {
+        lo_[c] = std::min(lo_[c], y[3 * i + c]);
+        hi = std::max(hi, y[3 * i + c]);
+      }
+      dim_[c] = n ? static_cast<std::int64_t>(std::floor((hi - lo_[c]) / cell_)) + 1 : 1;
+    }
+    entries_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) entries_[i] = {key(&y[3 * i]), static_cast<std::uint32_t>(i)};
+    std::sort(entries_.begin(), entries_.end());
+  }
+
+  /// Calls visit(j) for every point in the 27 cells around q (a superset of the points within
+  /// one cell edge of q).
+  template <class F>
+  void around(const double* q, F&& visit) const {
+    std::int64_t c[3];
+    for (int d = 0; d < 3; ++d) c[d] = static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) / cell_));
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const std::int64_t x = c[0] + dx, yy = c[1] + dy, z = c[2] + dz;
+          if (x < 0 || yy < 0 || z < 0 || x >= dim_[0] || yy >= dim_[1] || z >= dim_[2]) continue;
+          const std::uint64_t k = static_cast<std::uint64_t>(x + dim_[0] * (yy + dim_[1] * z));
+          auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{k, 0});
+          for (; it != entries_.end() && it->key == k; ++it) visit(it->point);
+        }
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    std::uint32_t point;
+    bool operator<(const Entry& o) const { return key < o.key || (key == o.key && point < o.point); }
+  };
+  std::uint64_t key(const double* q) const {
+    std::int64_t c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) / cell_)), 0, dim_[d] - 1);
+    return static_cast<std::uint64_t>(c[0] + dim_[0] * (c[1] + dim_[1] * c[2]));
+  }
+  double cell_;
+  double lo_[3];
+  std::int64_t dim_[3];
+  std::vector<Entry> entries_;
+};
+
+// CSR of per-query lists built in parallel, flattened in query order.
+template <class Query>
+void build_csr(std::size_t nq, Query&& query, std::vector<std::uint64_t>& offset,
+               std::vector<std::uint32_t>& entries) {
+  std::vector<std::vector<std::uint32_t>> lists(nq);
+#pragma omp parallel for schedule(dynamic, 256) if (nq >= detail::kParallelMinPoints)
+  for (std::size_t q = 0; q < nq; ++q) {
+    query(q, lists[q]);
+    std::sort(lists[q].begin(), lists[q].end());
+  }
+  offset.assign(nq + 1, 0);
+  for (std::size_t q = 0; q < nq; ++q) offset[q + 1] = offset[q] + lists[q].size();
+  entries.resize(offset[nq]);
+  for (std::size_t q = 0; q < nq; ++q) std::copy(lists[q].begin(), lists[q].end(), entries.begin() + offset[q]);
+}
+
+}  // namespace
+
+TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, const ContactBodies& bodies,
+                                     const ContactPoints& p)
+    : opt_(opt), horizon_(horizon) {
+  auto finite_nonneg = [](double v) { return v >= 0 && std::isfinite(v); };
+  if (!(opt.stiffness > 0) || !std::isfinite(opt.stiffness))
+    throw InputError("contact: stiffness " + num(opt.stiffness) + " N/m must be positive (the paper: 550e6)");
+  if (!finite_nonneg(opt.friction))
+    throw InputError("contact: friction coefficient " + num(opt.friction) + " must be ≥ 0 (the paper: 0.5)");
+  if (!std::isfinite(opt.platen_friction))
+    throw InputError("contact: platen friction must be finite (< 0 = the contact's friction)");
+  if (!(opt.damping_ratio >= 0 && opt.damping_ratio < 1))
+    throw InputError("contact: damping ratio " + num(opt.damping_ratio) + " must be in [0, 1) (the paper: 0.05)");
+  if (!finite_nonneg(opt.contact_radius) || !(opt.contact_radius_factor > 0) ||
+      !std::isfinite(opt.contact_radius_factor))
+    throw InputError("contact: contact radius " + num(opt.contact_radius) + " m must be ≥ 0 (0 = " +
+                     num(opt.contact_radius_factor) + " × point spacing) and its factor positive");
+  if (!finite_nonneg(opt.skin)) throw InputError("contact: skin " + num(opt.skin) + " m must be ≥ 0 (0 = automatic)");
+  if (!(horizon > 0) || !std::isfinite(horizon))
+    throw InputError("contact: horizon " + num(horizon) + " m must be positive");
+  n_ = p.size();
+  if (p.x.size() != 3 * n_ || p.radius.size() != n_ || p.density.size() != n_ || p.bulk_modulus.size() != n_ ||
+      p.body.size() != n_ || p.surface.size() != n_)
+    throw InputError("contact: the point arrays have different lengths");
+  kind_.assign(bodies.kind.begin(), bodies.kind.end());
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!(p.radius[i] > 0) || !std::isfinite(p.radius[i]) || !(p.volume[i] > 0) || !std::isfinite(p.volume[i]))
+      throw InputError("contact: point " + std::to_string(i) + " has radius " + num(p.radius[i]) + " m and volume " +
+                       num(p.volume[i]) + " m³; contact needs positive radii and volumes");
+    if (p.body[i] < 0 || static_cast<std::size_t>(p.body[i]) >= kind_.size())
+      throw InputError("contact: point " + std::to_string(i) + " names body " + std::to_string(p.body[i]) +
+                       " of " + std::to_string(kind_.size()));
+    r_max_ = std::max(r_max_, p.radius[i]);
+  }
+  const std::size_t B = kind_.size();
+  for (std::size_t k = 0; k + 1 < bodies.bondable_pairs.size(); k += 2) {
+    const auto a = static_cast<std::uint64_t>(std::min(bodies.bondable_pairs[k], bodies.bondable_pairs[k + 1]));
+    const auto b = static_cast<std::uint64_t>(std::max(bodies.bondable_pairs[k], bodies.bondable_pairs[k + 1]));
+    bondable_.push_back(a * B + b);
+  }
+  std::sort(bondable_.begin(), bondable_.end());
+
+  // Point spacing and radius of the surface points (all points if none is flagged).
+  std::vector<double> h, r;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (p.surface[i]) {
+      h.push_back(std::cbrt(p.volume[i]));
+      r.push_back(p.radius[i]);
+    }
+  if (h.empty())
+    for (std::size_t i = 0; i < n_; ++i) {
+      h.push_back(std::cbrt(p.volume[i]));
+      r.push_back(p.radius[i]);
+    }
+  // Default: the factor × the median spacing, at least 1.25 × the largest touch distance.
+  rc_ = opt.contact_radius > 0 ? opt.contact_radius
+                               : std::max(opt.contact_radius_factor * median(h), 2.5 * r_max_);
+  skin_ = opt.skin > 0 ? opt.skin : 0.5 * median(r);
+  if (!(rc_ > 2 * r_max_))
+    throw InputError("contact: contact radius " + num(rc_) + " m must exceed the largest touch distance 2 r_max = " +
+                     num(2 * r_max_) + " m (raise the contact radius or its factor)");
+  // DESIGN §3.4 / paper eq. 12: c = 18 s/(π δ⁴).
+  c_ = 18.0 * opt.stiffness / (std::numbers::pi * std::pow(horizon, 4));
+  springs_.assign(n_ * kSlots * 4, 0.0);
+  for (std::size_t s = 0; s < n_ * kSlots; ++s) springs_[4 * s + 3] = -1;
+  force_.assign(3 * n_, 0.0);
+  body_force_.assign(3 * B, 0.0);
+  loaded_mark_.assign(n_, 0);
+}
+
+bool TouchAwareContact::bondable(int a, int b) const {
+  const auto B = static_cast<std::uint64_t>(kind_.size());
+  const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) * B + static_cast<std::uint64_t>(std::max(a, b));
+  return std::binary_search(bondable_.begin(), bondable_.end(), key);
+}
+
+double TouchAwareContact::mu(int a, int b) const {
+  const bool platen = kind_[a] == BodyKind::platen || kind_[b] == BodyKind::platen;
+  return platen && opt_.platen_friction >= 0 ? opt_.platen_friction : opt_.friction;
+}
+
+bool TouchAwareContact::needs_search(const ContactPoints& p, const ContactFamilies&) const {
+  if (y_search_.size() != p.y.size()) return true;
+  const double skin2 = skin_ * skin_;
+  const std::size_t N = p.size();
+  bool moved = false;
+  // The flag is an OR: order independent.
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (N >= detail::kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i) moved = moved || dist2(&p.y[3 * i], &y_search_[3 * i]) > skin2;
+  return moved;
+}
+
+void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f) {
+  const std::size_t N = p.size();
+  const double touch_pad = r_max_ + 2 * skin_;
+  const double near_r = rc_ + 2 * skin_;
+  const CellGrid grid(p.y, std::max(near_r, r_max_ + touch_pad));
+  // Touch candidates of every point: points of other bodies within r_i + r_max + 2 skin. Every
+  // point is searched (not only the surface points of now) so that a point exposed later by a
+  // broken bond is covered without a new search, and the lists are a superset of what any
+  // later configuration within the skin needs: the forces do not depend on when the last
+  // search ran (exact restarts).
+  build_csr(N, [&](std::size_t i, std::vector<std::uint32_t>& out) {
+    const double r2 = (p.radius[i] + touch_pad) * (p.radius[i] + touch_pad);
+    grid.around(&p.y[3 * i], [&](std::uint32_t j) {
+      if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < r2) out.push_back(j);
+    });
+  }, touch_offset_, touch_);
+  touch_bonded_.resize(touch_.size());
+  active_.clear();
+  for (std::size_t i = 0; i < N; ++i)
+    if (touch_offset_[i + 1] > touch_offset_[i]) active_.push_back(static_cast<std::uint32_t>(i));
+  intact_search_.resize(active_.size());
+#pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
+  for (std::size_t a = 0; a < active_.size(); ++a) {
+    const std::uint32_t i = active_[a];
+    intact_search_[a] = f.intact_count[i];
+    for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e)
+      touch_bonded_[e] = intact_bond(f, i, touch_[e]) ? 1 : 0;
+  }
+  // Candidates of the contact neighbourhood L_i (any point of another body within r_c) of
+  // the points that may touch.
+  const double near2 = near_r * near_r;
+  build_csr(active_.size(), [&](std::size_t a, std::vector<std::uint32_t>& out) {
+    const std::uint32_t i = active_[a];
+    grid.around(&p.y[3 * i], [&](std::uint32_t j) {
+      if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < near2) out.push_back(j);
+    });
+  }, near_offset_, near_);
+  y_search_.assign(p.y.begin(), p.y.end());
+  ++stats_.searches;
+  stats_.touch_candidates = touch_.size();
+  stats_.neighbourhood_candidates = near_.size();
+}
+
+void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& f, const NormalFunction& normals,
+                                 double dt) {
+  const std::size_t N = p.size();
+  if (N != n_) throw InputError("contact: evaluated with " + std::to_string(N) + " points, built for " + std::to_string(n_));
+  ++stats_.evaluations;
+  if (needs_search(p, f)) search(p, f);
+
+  // Bonds only break: re-check the cached "bonded" flags of the points that lost bonds.
+#pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
+  for (std::size_t a = 0; a < active_.size(); ++a) {
+    const std::uint32_t i = active_[a];
+    if (f.intact_count[i] == intact_search_[a]) continue;
+    intact_search_[a] = f.intact_count[i];
+    for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e)
+      touch_bonded_[e] = touch_bonded_[e] && intact_bond(f, i, touch_[e]) ? 1 : 0;
+  }
+
+  // Direct contact points (eq. 11): per point i and other body B, the nearest capable point
+  // j* not bonded to i; in touch when d = |y_i − y_j*| < R = r_i + r_j*. Ties go to the
+  // lower index (lists ascend). The overlap is measured between the points (not along the
+  // normal): a gap along n would jump where curved surfaces tilt against each other
+  // (docs/contact.md).
+  constexpr int kMaxBodies = 8;
+  using Found = Candidate;
+  found_.resize(active_.size() * kMaxBodies);
+  nfound_.assign(active_.size(), 0);
+#pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
+  for (std::size_t a = 0; a < active_.size(); ++a) {
+    const std::uint32_t i = active_[a];
+    if (!capable(p, f, i)) continue;
+    Found* best = &found_[a * kMaxBodies];
+    int nb = 0;
+    for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e) {
+      const std::uint32_t j = touch_[e];
+      if (touch_bonded_[e] || !capable(p, f, j)) continue;
+      const double d2 = dist2(&p.y[3 * i], &p.y[3 * j]);
+      int s = 0;
+      while (s < nb && best[s].body != p.body[j]) ++s;
+      if (s == nb) {
+        if (nb == kMaxBodies) continue;
+        best[nb++] = {j, p.body[j], d2};
+      } else if (d2 < best[s].d2) {
+        best[s] = {j, p.body[j], d2};
+      }
+    }
+    int keep = 0;
+    for (int s = 0; s < nb; ++s) {
+      const double R = p.radius[i] + p.radius[best[s].partner];
+      if (best[s].d2 < R * R && best[s].d2 > 0) best[keep++] = best[s];
+    }
+    // Bodies in ascending order: the contacts of a point in a fixed order.
+    std::sort(best, best + keep, [](const Found& x, const Found& y) { return x.body < y.body; });
+    nfound_[a] = static_cast<std::uint8_t>(keep);
+  }
+  std::vector<std::uint32_t> cand_points;  // direct contact points, ascending
+  std::vector<std::uint32_t> cand_active;
+  for (std::size_t a = 0; a < active_.size(); ++a)
+    if (nfound_[a]) cand_points.push_back(active_[a]), cand_active.push_back(static_cast<std::uint32_t>(a));
+  std::vector<double> n_buf(3 * cand_points.size(), 0.0);
+  if (!cand_points.empty() && normals) normals(cand_points, n_buf);
+  std::vector<Contact> found_contacts(cand_points.size() * kMaxBodies);
+  for (std::size_t u = 0; u < cand_points.size(); ++u) {
+    const std::uint32_t i = cand_points[u];
+    const std::size_t a = cand_active[u];
+    const double* n = &n_buf[3 * u];
+    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int s = 0; s < nfound_[a]; ++s) {
+      const Found& b = found_[a * kMaxBodies + s];
+      Contact& c = found_contacts[u * kMaxBodies + s];
+      c.point = i;
+      c.partner = b.partner;
+      c.body = b.body;
+      c.active = static_cast<std::uint32_t>(a);
+      c.d = std::sqrt(b.d2);
+      c.R = p.radius[i] + p.radius[b.partner];
+      // Outward normal of A at i; none known: the direction to j*.
+      for (int q = 0; q < 3; ++q) c.n[q] = nn > 0 ? n[q] / nn : (p.y[3 * b.partner + q] - p.y[3 * i + q]) / c.d;
+    }
+  }
+  contacts_.clear();
+  std::vector<std::uint32_t> upoints;  // distinct contact points, ascending
+  std::vector<std::uint32_t> ufirst;   // their first contact
+  double max_overlap = 0;
+  for (std::size_t u = 0; u < cand_points.size(); ++u) {
+    bool first = true;
+    for (int s = 0; s < nfound_[cand_active[u]]; ++s) {
+      Contact& c = found_contacts[u * kMaxBodies + s];
+      if (c.body < 0) continue;
+      if (first) {
+        upoints.push_back(c.point);
+        ufirst.push_back(static_cast<std::uint32_t>(contacts_.size()));
+        first = false;
+      }
+      c.unique = static_cast<std::uint32_t>(upoints.size() - 1);
+      max_overlap = std::max(max_overlap, (c.R - c.d) / c.R);
+      contacts_.push_back(c);
+    }
+  }
+  ufirst.push_back(static_cast<std::uint32_t>(contacts_.size()));
+  // Buffers: S for k = i and every intact entry of row i; L bounded by i's candidates.
+  std::uint64_t s_total = 0, l_total = 0;
+  for (Contact& c : contacts_) {
+    c.s_off = s_total;
+    s_total += 1 + f.intact_count[c.point];
+    c.l_off = l_total;
+    l_total += near_offset_[c.active + 1] - near_offset_[c.active];
+  }
+  std::vector<double> s_buf(s_total), l_q(l_total);
+  std::vector<std::uint32_t> l_point(l_total);
+
+  // Pass 1, one task per direct contact point (its friction slots are its own).
+  const double half_c = 0.5 * c_;
+  const double rc2 = rc_ * rc_;
+  const double zeta = opt_.damping_ratio;
+  std::uint64_t pair_terms = 0, pair_checks = 0;
+  std::size_t exhausted = 0;
+  const std::size_t U = upoints.size();
+#pragma omp parallel for schedule(dynamic, 4) reduction(+ : pair_terms, pair_checks, exhausted) if (U >= 64)
+  for (std::size_t u = 0; u < U; ++u) {
+    const std::uint32_t i = upoints[u];
+    const int A = p.body[i];
+    const double* yi = &p.y[3 * i];
+    std::vector<double> lx, ly, lz, lv, lq;
+    std::vector<std::uint32_t> lj;
+    bool slot_used[kSlots] = {};
+    for (std::uint32_t ci = ufirst[u]; ci < ufirst[u + 1]; ++ci) {
+      Contact& c = contacts_[ci];
+      // L_i: points of B within r_c of i.
+      lx.clear(), ly.clear(), lz.clear(), lv.clear(), lj.clear();
+      for (std::uint64_t e = near_offset_[c.active]; e < near_offset_[c.active + 1]; ++e) {
+        const std::uint32_t j = near_[e];
+        if (p.body[j] != c.body || dist2(yi, &p.y[3 * j]) >= rc2) continue;
+        lx.push_back(p.y[3 * j]), ly.push_back(p.y[3 * j + 1]), lz.push_back(p.y[3 * j + 2]);
+        lv.push_back(p.volume[j]), lj.push_back(j);
+      }
+      const std::size_t nl = lj.size();
+      if (opt_.distribution == ContactDistribution::indirect) lq.assign(nl, 0.0);
+      const bool check_bonds = bondable(A, c.body);
+      // Terms (k, j), k ∈ {i} ∪ H_i, j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13):
+      // S_ik = Σ_j V_j/|y_k − y_j|, Q_ij = Σ_k V_k/|y_k − y_j|.
+      double S_tot = 0, vA[3] = {0, 0, 0}, mA = 0;
+      const std::uint64_t row = f.offset[i];
+      const std::uint32_t nrow = f.intact_count[i];
+      // `direct` needs only the sum S = Σ_k V_k S_ik; `indirect` also every S_ik and Q_ij.
+      const bool track = opt_.distribution == ContactDistribution::indirect;
+      for (std::uint32_t t = 0; t <= nrow; ++t) {
+        const std::uint32_t k = t == 0 ? i : f.neighbor[row + t - 1];
+        double S = 0;
+        // No j lies within r_c of both i and a k farther than 2 r_c from i.
+        if ((t == 0 || p.body[k] == A) && dist2(&p.y[3 * k], yi) < 4 * rc2) {
+          const double kx = p.y[3 * k], ky = p.y[3 * k + 1], kz = p.y[3 * k + 2], Vk = p.volume[k];
+          std::uint64_t terms = 0;
+          if (check_bonds) {
+            for (std::size_t l = 0; l < nl; ++l) {
+              const double dx = lx[l] - kx, dy = ly[l] - ky, dz = lz[l] - kz;
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              if (d2 >= rc2 || intact_bond(f, k, lj[l])) continue;
+              const double w = 1.0 / std::sqrt(d2);
+              S += lv[l] * w;
+              if (track) lq[l] += Vk * w;
+              ++terms;
+            }
+          } else if (track) {
+#pragma omp simd reduction(+ : S, terms)
+            for (std::size_t l = 0; l < nl; ++l) {
+              const double dx = lx[l] - kx, dy = ly[l] - ky, dz = lz[l] - kz;
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              const bool in = d2 < rc2;
+              const double w = in ? 1.0 / std::sqrt(d2) : 0.0;
+              S += lv[l] * w;
+              lq[l] += Vk * w;
+              terms += in ? 1 : 0;
+            }
+          } else {
+#pragma omp simd reduction(+ : S, terms)
+            for (std::size_t l = 0; l < nl; ++l) {
+              const double dx = lx[l] - kx, dy = ly[l] - ky, dz = lz[l] - kz;
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              const bool in = d2 < rc2;
+              S += in ? lv[l] / std::sqrt(d2) : 0.0;
+              terms += in ? 1 : 0;
+            }
+          }
+          pair_terms += terms;
+          pair_checks += nl;
+          const double VS = Vk * S;
+          S_tot += VS;
+          if (track) {
+            for (int q = 0; q < 3; ++q) vA[q] += VS * p.v[3 * k + q];
+            mA += VS * VS / (p.density[k] * Vk);
+          }
+        }
+        if (track) s_buf[c.s_off + t] = S;
+      }
+      double vB[3] = {0, 0, 0}, mB = 0;
+      c.l_count = 0;
+      for (std::size_t l = 0; l < nl && track; ++l) {
+        if (lq[l] == 0) continue;
+        const std::uint32_t j = lj[l];
+        const double VQ = p.volume[j] * lq[l];
+        for (int q = 0; q < 3; ++q) vB[q] += VQ * p.v[3 * j + q];
+        mB += VQ * VQ / (p.density[j] * p.volume[j]);
+        l_point[c.l_off + c.l_count] = j;
+        l_q[c.l_off + c.l_count] = lq[l];
+        ++c.l_count;
+      }
+      c.G[0] = c.G[1] = c.G[2] = 0;
+      c.normal_force = 0;
+      if (!(S_tot > 0)) continue;
+
+      const bool direct = opt_.distribution == ContactDistribution::direct;
+      if (direct) {
+        // The direct pair carries the contact: its relative velocity and reduced mass.
+        const std::uint32_t j = c.partner;
+        for (int q = 0; q < 3; ++q) vA[q] = S_tot * (p.v[3 * i + q] - p.v[3 * j + q]), vB[q] = 0;
+        const double mi = p.density[i] * p.volume[i], mj = p.density[j] * p.volume[j];
+        mA = S_tot * S_tot * (1.0 / mi + 1.0 / mj);
+        mB = 0;
+      }
+      // The contact as a whole, along the normal n of i (outward of A).
+      const double* n = c.n;
+      const double delta = (c.R - c.d) / c.d;   // eq. 11, d along the normal
+      const double Fn = half_c * delta * S_tot;  // Σ_kj F_kj
+      const double kn = half_c * S_tot * c.R / (c.d * c.d);  // dFn/d(overlap)
+      // Relative velocity of A w.r.t. B and effective mass of the contact mode, both with the
+      // terms' weights w_k = V_k S_ik/S, w_j = V_j Q_ij/S: v̄ = Σ w_k v_k − Σ w_j v_j,
+      // 1/m* = Σ w_k²/m_k + Σ w_j²/m_j.
+      double vr[3];
+      for (int q = 0; q < 3; ++q) vr[q] = (vA[q] - vB[q]) / S_tot;
+      const double m_eff = S_tot * S_tot / (mA + mB);
+      const double vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];  // > 0: approaching
+      // Damping (eq. 14): dashpot 2ζ sqrt(m* k_n) on the normal relative speed; no pull.
+      const double N_total = std::max(0.0, Fn + 2.0 * zeta * std::sqrt(m_eff * kn) * vn);
+      // Friction (eq. 15): stick spring of stiffness k_n on the tangential slip v̄_t dt,
+      // capped by Coulomb's μ N (stick–slip). A slot holds the spring of the contact of i
+      // with one body; dt = 0 applies the stored spring unchanged (exact restarts).
+      double t[3] = {0, 0, 0};
+      const double mu_c = mu(A, c.body);
+      if (mu_c > 0) {
+        double* slot = nullptr;
+        int free_slot = -1;
+        for (int s = 0; s < kSlots; ++s) {
+          double* sp = &springs_[(static_cast<std::size_t>(i) * kSlots + s) * 4];
+          if (sp[3] == c.body) {
+            slot = sp;
+            slot_used[s] = true;
+            break;
+          }
+          if (sp[3] < 0 && !slot_used[s] && free_slot < 0) free_slot = s;
+        }
+        if (!slot && dt > 0 && free_slot >= 0) {
+          slot = &springs_[(static_cast<std::size_t>(i) * kSlots + free_slot) * 4];
+          slot[0] = slot[1] = slot[2] = 0;
+          slot[3] = c.body;
+          slot_used[free_slot] = true;
+        }
+        if (slot) {
+          for (int q = 0; q < 3; ++q) t[q] = slot[q];
+        } else {
+          ++exhausted;
+        }
+        if (dt > 0) {
+          // Rotate the spring into the current tangent plane (keep its length), add the slip.
+          const double tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+          const double len0 = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+          for (int q = 0; q < 3; ++q) t[q] -= tn * n[q];
+          const double len1 = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+          if (len1 > 0)
+            for (double& q : t) q *= len0 / len1;
+          for (int q = 0; q < 3; ++q) t[q] -= kn * (vr[q] - vn * n[q]) * dt;
+          const double cap = mu_c * N_total;
+          const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+          if (len > cap) {
+            const double scale = len > 0 ? cap / len : 0.0;
+            for (double& q : t) q *= scale;
+          }
+          if (slot)
+            for (int q = 0; q < 3; ++q) slot[q] = t[q];
+        }
+      }
+      // Force on A: −N n + t; `indirect`: shared by the terms in proportion to V_k S_ik (and
+      // −V_j Q_ij); `direct`: on i (and −it on j*), G then holds the force itself.
+      for (int q = 0; q < 3; ++q) c.G[q] = (-N_total * n[q] + t[q]) / (direct ? 1.0 : S_tot);
+      c.normal_force = N_total;
+    }
+    // Springs of bodies i no longer touches go.
+    if (dt > 0)
+      for (int s = 0; s < kSlots; ++s)
+        if (!slot_used[s]) {
+          double* sp = &springs_[(static_cast<std::size_t>(i) * kSlots + s) * 4];
+          sp[0] = sp[1] = sp[2] = 0;
+          sp[3] = -1;
+        }
+  }
+  // Springs of points that touch nothing now go (upoints ascends: merge).
+  if (dt > 0) {
+    std::size_t u = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      while (u < U && upoints[u] < i) ++u;
+      if (u < U && upoints[u] == i) continue;
+      for (int s = 0; s < kSlots; ++s) {
+        double* sp = &springs_[(i * kSlots + s) * 4];
+        if (sp[3] >= 0) sp[0] = sp[1] = sp[2] = 0, sp[3] = -1;
+      }
+    }
+  }
+
+  // Forces: every term once on each side, in contact order (serial: the same sums for any
+  // thread count).
+  for (std::uint32_t k : loaded_) {
+    force_[3 * k] = force_[3 * k + 1] = force_[3 * k + 2] = 0;
+    loaded_mark_[k] = 0;
+  }
+  loaded_.clear();
+  auto add = [&](std::uint32_t k, double s, const double* G) {
+    for (int q = 0; q < 3; ++q) force_[3 * k + q] += s * G[q];
+    loaded_mark_[k] = 1;
+  };
+  for (const Contact& c : contacts_) {
+    if (c.normal_force == 0 && c.G[0] == 0 && c.G[1] == 0 && c.G[2] == 0) continue;
+    const std::uint32_t i = c.point;
+    if (opt_.distribution == ContactDistribution::direct) {
+      add(i, 1.0, c.G);
+      add(c.partner, -1.0, c.G);
+      continue;
+    }
+    const int A = p.body[i];
+    if (s_buf[c.s_off] != 0) add(i, p.volume[i] * s_buf[c.s_off], c.G);
+    for (std::uint32_t t = 0; t < f.intact_count[i]; ++t) {
+      const double S = s_buf[c.s_off + 1 + t];
+      const std::uint32_t k = f.neighbor[f.offset[i] + t];
+      if (S != 0 && p.body[k] == A) add(k, p.volume[k] * S, c.G);
+    }
+    for (std::uint32_t l = 0; l < c.l_count; ++l) {
+      const std::uint32_t j = l_point[c.l_off + l];
+      add(j, -p.volume[j] * l_q[c.l_off + l], c.G);
+    }
+  }
+
+  // Repulsion across broken bonds of one body: F = c_b V_i V_j (d_r − d)/|ξ| along the pair
+  // when d < d_r = min(r_i + r_j, |ξ|), c_b = 18K/(πδ⁴) (the bond's own stiffness, which the
+  // stable step already holds), with a dashpot of ratio ζ. Each point gathers over its own
+  // row; the pair's two forces are exact negatives.
+  std::size_t repulsion = 0;
+  if (opt_.repulsion) {
+    std::vector<std::uint32_t> broken;
+    for (std::size_t i = 0; i < N; ++i)
+      if (f.intact_count[i] < f.offset[i + 1] - f.offset[i]) broken.push_back(static_cast<std::uint32_t>(i));
+    std::vector<double> rep(3 * broken.size(), 0.0);
+    const double cb_per_K = 18.0 / (std::numbers::pi * std::pow(horizon_, 4));
+#pragma omp parallel for schedule(static) reduction(+ : repulsion) if (broken.size() >= 1024)
+    for (std::size_t b = 0; b < broken.size(); ++b) {
+      const std::uint32_t i = broken[b];
+      for (std::uint64_t e = f.offset[i] + f.intact_count[i]; e < f.offset[i + 1]; ++e) {
+        const std::uint32_t j = f.neighbor[e];
+        if (p.body[j] != p.body[i]) continue;
+        const double xi = std::sqrt(dist2(&p.x[3 * i], &p.x[3 * j]));
+        const double dr = std::min(p.radius[i] + p.radius[j], xi);
+        const double d2 = dist2(&p.y[3 * i], &p.y[3 * j]);
+        if (!(d2 < dr * dr) || !(d2 > 0)) continue;
+        const double d = std::sqrt(d2);
+        double e_ij[3], vn = 0;
+        for (int q = 0; q < 3; ++q) {
+          e_ij[q] = (p.y[3 * i + q] - p.y[3 * j + q]) / d;  // from j to i
+          vn += (p.v[3 * i + q] - p.v[3 * j + q]) * e_ij[q];   // < 0: approaching
+        }
+        // Products grouped so that the rows of i and j compute the same bits.
+        const double k = cb_per_K * p.bulk_modulus[i] * (p.volume[i] * p.volume[j]) / xi;
+        const double mi = p.density[i] * p.volume[i], mj = p.density[j] * p.volume[j];
+        const double F = std::max(0.0, k * (dr - d) - 2.0 * zeta * std::sqrt(k * mi * mj / (mi + mj)) * vn);
+        for (int q = 0; q < 3; ++q) rep[3 * b + q] += F * e_ij[q];
+        ++repulsion;
+      }
+    }
+    for (std::size_t b = 0; b < broken.size(); ++b) {
+      if (rep[3 * b] == 0 && rep[3 * b + 1] == 0 && rep[3 * b + 2] == 0) continue;
+      add(broken[b], 1.0, &rep[3 * b]);
+    }
+  }
+
+  // Loaded points ascending, body sums in that order.
+  loaded_.clear();
+  for (std::size_t k = 0; k < N; ++k)
+    if (loaded_mark_[k]) loaded_.push_back(static_cast<std::uint32_t>(k));
+  std::fill(body_force_.begin(), body_force_.end(), 0.0);
+  for (std::uint32_t k : loaded_)
+    for (int q = 0; q < 3; ++q) body_force_[3 * p.body[k] + q] += force_[3 * k + q];
+
+  direct_.resize(contacts_.size());
+  for (std::size_t k = 0; k < contacts_.size(); ++k)
+    direct_[k] = {contacts_[k].point, contacts_[k].partner, contacts_[k].body, contacts_[k].normal_force};
+  stats_.direct_contacts = contacts_.size();
+  stats_.contact_points = U;
+  stats_.pair_terms = pair_terms;
+  stats_.pair_checks = pair_checks;
+  stats_.total_pair_terms += pair_terms;
+  stats_.repulsion_pairs = repulsion;
+  stats_.slots_exhausted = exhausted;
+  stats_.max_overlap_ratio = max_overlap;
+}
+
+void TouchAwareContact::add_stiffness(const ContactPoints& p, const ContactFamilies& f,
+                                      std::span<const double> reference_normal, std::span<double> kappa) const {
+  const std::size_t N = p.size();
+  const double rc = rc_, rc2 = rc_ * rc_;
+  if (opt_.distribution == ContactDistribution::direct) {
+    // The direct pair carries k_n = ½ c S_i R/d² (R/d² ≤ 1.1/R up to 5 % overlap). S_i is
+    // estimated at the reference configuration with the other body taken as the mirror image
+    // of i's own neighbourhood in the tangent plane r_i outside i (a flat contact of the same
+    // point density). A point carries its own contact and is the touching point j* of the
+    // other body's: kMultiplicity springs to points of its own mass, whose Gershgorin bound is
+    // 2 k/m each (docs/contact.md; the tangential spring acts in the orthogonal directions).
+    constexpr double kMultiplicity = 3;
+#pragma omp parallel for schedule(dynamic, 64) if (N >= 1024)
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!capable(p, f, i)) continue;
+      const int A = p.body[i];
+      double n[3] = {0, 0, 0};
+      if (!reference_normal.empty()) {
+        const double* n0 = &reference_normal[3 * i];
+        const double len = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
+        if (len > 0)
+          for (int q = 0; q < 3; ++q) n[q] = n0[q] / len;
+      }
+      // Family of i within 2 r_c (farther points have no j within r_c of both).
+      std::vector<std::uint32_t> fam{static_cast<std::uint32_t>(i)};
+      for (std::uint64_t e = f.offset[i]; e < f.offset[i] + f.intact_count[i]; ++e) {
+        const std::uint32_t k = f.neighbor[e];
+        if (p.body[k] == A && dist2(&p.x[3 * k], &p.x[3 * i]) < 4 * rc2) fam.push_back(k);
+      }
+      const bool flat = n[0] != 0 || n[1] != 0 || n[2] != 0;
+      if (!flat) n[2] = 1;  // no normal: mirror in an arbitrary plane (any is as good)
+      // Mirror plane through x_i + r_i n, normal n: x' = x + 2 (s − (x − x_i)·n) n, s = r_i.
+      std::vector<double> mj;  // mirrored points within r_c of i: x, y, z, V
+      for (std::uint32_t k : fam) {
+        double y[3];
+        double s = 0;
+        for (int q = 0; q < 3; ++q) s += (p.x[3 * k + q] - p.x[3 * i + q]) * n[q];
+        for (int q = 0; q < 3; ++q) y[q] = p.x[3 * k + q] + 2 * (p.radius[i] - s) * n[q];
+        if (dist2(y, &p.x[3 * i]) < rc2) mj.insert(mj.end(), {y[0], y[1], y[2], p.volume[k]});
+      }
+      double S = 0;
+      for (std::uint32_t k : fam)
+        for (std::size_t l = 0; l < mj.size(); l += 4) {
+          const double d2 = dist2(&p.x[3 * k], &mj[l]);
+          if (d2 < rc2 && d2 > 0) S += p.volume[k] * mj[l + 3] / std::sqrt(d2);
+        }
+      const double kn = 0.5 * c_ * S * 1.1 / (2 * p.radius[i]);
+      kappa[i] += 2 * kMultiplicity * kn / p.volume[i];
+    }
+    return;
+  }
+  // `indirect`: Gershgorin row sum of the contact's stiffness at point k: a term set of
+  // contact i acts on k with V_k S_ik G; its normal part depends on y_i and y_j* through Δ_i
+  // (½ c S_ik R/d² each) and its stick spring k_n on the slip of both sides (c S_ik R/d²):
+  // 2 c S_ik R/d² per contact, and 2 c Q_ik R/d² where k is on the other side. Bound S_ik by
+  // the integral of 1/r over a flat body of the same point density beyond the surface at i,
+  // within r_c of k: π (r_c − z)², z the depth of that surface below k, and take the other
+  // side as the mirror image (the direct points of the other body within r_c of k).
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+  for (std::size_t k = 0; k < N; ++k) {
+    double sum = 0;
+    const int A = p.body[k];
+    for (std::uint64_t e = f.offset[k]; e <= f.offset[k] + f.intact_count[k]; ++e) {
+      const std::uint32_t i = e == f.offset[k] + f.intact_count[k] ? static_cast<std::uint32_t>(k) : f.neighbor[e];
+      if (p.body[i] != A || !capable(p, f, i)) continue;
+      double z = p.radius[i];
+      if (!reference_normal.empty()) {
+        double s = 0;
+        for (int q = 0; q < 3; ++q) s += (p.x[3 * i + q] - p.x[3 * k + q]) * reference_normal[3 * i + q];
+        z += std::max(0.0, s);
+      }
+      if (z >= rc) continue;
+      const double term = std::numbers::pi * (rc - z) * (rc - z) * 1.1 / (2 * p.radius[i]);
+      sum += term;
+      if (dist2(&p.x[3 * i], &p.x[3 * k]) < rc2) sum += term;
+    }
+    kappa[k] += 2 * c_ * sum;
+  }
+}
+
+}  // namespace pd
