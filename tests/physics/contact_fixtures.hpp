@@ -23,10 +23,12 @@ struct BodyPoints {
 };
 
 /// An nx × ny × nz lattice block of spacing h with its lowest corner cell at `lo` (the block
-/// is [lo, lo + n h]). Surface points: the outer layer; normal: the normalised sum of the
-/// outward normals of the faces the point's cell touches (diagonal at edges and corners, as a
-/// mesh vertex normal is).
-inline BodyPoints lattice_block(int nx, int ny, int nz, double h, std::array<double, 3> lo) {
+/// is [lo, lo + n h]). Surface points: the outer layer. Normal: that of the face the point's
+/// cell lies on; on an edge or corner, the face normal to `prefer` (0 x, 1 y, 2 z) if the
+/// cell lies on it, else the normalised sum (a mesh vertex normal). The preference gives the
+/// points of a face that rests on another body that face's normal, which is what the contact
+/// there is; the vertex normal at a 90° edge would tilt their forces by 45°.
+inline BodyPoints lattice_block(int nx, int ny, int nz, double h, std::array<double, 3> lo, int prefer = 2) {
   BodyPoints b;
   const int n[3] = {nx, ny, nz};
   for (int k = 0; k < nz; ++k)
@@ -40,6 +42,9 @@ inline BodyPoints lattice_block(int nx, int ny, int nz, double h, std::array<dou
           if (idx[c] == 0) nrm[c] -= 1, surf = true;
           if (idx[c] == n[c] - 1) nrm[c] += 1, surf = true;
         }
+        if (prefer >= 0 && prefer < 3 && nrm[prefer] != 0)
+          for (int c = 0; c < 3; ++c)
+            if (c != prefer) nrm[c] = 0;
         const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
         for (double v : nrm) b.normal.push_back(len > 0 ? v / len : 0.0);
         b.surface.push_back(surf ? 1 : 0);
@@ -50,8 +55,8 @@ inline BodyPoints lattice_block(int nx, int ny, int nz, double h, std::array<dou
 }
 
 /// A ball of radius R about c sampled on concentric shells of spacing h: shell m at radius
-/// R − (m + ½)h carries round(4π r²/h²) points on a Fibonacci spiral (rotated per shell by
-/// the golden angle); the centre gets one point for the inner ball left over. Every point has
+/// R − (m + ½)h carries round(4π r²/h²) points on a Fibonacci spiral from pole to pole
+/// (rotated per shell by the golden angle); the centre gets one point for the inner ball left over. Every point has
 /// the same volume, 4πR³/3 over the count (within a few % of its shell's share), so that
 /// the PD bond weights are symmetric and momentum is exact. The outer shell lies h/2 inside R and its points have radius h/2, so
 /// the contact surface is the sphere of radius R without the staircase of a lattice ball
@@ -65,7 +70,9 @@ inline BodyPoints shell_ball(double R, double h, std::array<double, 3> c) {
     const double r = R - (m + 0.5) * h;
     const int count = std::max(1, static_cast<int>(std::lround(4 * std::numbers::pi * r * r / (h * h))));
     for (int q = 0; q < count; ++q) {
-      const double z = 1.0 - (2.0 * q + 1.0) / count;
+      // z from +1 to −1 inclusive: a point at each pole, where the ball first touches a
+      // plane normal to z.
+      const double z = count > 1 ? 1.0 - 2.0 * q / (count - 1) : 0.0;
       const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
       const double phi = golden * q + m * golden;
       const double dir[3] = {rho * std::cos(phi), rho * std::sin(phi), z};
@@ -119,6 +126,7 @@ struct ModelBuilder {
 class Gravity final : public pd::ExternalForce {
  public:
   Gravity(std::array<double, 3> g, std::vector<int> bodies = {}) : g_(g), bodies_(std::move(bodies)) {}
+  void set(std::array<double, 3> g) { g_ = g; }
   void add_forces(const pd::Simulation& sim, const pd::ForceEvaluation&, std::span<double> f) override {
     const auto& P = sim.points();
     for (std::size_t i = 0; i < P.size(); ++i) {
@@ -143,6 +151,7 @@ class Gravity final : public pd::ExternalForce {
 class MassDamping final : public pd::ExternalForce {
  public:
   MassDamping(double alpha, std::vector<int> bodies) : alpha_(alpha), bodies_(std::move(bodies)) {}
+  void set(double alpha) { alpha_ = alpha; }
   void add_forces(const pd::Simulation& sim, const pd::ForceEvaluation&, std::span<double> f) override {
     const auto& P = sim.points();
     const auto& v = sim.state().v;

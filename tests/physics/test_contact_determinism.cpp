@@ -1,0 +1,111 @@
+// Contact on 1 and 2 threads gives identical bits, and a snapshot → restore → continue gives
+// the uninterrupted run's bits, friction springs included (issue "contact" item 5).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+
+#include "contact_fixtures.hpp"
+#include "pd/contact_force.hpp"
+#include "pd/prescribed_motion.hpp"
+#include "pd_fixtures.hpp"
+
+namespace {
+
+// A breakable cement block (12 × 12 × 8, h = 1 mm) thrown obliquely (2 m/s down, 2 m/s
+// sideways) onto a 24 × 24 × 6 platen held fixed: 4608 points, so that the parallel loops
+// run; the impact breaks bonds (repulsion across them), the block slides (friction springs
+// and slip).
+pd::Model impact_model() {
+  const double h = 1e-3;
+  test::ModelBuilder mb;
+  pd::Material plate = pd::default_material("platen");
+  plate.horizon = 3 * h;
+  mb.add(test::lattice_block(24, 24, 6, h, {-12 * h, -12 * h, -6 * h}), plate, pd::BodyKind::platen);
+  mb.add(test::lattice_block(12, 12, 8, h, {-6 * h, -6 * h, 1e-6}), test::cement(3 * h, 1e-4), pd::BodyKind::rock);
+  return mb.m;
+}
+
+struct ImpactRun {
+  std::unique_ptr<pd::Simulation> sim;
+  std::shared_ptr<pd::ContactForce> contact;
+  explicit ImpactRun(const pd::Model& m) {
+    sim = std::make_unique<pd::Simulation>(m);
+    contact = std::make_shared<pd::ContactForce>(*sim);
+    sim->add_external_force(contact);
+    std::vector<std::uint32_t> grip;
+    for (std::size_t i = 0; i < sim->points().size(); ++i)
+      if (sim->points().body[i] == 0) grip.push_back(static_cast<std::uint32_t>(i));
+    sim->add_prescribed_motion(std::make_shared<pd::PrescribedMotion>(grip, std::array<double, 3>{0, 0, 1}, pd::SpeedRamp{}));
+    std::vector<double> v(m.points.x.size(), 0.0);
+    for (std::size_t i = 0; i < m.points.size(); ++i)
+      if (m.points.body[i] == 1) v[3 * i] = 2.0, v[3 * i + 2] = -2.0;
+    sim->set_velocity(v);
+  }
+};
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expect_same(const pd::SolverSnapshot& a, const pd::SolverSnapshot& b) {
+  EXPECT_TRUE(same_bits(a.state.u, b.state.u));
+  EXPECT_TRUE(same_bits(a.state.v, b.state.v));
+  EXPECT_TRUE(same_bits(a.state.a, b.state.a));
+  EXPECT_TRUE(same_bits(a.intact, b.intact));
+  ASSERT_EQ(a.force_history.size(), b.force_history.size());
+  for (std::size_t k = 0; k < a.force_history.size(); ++k) EXPECT_TRUE(same_bits(a.force_history[k], b.force_history[k]));
+}
+
+constexpr int kSteps = 160;
+
+struct Exercised {
+  std::size_t max_contacts = 0, max_repulsion = 0;
+  std::uint64_t total_terms = 0;
+};
+
+pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* e) {
+  test::ScopedThreads scope(threads);
+  ImpactRun r(m);
+  for (int s = 0; s < kSteps; ++s) {
+    r.sim->step();
+    const pd::ContactStats& st = r.contact->model().stats();
+    e->max_contacts = std::max(e->max_contacts, st.direct_contacts);
+    e->max_repulsion = std::max(e->max_repulsion, st.repulsion_pairs);
+  }
+  e->total_terms = r.contact->model().stats().total_pair_terms;
+  return r.sim->snapshot();
+}
+
+TEST(ContactDeterminism, OneAndTwoThreadsGiveIdenticalBits) {
+  const pd::Model m = impact_model();
+  Exercised s1, s2;
+  const pd::SolverSnapshot one = run_with_threads(m, 1, &s1);
+  const pd::SolverSnapshot two = run_with_threads(m, 2, &s2);
+  // The run exercises what it must: contacts, broken bonds pushing apart, active springs.
+  ASSERT_GT(s1.max_contacts, 100u);
+  ASSERT_GT(s1.max_repulsion, 0u);
+  bool springs = false;
+  for (std::size_t k = 3; k < one.force_history[0].size(); k += 4) springs = springs || one.force_history[0][k] >= 0;
+  ASSERT_TRUE(springs);
+  expect_same(one, two);
+  EXPECT_EQ(s1.total_terms, s2.total_terms);
+}
+
+TEST(ContactDeterminism, RestartIsBitIdentical) {
+  test::ScopedThreads one(1);
+  const pd::Model m = impact_model();
+  ImpactRun full(m);
+  for (int s = 0; s < kSteps / 2; ++s) full.sim->step();
+  const pd::SolverSnapshot half = full.sim->snapshot();
+  for (int s = kSteps / 2; s < kSteps; ++s) full.sim->step();
+  // A new simulation (new contact, new candidate lists) continued from the snapshot.
+  ImpactRun resumed(m);
+  resumed.sim->restore(half);
+  for (int s = kSteps / 2; s < kSteps; ++s) resumed.sim->step();
+  expect_same(full.sim->snapshot(), resumed.sim->snapshot());
+  ASSERT_GT(full.sim->broken_bonds(), 0u);
+}
+
+}  // namespace
