@@ -1,0 +1,359 @@
+// The touch-aware contact's pieces against closed forms (DESIGN.md §3.4, issue "contact"):
+// the pair force of eqs. 11–12, damping, stick–slip friction and its history, the current
+// normals, the candidate search and its skin, bonded pairs, broken-bond repulsion, prescribed
+// motion and deformable platens. The core is driven through plain arrays, as a rigid-body
+// model would.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "../physics/contact_fixtures.hpp"
+#include "../physics/pd_fixtures.hpp"
+#include "geom/error.hpp"
+#include "pd/body_platens.hpp"
+#include "pd/contact.hpp"
+#include "pd/contact_force.hpp"
+#include "pd/loading.hpp"
+#include "pd/prescribed_motion.hpp"
+#include "pd/surface_normals.hpp"
+#include "pd/wrap_sample.hpp"
+
+namespace {
+
+constexpr double kH = 1e-3;  // point spacing [m]
+constexpr double kV = kH * kH * kH;
+
+/// Two single-point bodies (or one body when `same_body`) as plain arrays.
+struct TwoPoints {
+  std::vector<double> x{0, 0, 0, kH, 0, 0}, y = x, v = std::vector<double>(6, 0.0);
+  std::vector<double> radius{kH / 2, kH / 2}, volume{kV, kV}, density{2300, 2300}, K{11.1e9, 11.1e9};
+  std::vector<int> body{0, 1};
+  std::vector<std::uint8_t> surface{1, 1};
+  std::vector<pd::BodyKind> kind{pd::BodyKind::rock, pd::BodyKind::rock};
+  // Families: none, or the bond 0–1 (intact when intact_bond, else broken).
+  std::vector<std::uint64_t> offset{0, 0, 0};
+  std::vector<std::uint32_t> intact{0, 0}, neighbor;
+
+  void bond(bool intact_bond) {
+    offset = {0, 1, 2};
+    neighbor = {1, 0};
+    intact = intact_bond ? std::vector<std::uint32_t>{1, 1} : std::vector<std::uint32_t>{0, 0};
+  }
+  pd::ContactPoints points() const { return {x, y, v, radius, volume, density, K, body, surface}; }
+  pd::ContactFamilies families() const { return {offset, intact, neighbor}; }
+  pd::ContactBodies bodies(const std::vector<int>& bondable = {}) const { return {kind, bondable}; }
+};
+
+// Normals along ±x: point 0 faces +x, point 1 faces −x.
+const pd::NormalFunction kFacing = [](std::span<const std::uint32_t> pts, std::span<double> n) {
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    n[3 * k] = pts[k] == 0 ? 1.0 : -1.0;
+    n[3 * k + 1] = n[3 * k + 2] = 0;
+  }
+};
+
+pd::ContactOptions frictionless() {
+  pd::ContactOptions o;
+  o.friction = 0;
+  o.damping_ratio = 0;
+  return o;
+}
+
+TEST(Contact, PairForceOfEquations11And12) {
+  TwoPoints t;
+  const double d = 0.999 * kH;  // overlap 1 µm: R = r_0 + r_1 = h
+  t.y[3] = d;
+  const double delta = 3 * kH;
+  pd::TouchAwareContact c(frictionless(), delta, t.bodies(), t.points());
+  EXPECT_DOUBLE_EQ(c.c(), 18 * 550e6 / (std::numbers::pi * std::pow(delta, 4)));
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  ASSERT_EQ(c.stats().direct_contacts, 2u);  // 0 touches body 1, 1 touches body 0
+  // Each direction: S = V_0 V_1/d (k = i, L_i = {j}), F = ½ c Δ S, Δ = (R − d)/d; the two
+  // directions together push each point away with c Δ V²/d.
+  const double Delta = (kH - d) / d;
+  const double F = c.c() * Delta * kV * kV / d;
+  const auto f = c.force();
+  EXPECT_NEAR(f[0], -F, 1e-12 * F);
+  EXPECT_NEAR(f[3], F, 1e-12 * F);
+  EXPECT_EQ(f[0] + f[3], 0.0);  // an equal and opposite pair
+  EXPECT_EQ(f[1], 0.0);
+  EXPECT_EQ(c.body_force()[0], f[0]);
+  for (const pd::DirectContact& dc : c.contacts()) EXPECT_NEAR(dc.normal_force, F / 2, 1e-12 * F);
+  // Apart: nothing.
+  t.y[3] = 1.01 * kH;
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().direct_contacts, 0u);
+  EXPECT_EQ(c.force()[0], 0.0);
+}
+
+TEST(Contact, DampingOpposesTheNormalApproach) {
+  TwoPoints t;
+  const double d = 0.999 * kH, vn = 0.3;
+  t.y[3] = d;
+  t.v[0] = vn / 2;  // approaching at vn
+  t.v[3] = -vn / 2;
+  pd::ContactOptions o = frictionless();
+  o.damping_ratio = 0.05;
+  pd::TouchAwareContact c(o, 3 * kH, t.bodies(), t.points());
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  // Per contact: N = F_el + 2ζ sqrt(m* k_n) v_n, k_n = ½ c S R/d², m* = m/2 (DESIGN §3.4).
+  const double S = kV * kV / d, Fel = 0.5 * c.c() * (kH - d) / d * S, kn = 0.5 * c.c() * S * kH / (d * d);
+  const double m = 2300 * kV, N = Fel + 2 * 0.05 * std::sqrt(0.5 * m * kn) * vn;
+  EXPECT_NEAR(c.force()[3], 2 * N, 1e-12 * N);
+  // Separating fast, the dashpot would pull: the force is clipped at zero.
+  t.v[0] = -100;
+  t.v[3] = 100;
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.force()[3], 0.0);
+}
+
+TEST(Contact, StickSlipFrictionAndItsHistory) {
+  TwoPoints t;
+  const double d = 0.999 * kH, vt = 1.0, dt = 1e-9, mu = 0.5;
+  t.y[3] = d;
+  t.v[1] = vt;  // point 0 slides along +y
+  pd::ContactOptions o = frictionless();
+  o.friction = mu;
+  pd::TouchAwareContact c(o, 3 * kH, t.bodies(), t.points());
+  const double S = kV * kV / d, N = 0.5 * c.c() * (kH - d) / d * S, kn = 0.5 * c.c() * S * kH / (d * d);
+  c.evaluate(t.points(), t.families(), kFacing, dt);
+  // Stick: the spring of stiffness k_n takes the slip v_t dt; on point 0 the two contacts
+  // (its own and point 1's) oppose its motion.
+  const auto h = c.history();
+  EXPECT_NEAR(h[1], -kn * vt * dt, 1e-12 * kn * vt * dt);
+  EXPECT_EQ(h[3], 1.0);  // slot of point 0 belongs to body 1
+  EXPECT_NEAR(c.force()[1], -2 * kn * vt * dt, 1e-12 * kn * vt * dt);
+  // Slip: the spring stops at μ N.
+  for (int s = 0; s < 2000; ++s) c.evaluate(t.points(), t.families(), kFacing, dt);
+  EXPECT_NEAR(h[1], -mu * N, 1e-12 * N);
+  EXPECT_NEAR(c.force()[1], -2 * mu * N, 1e-12 * N);
+  EXPECT_NEAR(c.force()[0], -2 * N, 1e-12 * N);
+  // dt = 0 re-evaluates the same configuration: the history is untouched, the force equal.
+  const std::vector<double> before(h.begin(), h.end());
+  const double f1 = c.force()[1];
+  c.evaluate(t.points(), t.families(), kFacing, 0.0);
+  EXPECT_EQ(std::vector<double>(h.begin(), h.end()), before);
+  EXPECT_EQ(c.force()[1], f1);
+  // Apart: the springs go.
+  t.y[3] = 2 * kH;
+  c.evaluate(t.points(), t.families(), kFacing, dt);
+  EXPECT_EQ(h[1], 0.0);
+  EXPECT_EQ(h[3], -1.0);
+}
+
+TEST(Contact, BondedPairsDoNotTouchUntilTheBondBreaks) {
+  TwoPoints t;
+  t.y[3] = 0.999 * kH;
+  t.bond(true);
+  pd::TouchAwareContact c(frictionless(), 3 * kH, t.bodies({0, 1}), t.points());
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().direct_contacts, 0u);  // rock–cement cohesive bond intact: no contact
+  t.bond(false);
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().direct_contacts, 2u);
+  EXPECT_LT(c.force()[0], 0.0);
+}
+
+TEST(Contact, RepulsionAcrossABrokenBondOfOneBody) {
+  TwoPoints t;
+  t.body = {0, 0};
+  t.kind = {pd::BodyKind::rock};
+  t.bond(false);
+  const double d = 0.99 * kH, delta = 3 * kH;
+  t.y[3] = d;
+  pd::TouchAwareContact c(frictionless(), delta, t.bodies(), t.points());
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().direct_contacts, 0u);  // one body: no touch-aware contact
+  EXPECT_EQ(c.stats().repulsion_pairs, 2u);
+  // F = c_b V² (d_r − d)/|ξ|, d_r = min(r_0 + r_1, |ξ|) = h, c_b = 18K/(πδ⁴): the bond's own
+  // compression stiffness.
+  const double cb = 18 * 11.1e9 / (std::numbers::pi * std::pow(delta, 4));
+  const double F = cb * kV * kV * (kH - d) / kH;
+  EXPECT_NEAR(c.force()[3], F, 1e-12 * F);
+  EXPECT_EQ(c.force()[0], -c.force()[3]);
+  // Not closer than d_r: nothing; an intact bond: nothing (the PD bond acts).
+  t.y[3] = 1.001 * kH;
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().repulsion_pairs, 0u);
+  t.y[3] = d;
+  t.bond(true);
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().repulsion_pairs, 0u);
+}
+
+TEST(Contact, SearchRunsOnlyWhenAPointMovedMoreThanTheSkin) {
+  TwoPoints t;
+  t.y[3] = 1.1 * kH;
+  pd::TouchAwareContact c(frictionless(), 3 * kH, t.bodies(), t.points());
+  EXPECT_DOUBLE_EQ(c.skin(), 0.25 * kH);  // half the median radius
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().searches, 1u);
+  t.y[3] = 1.1 * kH - 0.2 * kH;  // moved 0.2 h < skin: touches, found without a search
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().searches, 1u);
+  EXPECT_EQ(c.stats().direct_contacts, 2u);
+  t.y[3] = 3 * kH;  // moved past the skin
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  EXPECT_EQ(c.stats().searches, 2u);
+}
+
+TEST(Contact, RejectsBadParameters) {
+  TwoPoints t;
+  auto bad = [&](auto change) {
+    pd::ContactOptions o;
+    change(o);
+    EXPECT_THROW(pd::TouchAwareContact(o, 3 * kH, t.bodies(), t.points()), geom::InputError);
+  };
+  bad([](pd::ContactOptions& o) { o.stiffness = 0; });
+  bad([](pd::ContactOptions& o) { o.stiffness = NAN; });
+  bad([](pd::ContactOptions& o) { o.friction = -0.1; });
+  bad([](pd::ContactOptions& o) { o.damping_ratio = 1.0; });
+  bad([](pd::ContactOptions& o) { o.contact_radius = 0.9 * kH; });  // below the touch distance h
+  bad([](pd::ContactOptions& o) { o.skin = -1; });
+  t.radius[1] = 0;
+  EXPECT_THROW(pd::TouchAwareContact(pd::ContactOptions{}, 3 * kH, t.bodies(), t.points()), geom::InputError);
+}
+
+// A lattice block, rotated by 0.3 rad about (1, 2, 2)/3 and translated: Nanson's formula
+// carries the reference normals exactly; the centroid normal is exact where the family is
+// symmetric about the normal (a face centre) and tilts within δ of edges.
+TEST(SurfaceNormals, RigidRotationOfABlock) {
+  const test::BodyPoints b = test::lattice_block(7, 7, 7, kH, {0, 0, 0}, -1);
+  pd::Model m = test::one_body_model(b.x, kH, test::cement(3 * kH));
+  m.points.surface = b.surface;
+  m.points.normal = b.normal;
+  pd::SolverOptions so;
+  so.reorder_points = false;
+  pd::Simulation sim(m, so);
+  const double ax[3] = {1.0 / 3, 2.0 / 3, 2.0 / 3}, th = 0.3;
+  double Rm[9];
+  const double c = std::cos(th), s = std::sin(th);
+  for (int r = 0; r < 3; ++r)
+    for (int q = 0; q < 3; ++q) {
+      const double cross[9] = {0, -ax[2], ax[1], ax[2], 0, -ax[0], -ax[1], ax[0], 0};
+      Rm[3 * r + q] = (r == q ? c : 0.0) + (1 - c) * ax[r] * ax[q] + s * cross[3 * r + q];
+    }
+  const auto& P = sim.points();
+  std::vector<double> y(P.x.size());
+  for (std::size_t i = 0; i < P.size(); ++i)
+    for (int r = 0; r < 3; ++r)
+      y[3 * i + r] = 0.01 * (r + 1) + Rm[3 * r] * P.x[3 * i] + Rm[3 * r + 1] * P.x[3 * i + 1] + Rm[3 * r + 2] * P.x[3 * i + 2];
+  const pd::ContactFamilies fam{sim.bonds().offset, sim.bonds().intact_count, sim.bonds().neighbor};
+  std::vector<std::uint32_t> surf;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.surface[i]) surf.push_back(static_cast<std::uint32_t>(i));
+  std::vector<double> nn(3 * surf.size()), nc(3 * surf.size());
+  pd::current_normals(P.x, y, P.volume, P.body, fam, P.normal, pd::NormalMethod::deformed_reference, surf, nn);
+  pd::current_normals(P.x, y, P.volume, P.body, fam, P.normal, pd::NormalMethod::centroid, surf, nc);
+  double worst_nanson = 0, worst_centroid_edge = 0;
+  for (std::size_t k = 0; k < surf.size(); ++k) {
+    const std::uint32_t i = surf[k];
+    double rn[3];
+    for (int r = 0; r < 3; ++r)
+      rn[r] = Rm[3 * r] * P.normal[3 * i] + Rm[3 * r + 1] * P.normal[3 * i + 1] + Rm[3 * r + 2] * P.normal[3 * i + 2];
+    for (int r = 0; r < 3; ++r) worst_nanson = std::max(worst_nanson, std::abs(nn[3 * k + r] - rn[r]));
+    // Face centre of the z = 0 face: cell (3, 3, 0) = index 3 + 7·3.
+    if (i == 3 + 7 * 3) {
+      for (int r = 0; r < 3; ++r) EXPECT_NEAR(nc[3 * k + r], rn[r], 1e-12);
+    }
+    // One row in from the edge of that face, cell (3, 1, 0) (normal −z): its family is cut
+    // by the y = 0 face too, 1.5 h away, and the centroid normal tilts towards −y.
+    if (i == 3 + 7 * 1) {
+      double dot = 0;
+      for (int r = 0; r < 3; ++r) dot += nc[3 * k + r] * rn[r];
+      EXPECT_GT(std::acos(std::min(1.0, dot)), 0.1);
+    }
+    if (i == 0) {  // a corner: the centroid points along the diagonal, as the fixture's normal
+      double dot = 0;
+      for (int r = 0; r < 3; ++r) dot += nc[3 * k + r] * rn[r];
+      worst_centroid_edge = std::acos(std::min(1.0, dot));
+    }
+  }
+  EXPECT_LT(worst_nanson, 1e-12);
+  EXPECT_LT(worst_centroid_edge, 1e-6);  // the fixture's corner normal is the diagonal too
+}
+
+TEST(PrescribedMotion, PointsFollowTheRampExactly) {
+  pd::SpeedRamp r{2.0, 1e-6};
+  EXPECT_EQ(r.velocity(0), 0.0);
+  EXPECT_NEAR(r.velocity(0.5e-6), 1.0, 1e-12);
+  EXPECT_NEAR(r.distance(3e-6), 2.0 * 2.5e-6, 1e-18);
+  for (double t : {0.2e-6, 0.9e-6, 1.5e-6}) {
+    const double e = 1e-12;
+    EXPECT_NEAR((r.distance(t + e) - r.distance(t - e)) / (2 * e), r.velocity(t), 1e-6);
+  }
+  const pd::Model m = test::one_body_model(test::lattice_box(4, 4, 4, kH), kH, test::cement(3 * kH));
+  pd::Simulation sim(m);
+  std::vector<std::uint32_t> pts{0, 5, 7};
+  sim.add_prescribed_motion(std::make_shared<pd::PrescribedMotion>(pts, std::array<double, 3>{0, 0, -2}, r));
+  for (int s = 0; s < 300; ++s) sim.step();
+  const double t = sim.state().time;
+  for (std::uint32_t i : pts) {
+    EXPECT_EQ(sim.state().u[3 * i + 2], -r.distance(t));
+    EXPECT_EQ(sim.state().v[3 * i + 2], -r.velocity(t));
+    EXPECT_EQ(sim.state().u[3 * i], 0.0);
+  }
+  // The others move: the prescribed points pull on them through the bonds.
+  EXPECT_NE(sim.state().u[3 * 1 + 2], 0.0);
+  EXPECT_THROW(sim.add_prescribed_motion(std::make_shared<pd::PrescribedMotion>(
+                   std::vector<std::uint32_t>{1000}, std::array<double, 3>{0, 0, 1}, r)),
+               geom::InputError);
+}
+
+// A cement cube wrapped with PD platens (cement --scheme none): the grips are the platens'
+// outer layers, the reading is the axial contact force on each platen, and the sample is
+// compressed.
+TEST(BodyPlatens, GripsReadingAndCompression) {
+  test::ScopedThreads one(1);
+  pd::Model cube = test::one_body_model(test::lattice_box(6, 6, 6, kH), kH, test::cement(3 * kH));
+  cube.points.surface.assign(cube.points.size(), 0);
+  const test::BodyPoints b = test::lattice_block(6, 6, 6, kH, {0, 0, 0});
+  cube.points.surface = b.surface;
+  cube.points.normal = b.normal;
+  pd::WrapOptions wo;
+  wo.platen_thickness = 2 * kH;
+  const pd::Model s = pd::wrap_sample(cube, wo);
+  ASSERT_EQ(s.sample->platen_mode, "body");
+  pd::SampleInfo rigid = *s.sample;
+  rigid.platen_mode = "rigid";
+  EXPECT_THROW(pd::body_platen_options(rigid), geom::InputError);
+
+  pd::Simulation sim(s);
+  pd::BodyPlatenOptions o = pd::body_platen_options(*s.sample);
+  o.strain_rate = 50;
+  o.ramp_time = 2e-6;
+  auto contact = std::make_shared<pd::ContactForce>(sim);
+  auto platens = std::make_shared<pd::BodyPlatens>(sim, o, contact);
+  const auto& P = sim.points();
+  for (int k = 0; k < 2; ++k) {
+    const int body = k == 0 ? o.bottom_body : o.top_body;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) n += P.body[i] == body;
+    EXPECT_EQ(platens->grip(k).size(), n / 2);  // the outer of two layers
+    for (std::uint32_t i : platens->grip(k)) EXPECT_EQ(P.body[i], body);
+  }
+  pd::UniaxialOptions uo;
+  uo.max_strain = 1e-3;
+  uo.history_every = 50;
+  pd::UniaxialTest test(sim, platens, uo);
+  pd::Measurement last;
+  test.run([&](const pd::Measurement& m) {
+    last = m;
+    return true;
+  });
+  const auto F = contact->body_force();
+  EXPECT_EQ(platens->reading().bottom_force, -F[3 * o.bottom_body + 2]);
+  EXPECT_EQ(platens->reading().top_force, F[3 * o.top_body + 2]);
+  EXPECT_GT(last.stress, 0.0);
+  EXPECT_GT(last.contacts, 0u);
+  // The top grip moved down by the approach, the bottom one stayed.
+  const double d = platens->approach(sim.state().time);
+  EXPECT_NEAR(last.strain, d / o.height, 1e-12);
+  EXPECT_EQ(sim.state().u[3 * platens->grip(1)[0] + 2], -d);
+  EXPECT_EQ(sim.state().u[3 * platens->grip(0)[0] + 2], 0.0);
+}
+
+}  // namespace
