@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "geom/error.hpp"
+#include "pd/body_platens.hpp"
+#include "pd/contact_force.hpp"
 #include "pd/platens.hpp"
 #include "pd/read_model.hpp"
 #include "pd/result_file.hpp"
@@ -54,7 +56,13 @@ std::string encode(const CompressionOptions& o) {
       << "\nfriction=" << num(o.friction) << "\nramp_time=" << num(o.ramp_time)
       << "\nmax_strain=" << num(o.max_strain) << "\nmax_steps=" << o.max_steps
       << "\nstop_after_peak=" << num(o.stop_after_peak) << "\nhistory_every=" << o.history_every
-      << "\noutput_every=" << o.output_every << "\nbond_filter=" << o.bond_filter << "\n";
+      << "\noutput_every=" << o.output_every << "\nbond_filter=" << o.bond_filter
+      << "\nuse_contact=" << o.use_contact << "\ncontact_stiffness=" << num(o.contact.stiffness)
+      << "\ncontact_friction=" << num(o.contact.friction) << "\ncontact_damping=" << num(o.contact.damping_ratio)
+      << "\ncontact_radius=" << num(o.contact.contact_radius)
+      << "\ncontact_radius_factor=" << num(o.contact.contact_radius_factor) << "\ncontact_skin=" << num(o.contact.skin)
+      << "\ncontact_repulsion=" << o.contact.repulsion
+      << "\ncontact_distribution=" << static_cast<int>(o.contact.distribution) << "\n";
   return out.str();
 }
 
@@ -97,6 +105,15 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
   o.history_every = u("history_every");
   o.output_every = u("output_every");
   o.bond_filter = b("bond_filter");
+  o.use_contact = b("use_contact");
+  o.contact.stiffness = d("contact_stiffness");
+  o.contact.friction = d("contact_friction");
+  o.contact.damping_ratio = d("contact_damping");
+  o.contact.contact_radius = d("contact_radius");
+  o.contact.contact_radius_factor = d("contact_radius_factor");
+  o.contact.skin = d("contact_skin");
+  o.contact.repulsion = b("contact_repulsion");
+  o.contact.distribution = static_cast<ContactDistribution>(std::stoi(get("contact_distribution")));
   return o;
 }
 
@@ -130,10 +147,11 @@ void build(Run& r) {
   if (!r.model.sample)
     throw InputError("the file holds no /sample: run cement first (cement --scheme none wraps any body)");
   const SampleInfo& s = *r.model.sample;
-  if (s.platen_mode != "rigid")
-    throw InputError("the sample has '" + s.platen_mode + "' platens; this pdsolve loads with rigid "
-                     "platens only (deformable PD platens come with the contact model): "
-                     "re-run cement with --platens rigid");
+  if (s.platen_mode != "rigid" && s.platen_mode != "body")
+    throw InputError("the sample's platen mode is '" + s.platen_mode + "': expected rigid or body");
+  if (s.platen_mode == "body" && !r.opt.use_contact)
+    throw InputError("the sample has PD platen bodies, which load it through the contact: drop "
+                     "--no-contact, or re-run cement with --platens rigid");
   BondFilter filter;
   if (r.opt.bond_filter) {
     double horizon = r.opt.solver.horizon;
@@ -141,11 +159,26 @@ void build(Run& r) {
     filter = solid_bond_filter(r.model, horizon);
   }
   r.sim = std::make_unique<Simulation>(r.model, r.opt.solver, filter);
-  RigidPlatenOptions po = rigid_platen_options(s);
-  po.strain_rate = r.opt.strain_rate;
-  po.friction = r.opt.friction;
-  if (r.opt.ramp_time >= 0) po.ramp_time = r.opt.ramp_time;
-  auto platens = std::make_shared<RigidPlatens>(*r.sim, po);
+  std::shared_ptr<ContactForce> contact;
+  if (r.opt.use_contact) {
+    ContactOptions co = r.opt.contact;
+    co.platen_friction = r.opt.friction;
+    contact = std::make_shared<ContactForce>(*r.sim, co);
+  }
+  std::shared_ptr<LoadingBoundary> platens;
+  if (s.platen_mode == "body") {
+    BodyPlatenOptions bo = body_platen_options(s);
+    bo.strain_rate = r.opt.strain_rate;
+    if (r.opt.ramp_time >= 0) bo.ramp_time = r.opt.ramp_time;
+    platens = std::make_shared<BodyPlatens>(*r.sim, bo, contact);
+  } else {
+    if (contact) r.sim->add_external_force(contact);
+    RigidPlatenOptions po = rigid_platen_options(s);
+    po.strain_rate = r.opt.strain_rate;
+    po.friction = r.opt.friction;
+    if (r.opt.ramp_time >= 0) po.ramp_time = r.opt.ramp_time;
+    platens = std::make_shared<RigidPlatens>(*r.sim, po);
+  }
   r.platens = platens;
   UniaxialOptions uo;
   uo.max_strain = r.opt.max_strain;
@@ -187,7 +220,8 @@ Frame make_frame(const Simulation& sim) {
   f.u = sim.to_input_order(s.u, 3);
   f.v = sim.to_input_order(s.v, 3);
   f.damage = sim.to_input_order(sim.damage(), 1);
-  // Contact force per point: the external force density (platens, contact) times the volume.
+  // Contact force per point: the external force density times the volume. The only external
+  // forces of a run are the contact and the rigid platens, so this is the contact force.
   const auto fe = sim.external_force_density();
   const auto& V = sim.points().volume;
   std::vector<double> fc(fe.size());

@@ -657,6 +657,11 @@ void TouchAwareContact::add_stiffness(const ContactPoints& p, const ContactFamil
                                       std::span<const double> reference_normal, std::span<double> kappa) const {
   const std::size_t N = p.size();
   const double rc = rc_, rc2 = rc_ * rc_;
+  // One body alone never touches another: its broken bonds' repulsion has the bond's own
+  // stiffness, which the stable step holds already.
+  bool several = false;
+  for (std::size_t i = 1; i < N && !several; ++i) several = p.body[i] != p.body[0];
+  if (!several) return;
   if (opt_.distribution == ContactDistribution::direct) {
     // The direct pair carries k_n = ½ c S_i R/d² (R/d² ≤ 1.1/R up to 5 % overlap). S_i is
     // estimated at the reference configuration with the other body taken as the mirror image

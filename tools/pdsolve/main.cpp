@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   cli::Common common;
   std::string input, output, restart, influence = "unit", correction = "none", precision = "single";
   pd::CompressionOptions opt;
-  bool no_damage = false, no_partial = false, no_filter = false;
+  bool no_damage = false, no_partial = false, no_filter = false, no_contact = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
   app.add_option("-o,--output", output, "result.h5 (with result.xmf for ParaView)")->required();
   auto* rs = app.add_option("--restart", restart,
@@ -27,6 +27,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-damage", no_damage, "bonds never break (elastic run)");
   app.add_option("--friction", opt.friction, "platen-sample Coulomb friction coefficient")->capture_default_str();
+  app.add_option("--contact-stiffness", opt.contact.stiffness,
+                 "touch-aware contact stiffness s [N/m] (c = 18 s/(pi delta^4))")
+      ->capture_default_str();
+  app.add_option("--contact-friction", opt.contact.friction, "Coulomb friction coefficient between bodies")
+      ->capture_default_str();
+  app.add_option("--contact-damping", opt.contact.damping_ratio, "contact damping ratio [-]")->capture_default_str();
+  app.add_option("--contact-radius", opt.contact.contact_radius,
+                 "contact neighbourhood radius r_c [m] (0: 1.5 x point spacing; the paper: the horizon, "
+                 "much stiffer and slower, docs/contact.md)")
+      ->capture_default_str();
+  app.add_flag("--no-contact", no_contact,
+               "no contact between bodies nor repulsion across broken bonds (rigid platens only)");
   app.add_option("--ramp-time", opt.ramp_time,
                  "length of the smooth start of the platen speed [s] (< 0: 10 wave transit times)")
       ->capture_default_str();
@@ -70,6 +82,7 @@ int main(int argc, char** argv) {
     opt.solver.damage = !no_damage;
     opt.solver.partial_volumes = !no_partial;
     opt.bond_filter = !no_filter;
+    opt.use_contact = !no_contact;
     opt.solver.influence = influence == "unit" ? pd::Influence::unit : pd::Influence::inverse_length;
     opt.solver.surface_correction =
         correction == "affine" ? pd::SurfaceCorrection::affine : pd::SurfaceCorrection::none;

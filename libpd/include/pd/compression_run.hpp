@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "pd/contact.hpp"
 #include "pd/loading.hpp"
 #include "pd/simulation.hpp"
 
@@ -18,7 +19,11 @@ namespace pd {
 struct CompressionOptions {
   SolverOptions solver;
   double strain_rate = 0.01;     ///< ε̇ [1/s] (paper §5.1)
-  double friction = 0.5;         ///< platen–sample Coulomb μ
+  double friction = 0.5;         ///< platen–sample Coulomb μ (rigid planes or platen bodies)
+  /// Touch-aware contact between the bodies (DESIGN §3.4); its platen_friction is `friction`.
+  ContactOptions contact;
+  /// false: no contact between bodies nor repulsion across broken bonds (rigid platens only).
+  bool use_contact = true;
   double ramp_time = -1;         ///< speed ramp [s]; < 0: RigidPlatenOptions' default
   double max_strain = 0.01;      ///< stop at this strain (--max-strain)
   std::uint64_t max_steps = 0;   ///< stop after this many steps; 0: no limit (--steps)
@@ -57,6 +62,8 @@ struct CompressionSummary {
 };
 
 /// Runs a uniaxial compression test of a sample and writes its result file.
+/// Loads with the sample's platens: rigid planes (RigidPlatens) or PD platen bodies
+/// (BodyPlatens, which carry the contact); the contact acts between all bodies either way.
 /// @param[in] sample_path  sample.h5 (stage sample, with platens)
 /// @param[in] output       result.h5 (written atomically, with result.xmf)
 /// @param[in] opt          the run
