@@ -1,0 +1,112 @@
+// pdsolve's run with deformable PD platens (issue "contact" items 3–4): two blocks stacked
+// between platen bodies written by cement's wrap_sample, compressed by run_compression; the
+// frames' contact force is the contact force (the platens' sums are their readings, all sums
+// vanish), and a restart from a checkpoint continues the run bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "../physics/contact_fixtures.hpp"
+#include "../physics/pd_fixtures.hpp"
+#include "pd/compression_run.hpp"
+#include "pd/result_file.hpp"
+#include "pd/wrap_sample.hpp"
+#include "pd/write_model.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+constexpr double kH = 1e-3;
+
+// Two 6 × 6 × 3 cement blocks (h = 1 mm) on top of each other, touching; two bodies.
+std::string stacked_sample(const std::filesystem::path& dir) {
+  test::ModelBuilder mb;
+  const pd::Material m = test::cement(3 * kH, 1e-4);
+  mb.add(test::lattice_block(6, 6, 3, kH, {0, 0, 0}), m, pd::BodyKind::rock);
+  mb.add(test::lattice_block(6, 6, 3, kH, {0, 0, 3 * kH}), m, pd::BodyKind::rock);
+  mb.m.info.stage = pd::Stage::particles;
+  pd::WrapOptions wo;
+  wo.platen_thickness = 2 * kH;
+  pd::Model s = pd::wrap_sample(mb.m, wo);
+  s.info.creator = "test";
+  const std::string path = (dir / "sample.h5").string();
+  pd::write_model(path, s);
+  return path;
+}
+
+pd::CompressionOptions fast_run() {
+  pd::CompressionOptions o;
+  o.strain_rate = 20;
+  o.ramp_time = 2e-6;
+  o.max_strain = 6e-4;
+  o.stop_after_peak = 0;
+  o.history_every = 20;
+  o.output_every = 100;
+  o.bond_filter = false;
+  o.checkpoint_minutes = 0;
+  return o;
+}
+
+TEST(ContactRun, FramesHoldTheContactForceOfBodyPlatens) {
+  test::ScopedThreads one(1);
+  const auto dir = test::scratch_dir("contact_run_frames");
+  const std::string sample = stacked_sample(dir), out = (dir / "r.h5").string();
+  const pd::CompressionSummary sum = pd::run_compression(sample, out, fast_run(), "test");
+  EXPECT_EQ(sum.reason, pd::StopReason::max_strain);
+  const pd::ResultData d = pd::read_result(out);
+  const pd::Frame f = pd::read_frame(out, d.frame_steps.size() - 1);
+  ASSERT_EQ(f.contact_force.size(), 3 * d.model.points.size());
+  const auto& body = d.model.points.body;
+  const auto pb = d.model.sample->platen_bodies;
+  double top = 0, bottom = 0, total = 0, largest = 0;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const double fz = f.contact_force[3 * i + 2];
+    if (body[i] == pb[1]) top += fz;
+    if (body[i] == pb[0]) bottom += fz;
+    total += fz;
+    largest = std::max(largest, std::abs(fz));
+  }
+  const auto& force_top = d.history.at("force_top");
+  const auto& force_bottom = d.history.at("force_bottom");
+  ASSERT_GT(force_top.back(), 0.0);
+  // The frame's contact force (density × volume) summed over a platen is its reading.
+  EXPECT_NEAR(top, force_top.back(), 1e-9 * force_top.back());
+  EXPECT_NEAR(-bottom, force_bottom.back(), 1e-9 * force_bottom.back());
+  // Every term is an equal and opposite pair.
+  EXPECT_LT(std::abs(total), 1e-9 * largest);
+  // The blocks touch each other too (rock–rock), so the upper block's points carry forces.
+  double upper_abs = 0;
+  for (std::size_t i = 0; i < body.size(); ++i)
+    if (body[i] == 1) upper_abs += std::abs(f.contact_force[3 * i + 2]);
+  EXPECT_GT(upper_abs, 1.5 * force_top.back());
+}
+
+TEST(ContactRun, RestartWithBodyPlatensIsBitIdentical) {
+  test::ScopedThreads one(1);
+  const auto dir = test::scratch_dir("contact_run_restart");
+  const std::string sample = stacked_sample(dir);
+  pd::CompressionOptions o = fast_run();
+  o.checkpoint = (dir / "ck.h5").string();
+  o.checkpoint_every = 200;
+  o.keep_checkpoint = true;
+  pd::run_compression(sample, (dir / "full.h5").string(), o, "test");
+  pd::ResumeOptions ro;
+  ro.checkpoint = (dir / "ck2.h5").string();
+  ro.checkpoint_minutes = 0;
+  pd::resume_compression(o.checkpoint, (dir / "resumed.h5").string(), ro, "test");
+  const pd::ResultData a = pd::read_result((dir / "full.h5").string());
+  const pd::ResultData b = pd::read_result((dir / "resumed.h5").string());
+  ASSERT_EQ(a.frame_steps, b.frame_steps);
+  const pd::Frame fa = pd::read_frame((dir / "full.h5").string(), a.frame_steps.size() - 1);
+  const pd::Frame fb = pd::read_frame((dir / "resumed.h5").string(), b.frame_steps.size() - 1);
+  auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
+  };
+  EXPECT_TRUE(same(fa.u, fb.u));
+  EXPECT_TRUE(same(fa.v, fb.v));
+  EXPECT_TRUE(same(fa.contact_force, fb.contact_force));
+  EXPECT_TRUE(same(a.history.at("stress"), b.history.at("stress")));
+}
+
+}  // namespace
