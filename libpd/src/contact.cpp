@@ -690,19 +690,26 @@ void TouchAwareContact::add_stiffness(const ContactPoints& p, const ContactFamil
       const bool flat = n[0] != 0 || n[1] != 0 || n[2] != 0;
       if (!flat) n[2] = 1;  // no normal: mirror in an arbitrary plane (any is as good)
       // Mirror plane through x_i + r_i n, normal n: x' = x + 2 (s − (x − x_i)·n) n, s = r_i.
-      std::vector<double> mj;  // mirrored points within r_c of i: x, y, z, V
+      // Only the points at or behind i's tangent plane take part: on a curved surface the
+      // others stick out towards the plane, and their images would sit on top of them.
+      std::vector<double> mj;  // mirrored points within r_c of i: x, y, z, V, r
+      std::vector<std::uint32_t> behind;
       for (std::uint32_t k : fam) {
         double y[3];
         double s = 0;
         for (int q = 0; q < 3; ++q) s += (p.x[3 * k + q] - p.x[3 * i + q]) * n[q];
+        if (s > 0) continue;
+        behind.push_back(k);
         for (int q = 0; q < 3; ++q) y[q] = p.x[3 * k + q] + 2 * (p.radius[i] - s) * n[q];
-        if (dist2(y, &p.x[3 * i]) < rc2) mj.insert(mj.end(), {y[0], y[1], y[2], p.volume[k]});
+        if (dist2(y, &p.x[3 * i]) < rc2) mj.insert(mj.end(), {y[0], y[1], y[2], p.volume[k], p.radius[k]});
       }
       double S = 0;
-      for (std::uint32_t k : fam)
-        for (std::size_t l = 0; l < mj.size(); l += 4) {
-          const double d2 = dist2(&p.x[3 * k], &mj[l]);
-          if (d2 < rc2 && d2 > 0) S += p.volume[k] * mj[l + 3] / std::sqrt(d2);
+      for (std::uint32_t k : behind)
+        for (std::size_t l = 0; l < mj.size(); l += 5) {
+          // No pair is closer than touching (less the 5 % overlap the stiffness allows).
+          const double touch = 0.95 * (p.radius[k] + mj[l + 4]);
+          const double d2 = std::max(dist2(&p.x[3 * k], &mj[l]), touch * touch);
+          if (d2 < rc2) S += p.volume[k] * mj[l + 3] / std::sqrt(d2);
         }
       const double kn = 0.5 * c_ * S * 1.1 / (2 * p.radius[i]);
       kappa[i] += 2 * kMultiplicity * kn / p.volume[i];
