@@ -2,13 +2,15 @@
 // between deformable PD platens (cement --scheme none), δ = 10 mm (the paper's horizon):
 //  * Rocks: 40 rockgen particles (ESD 14–20 mm, lattice points h = 2.5 mm) placed touching in
 //    a 4 × 4 × 3 grid — the realistic geometry, whose particles touch at a few points;
-//  * Cubes: 40 lattice cubes of 16 mm (h = 2 mm) stacked face to face, 4 × 5 × 2 — every
+//  * Cubes: 40 lattice cubes of 15 mm (h = 2.5 mm) stacked face to face, 4 × 5 × 2 — every
 //    face in contact, the worst case for the contact's share.
 // Loaded at ε̇ = 5/s, compressed for 1500 (rocks) or 600 (cubes) steps first so that the
 // contacts form, then benchmarked.
 //
-// Counters: contact_share = wall time inside the contact / step time; pair_terms = (k, j)
-// terms per second of contact time; searches = candidate searches per 1000 steps;
+// Counters: contact_share = wall time inside the contact / step time; contact_cpu_share =
+// the same in process CPU time (all threads; on a loaded machine the wall clock of a step
+// also holds the time other jobs took); pair_terms = (k, j) terms per second of contact CPU
+// time; searches = candidate searches per 1000 steps;
 // direct = direct contacts at the end; dt_ratio = Δt with contact / Δt without it (the
 // contact's stiffness in the stable step). Arg = OpenMP threads. Variants: the default
 // r_c = 1.5 h and the paper's r_c = δ.
@@ -16,6 +18,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -110,10 +113,10 @@ pd::Model assembly() {
   return pd::wrap_sample(m, wo);
 }
 
-// 40 cubes of side 8 h (h = 2 mm) stacked face to face in a 4 × 5 × 2 block, touching.
+// 40 cubes of side 6 h (h = 2.5 mm) stacked face to face in a 4 × 5 × 2 block, touching.
 pd::Model cube_stack() {
-  const double h = 2e-3;
-  const int n = 8;
+  const double h = kH;
+  const int n = 6;
   pd::Material rock = pd::default_material("rock");
   rock.horizon = kDelta;
   pd::Model m;
@@ -152,18 +155,26 @@ pd::Model cube_stack() {
   return pd::wrap_sample(m, wo);
 }
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Times the boundary's evaluation (the contact of the whole model).
 class Timed final : public pd::ExternalForce {
  public:
   explicit Timed(std::shared_ptr<pd::ExternalForce> f) : f_(std::move(f)) {}
   void add_forces(const pd::Simulation& sim, const pd::ForceEvaluation& ev, std::span<double> f) override {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = process_cpu_seconds();
     f_->add_forces(sim, ev, f);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu_seconds += process_cpu_seconds() - c0;
   }
   void add_stiffness(const pd::Simulation& sim, std::span<double> kappa) const override { f_->add_stiffness(sim, kappa); }
   std::span<double> history() override { return f_->history(); }
-  double seconds = 0;
+  double seconds = 0, cpu_seconds = 0;
 
  private:
   std::shared_ptr<pd::ExternalForce> f_;
@@ -182,9 +193,9 @@ Setup& setup(Sample sample, double contact_radius) {
   static std::map<std::pair<Sample, double>, Setup> cache;
   Setup& s = cache[{sample, contact_radius}];
   if (s.sim) return s;
-  static const pd::Model rocks = assembly();
-  static const pd::Model cubes = cube_stack();
-  const pd::Model& model = sample == Sample::rocks ? rocks : cubes;
+  static std::map<Sample, pd::Model> models;
+  if (!models.count(sample)) models[sample] = sample == Sample::rocks ? assembly() : cube_stack();
+  const pd::Model& model = models[sample];
   const double dt0 = pd::Simulation(model).time_step();
   s.sim = std::make_unique<pd::Simulation>(model);
   pd::ContactOptions co;
@@ -209,14 +220,19 @@ void run(benchmark::State& state, Sample sample, double contact_radius) {
   Setup& s = setup(sample, contact_radius);
   const pd::ContactStats before = s.contact->model().stats();
   s.timed->seconds = 0;
+  s.timed->cpu_seconds = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_seconds();
   for (auto _ : state) s.sim->step();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total_cpu = process_cpu_seconds() - c0;
   omp_set_num_threads(previous);
   const pd::ContactStats& after = s.contact->model().stats();
   const double steps = static_cast<double>(state.iterations());
   state.counters["contact_share"] = s.timed->seconds / total;
-  state.counters["pair_terms"] = static_cast<double>(after.total_pair_terms - before.total_pair_terms) / s.timed->seconds;
+  state.counters["contact_cpu_share"] = s.timed->cpu_seconds / total_cpu;
+  state.counters["pair_terms"] =
+      static_cast<double>(after.total_pair_terms - before.total_pair_terms) / s.timed->cpu_seconds;
   state.counters["searches"] = 1000.0 * static_cast<double>(after.searches - before.searches) / steps;
   state.counters["direct"] = static_cast<double>(after.direct_contacts);
   state.counters["points"] = static_cast<double>(s.sim->points().size());

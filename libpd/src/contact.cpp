@@ -246,6 +246,19 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
       if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < near2) out.push_back(j);
     });
   }, near_offset_, near_);
+  // The family of each touching point within 2 r_c + 2 skin: no point beyond it can come
+  // within 2 r_c (the reach of a term) before the next search. Same body, intact, ascending.
+  const double fam_r = 2 * rc_ + 2 * skin_, fam_r2 = fam_r * fam_r;
+  build_csr(active_.size(), [&](std::size_t a, std::vector<std::uint32_t>& out) {
+    const std::uint32_t i = active_[a];
+    for (std::uint64_t e = f.offset[i]; e < f.offset[i] + f.intact_count[i]; ++e) {
+      const std::uint32_t k = f.neighbor[e];
+      if (p.body[k] == p.body[i] && dist2(&p.y[3 * i], &p.y[3 * k]) < fam_r2) out.push_back(k);
+    }
+  }, fam_offset_, fam_);
+  fam_count_.resize(active_.size());
+  for (std::size_t a = 0; a < active_.size(); ++a)
+    fam_count_[a] = static_cast<std::uint32_t>(fam_offset_[a + 1] - fam_offset_[a]);
   y_search_.assign(p.y.begin(), p.y.end());
   ++stats_.searches;
   stats_.touch_candidates = touch_.size();
@@ -267,6 +280,13 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
     intact_search_[a] = f.intact_count[i];
     for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e)
       touch_bonded_[e] = touch_bonded_[e] && intact_bond(f, i, touch_[e]) ? 1 : 0;
+    // The family shrinks to the members still bonded (in place, order kept).
+    std::uint32_t keep = 0;
+    for (std::uint32_t q = 0; q < fam_count_[a]; ++q) {
+      const std::uint32_t k = fam_[fam_offset_[a] + q];
+      if (intact_bond(f, i, k)) fam_[fam_offset_[a] + keep++] = k;
+    }
+    fam_count_[a] = keep;
   }
 
   // Direct contact points (eq. 11): per point i and other body B, the nearest capable point
@@ -311,54 +331,56 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
   for (std::size_t a = 0; a < active_.size(); ++a)
     if (nfound_[a]) cand_points.push_back(active_[a]), cand_active.push_back(static_cast<std::uint32_t>(a));
   std::vector<double> n_buf(3 * cand_points.size(), 0.0);
-  if (!cand_points.empty() && normals) normals(cand_points, n_buf);
-  std::vector<Contact> found_contacts(cand_points.size() * kMaxBodies);
-  for (std::size_t u = 0; u < cand_points.size(); ++u) {
-    const std::uint32_t i = cand_points[u];
-    const std::size_t a = cand_active[u];
-    const double* n = &n_buf[3 * u];
-    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (int s = 0; s < nfound_[a]; ++s) {
-      const Found& b = found_[a * kMaxBodies + s];
-      Contact& c = found_contacts[u * kMaxBodies + s];
-      c.point = i;
-      c.partner = b.partner;
-      c.body = b.body;
-      c.active = static_cast<std::uint32_t>(a);
-      c.d = std::sqrt(b.d2);
-      c.R = p.radius[i] + p.radius[b.partner];
-      // Outward normal of A at i; none known: the direction to j*.
-      for (int q = 0; q < 3; ++q) c.n[q] = nn > 0 ? n[q] / nn : (p.y[3 * b.partner + q] - p.y[3 * i + q]) / c.d;
+  if (!cand_points.empty() && normals) {
+    std::vector<std::uint64_t> nb_offset(cand_points.size() + 1, 0);
+    std::vector<std::uint32_t> nb;
+    for (std::size_t u = 0; u < cand_points.size(); ++u) {
+      const std::size_t a = cand_active[u];
+      nb.insert(nb.end(), fam_.begin() + static_cast<std::ptrdiff_t>(fam_offset_[a]),
+                fam_.begin() + static_cast<std::ptrdiff_t>(fam_offset_[a] + fam_count_[a]));
+      nb_offset[u + 1] = nb.size();
     }
+    normals(NormalRequest{cand_points, nb_offset, nb}, n_buf);
   }
+  // The contacts, ascending in (point, body); the distinct points with their first contact.
   contacts_.clear();
   std::vector<std::uint32_t> upoints;  // distinct contact points, ascending
   std::vector<std::uint32_t> ufirst;   // their first contact
   double max_overlap = 0;
   for (std::size_t u = 0; u < cand_points.size(); ++u) {
-    bool first = true;
-    for (int s = 0; s < nfound_[cand_active[u]]; ++s) {
-      Contact& c = found_contacts[u * kMaxBodies + s];
-      if (c.body < 0) continue;
-      if (first) {
-        upoints.push_back(c.point);
-        ufirst.push_back(static_cast<std::uint32_t>(contacts_.size()));
-        first = false;
-      }
+    const std::uint32_t i = cand_points[u];
+    const std::size_t a = cand_active[u];
+    const double* n = &n_buf[3 * u];
+    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    upoints.push_back(i);
+    ufirst.push_back(static_cast<std::uint32_t>(contacts_.size()));
+    for (int s = 0; s < nfound_[a]; ++s) {
+      const Found& b = found_[a * kMaxBodies + s];
+      Contact c;
+      c.point = i;
+      c.partner = b.partner;
+      c.body = b.body;
+      c.active = static_cast<std::uint32_t>(a);
       c.unique = static_cast<std::uint32_t>(upoints.size() - 1);
+      c.d = std::sqrt(b.d2);
+      c.R = p.radius[i] + p.radius[b.partner];
+      // Outward normal of A at i; none known: the direction to j*.
+      for (int q = 0; q < 3; ++q) c.n[q] = nn > 0 ? n[q] / nn : (p.y[3 * b.partner + q] - p.y[3 * i + q]) / c.d;
       max_overlap = std::max(max_overlap, (c.R - c.d) / c.R);
       contacts_.push_back(c);
     }
   }
   ufirst.push_back(static_cast<std::uint32_t>(contacts_.size()));
-  // Buffers: S for k = i and every intact entry of row i; L bounded by i's candidates.
+  // `indirect` buffers: S for k = i and every intact entry of row i; L bounded by i's
+  // candidates.
   std::uint64_t s_total = 0, l_total = 0;
-  for (Contact& c : contacts_) {
-    c.s_off = s_total;
-    s_total += 1 + f.intact_count[c.point];
-    c.l_off = l_total;
-    l_total += near_offset_[c.active + 1] - near_offset_[c.active];
-  }
+  if (opt_.distribution == ContactDistribution::indirect)
+    for (Contact& c : contacts_) {
+      c.s_off = s_total;
+      s_total += 1 + f.intact_count[c.point];
+      c.l_off = l_total;
+      l_total += near_offset_[c.active + 1] - near_offset_[c.active];
+    }
   std::vector<double> s_buf(s_total), l_q(l_total);
   std::vector<std::uint32_t> l_point(l_total);
 
@@ -369,13 +391,17 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
   std::uint64_t pair_terms = 0, pair_checks = 0;
   std::size_t exhausted = 0;
   const std::size_t U = upoints.size();
-#pragma omp parallel for schedule(dynamic, 4) reduction(+ : pair_terms, pair_checks, exhausted) if (U >= 64)
+#pragma omp parallel if (U >= 64)
+  {
+  std::vector<double> lx, ly, lz, lv, lq;  // L_i of the contact at hand
+  std::vector<std::uint32_t> lj;
+  std::vector<double> kx, ky, kz, kv;      // its k within 2 r_c (`direct`)
+  std::vector<std::uint32_t> kk;
+#pragma omp for schedule(dynamic, 4) reduction(+ : pair_terms, pair_checks, exhausted)
   for (std::size_t u = 0; u < U; ++u) {
     const std::uint32_t i = upoints[u];
     const int A = p.body[i];
     const double* yi = &p.y[3 * i];
-    std::vector<double> lx, ly, lz, lv, lq;
-    std::vector<std::uint32_t> lj;
     bool slot_used[kSlots] = {};
     for (std::uint32_t ci = ufirst[u]; ci < ufirst[u + 1]; ++ci) {
       Contact& c = contacts_[ci];
@@ -393,31 +419,71 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
       // Terms (k, j), k ∈ {i} ∪ H_i, j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13):
       // S_ik = Σ_j V_j/|y_k − y_j|, Q_ij = Σ_k V_k/|y_k − y_j|.
       double S_tot = 0, vA[3] = {0, 0, 0}, mA = 0;
-      const std::uint64_t row = f.offset[i];
-      const std::uint32_t nrow = f.intact_count[i];
-      // `direct` needs only the sum S = Σ_k V_k S_ik; `indirect` also every S_ik and Q_ij.
+      // `direct` needs only the sum S = Σ_k V_k S_ik, over the family cached by the search;
+      // `indirect` every S_ik by row position (and Q_ij), over the whole row.
       const bool track = opt_.distribution == ContactDistribution::indirect;
-      for (std::uint32_t t = 0; t <= nrow; ++t) {
-        const std::uint32_t k = t == 0 ? i : f.neighbor[row + t - 1];
+      if (!track) {
+        // k ∈ {i} ∪ H_i within 2 r_c of i (no j lies within r_c of both i and a farther k),
+        // gathered once; then S = Σ_j V_j Σ_k V_k/|y_k − y_j|, the k sum vectorised.
+        kx.clear(), ky.clear(), kz.clear(), kv.clear(), kk.clear();
+        const std::uint32_t* fam = &fam_[fam_offset_[c.active]];
+        for (std::uint32_t t = 0; t <= fam_count_[c.active]; ++t) {
+          const std::uint32_t k = t == 0 ? i : fam[t - 1];
+          if (t > 0 && !(dist2(&p.y[3 * k], yi) < 4 * rc2)) continue;
+          kx.push_back(p.y[3 * k]), ky.push_back(p.y[3 * k + 1]), kz.push_back(p.y[3 * k + 2]);
+          kv.push_back(p.volume[k]), kk.push_back(k);
+        }
+        const std::size_t nk = kk.size();
+        for (std::size_t l = 0; l < nl; ++l) {
+          const double jx = lx[l], jy = ly[l], jz = lz[l];
+          double Q = 0;
+          std::uint64_t terms = 0;
+          if (check_bonds) {
+            for (std::size_t q = 0; q < nk; ++q) {
+              const double dx = kx[q] - jx, dy = ky[q] - jy, dz = kz[q] - jz;
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              if (d2 >= rc2 || intact_bond(f, kk[q], lj[l])) continue;
+              Q += kv[q] / std::sqrt(d2);
+              ++terms;
+            }
+          } else {
+#pragma omp simd reduction(+ : Q, terms)
+            for (std::size_t q = 0; q < nk; ++q) {
+              const double dx = kx[q] - jx, dy = ky[q] - jy, dz = kz[q] - jz;
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              const bool in = d2 < rc2;
+              Q += in ? kv[q] / std::sqrt(d2) : 0.0;
+              terms += in ? 1 : 0;
+            }
+          }
+          S_tot += lv[l] * Q;
+          pair_terms += terms;
+          pair_checks += nk;
+        }
+      }
+      const std::uint32_t* row = f.neighbor.data() + f.offset[i];
+      const std::uint32_t nrow = track ? f.intact_count[i] : 0;
+      for (std::uint32_t t = 0; track && t <= nrow; ++t) {
+        const std::uint32_t k = t == 0 ? i : row[t - 1];
         double S = 0;
         // No j lies within r_c of both i and a k farther than 2 r_c from i.
         if ((t == 0 || p.body[k] == A) && dist2(&p.y[3 * k], yi) < 4 * rc2) {
-          const double kx = p.y[3 * k], ky = p.y[3 * k + 1], kz = p.y[3 * k + 2], Vk = p.volume[k];
+          const double kx0 = p.y[3 * k], ky0 = p.y[3 * k + 1], kz0 = p.y[3 * k + 2], Vk = p.volume[k];
           std::uint64_t terms = 0;
           if (check_bonds) {
             for (std::size_t l = 0; l < nl; ++l) {
-              const double dx = lx[l] - kx, dy = ly[l] - ky, dz = lz[l] - kz;
+              const double dx = lx[l] - kx0, dy = ly[l] - ky0, dz = lz[l] - kz0;
               const double d2 = dx * dx + dy * dy + dz * dz;
               if (d2 >= rc2 || intact_bond(f, k, lj[l])) continue;
               const double w = 1.0 / std::sqrt(d2);
               S += lv[l] * w;
-              if (track) lq[l] += Vk * w;
+              lq[l] += Vk * w;
               ++terms;
             }
-          } else if (track) {
+          } else {
 #pragma omp simd reduction(+ : S, terms)
             for (std::size_t l = 0; l < nl; ++l) {
-              const double dx = lx[l] - kx, dy = ly[l] - ky, dz = lz[l] - kz;
+              const double dx = lx[l] - kx0, dy = ly[l] - ky0, dz = lz[l] - kz0;
               const double d2 = dx * dx + dy * dy + dz * dz;
               const bool in = d2 < rc2;
               const double w = in ? 1.0 / std::sqrt(d2) : 0.0;
@@ -425,26 +491,15 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
               lq[l] += Vk * w;
               terms += in ? 1 : 0;
             }
-          } else {
-#pragma omp simd reduction(+ : S, terms)
-            for (std::size_t l = 0; l < nl; ++l) {
-              const double dx = lx[l] - kx, dy = ly[l] - ky, dz = lz[l] - kz;
-              const double d2 = dx * dx + dy * dy + dz * dz;
-              const bool in = d2 < rc2;
-              S += in ? lv[l] / std::sqrt(d2) : 0.0;
-              terms += in ? 1 : 0;
-            }
           }
           pair_terms += terms;
           pair_checks += nl;
           const double VS = Vk * S;
           S_tot += VS;
-          if (track) {
-            for (int q = 0; q < 3; ++q) vA[q] += VS * p.v[3 * k + q];
-            mA += VS * VS / (p.density[k] * Vk);
-          }
+          for (int q = 0; q < 3; ++q) vA[q] += VS * p.v[3 * k + q];
+          mA += VS * VS / (p.density[k] * Vk);
         }
-        if (track) s_buf[c.s_off + t] = S;
+        s_buf[c.s_off + t] = S;
       }
       double vB[3] = {0, 0, 0}, mB = 0;
       c.l_count = 0;
@@ -546,6 +601,7 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
           sp[3] = -1;
         }
   }
+  }  // omp parallel
   // Springs of points that touch nothing now go (upoints ascends: merge).
   if (dt > 0) {
     std::size_t u = 0;

@@ -58,8 +58,8 @@ void ContactForce::add_forces(const Simulation& sim, const ForceEvaluation& ev, 
 #pragma omp parallel for schedule(static) if (n3 >= 3 * detail::kParallelMinPoints)
   for (std::size_t k = 0; k < n3; ++k) y_[k] = P.x[k] + u[k];
   const ContactFamilies fam = families(sim);
-  const NormalFunction normals = [&](std::span<const std::uint32_t> pts, std::span<double> out) {
-    current_normals(P.x, y_, P.volume, P.body, fam, P.normal, normals_, pts, out);
+  const NormalFunction normals = [&](const NormalRequest& request, std::span<double> out) {
+    current_normals(P.x, y_, P.volume, P.normal, normals_, request, out);
   };
   model_.evaluate(points(sim), fam, normals, ev.dt);
   const auto F = model_.force();

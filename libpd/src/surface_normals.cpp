@@ -18,20 +18,19 @@ double normalise(const double* v, double* out) {
 }  // namespace
 
 void current_normals(std::span<const double> x, std::span<const double> y, std::span<const double> volume,
-                     std::span<const int> body, const ContactFamilies& f, std::span<const double> reference_normal,
-                     NormalMethod method, std::span<const std::uint32_t> points, std::span<double> normals) {
-  const std::size_t P = points.size();
+                     std::span<const double> reference_normal, NormalMethod method, const NormalRequest& request,
+                     std::span<double> normals) {
+  const std::size_t P = request.points.size();
 #pragma omp parallel for schedule(static) if (P >= detail::kParallelMinPoints)
   for (std::size_t p = 0; p < P; ++p) {
-    const std::uint32_t i = points[p];
+    const std::uint32_t i = request.points[p];
     double* out = &normals[3 * p];
     const double* n0 = reference_normal.empty() ? nullptr : &reference_normal[3 * i];
     const bool has_n0 = n0 && (n0[0] != 0 || n0[1] != 0 || n0[2] != 0);
     // Family sums: V, Σ V η (centroid offset), A = Σ V η ⊗ ξ, K = Σ V ξ ⊗ ξ.
     double vol = 0, eta_sum[3] = {0, 0, 0}, A[9] = {}, K[9] = {};
-    for (std::uint64_t e = f.offset[i]; e < f.offset[i] + f.intact_count[i]; ++e) {
-      const std::uint32_t k = f.neighbor[e];
-      if (body[k] != body[i]) continue;
+    for (std::uint64_t e = request.neighbor_offset[p]; e < request.neighbor_offset[p + 1]; ++e) {
+      const std::uint32_t k = request.neighbor[e];
       const double V = volume[k];
       double eta[3], xi[3];
       for (int q = 0; q < 3; ++q) {

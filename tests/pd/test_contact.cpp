@@ -48,9 +48,9 @@ struct TwoPoints {
 };
 
 // Normals along ±x: point 0 faces +x, point 1 faces −x.
-const pd::NormalFunction kFacing = [](std::span<const std::uint32_t> pts, std::span<double> n) {
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    n[3 * k] = pts[k] == 0 ? 1.0 : -1.0;
+const pd::NormalFunction kFacing = [](const pd::NormalRequest& r, std::span<double> n) {
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    n[3 * k] = r.points[k] == 0 ? 1.0 : -1.0;
     n[3 * k + 1] = n[3 * k + 2] = 0;
   }
 };
@@ -241,13 +241,21 @@ TEST(SurfaceNormals, RigidRotationOfABlock) {
   for (std::size_t i = 0; i < P.size(); ++i)
     for (int r = 0; r < 3; ++r)
       y[3 * i + r] = 0.01 * (r + 1) + Rm[3 * r] * P.x[3 * i] + Rm[3 * r + 1] * P.x[3 * i + 1] + Rm[3 * r + 2] * P.x[3 * i + 2];
-  const pd::ContactFamilies fam{sim.bonds().offset, sim.bonds().intact_count, sim.bonds().neighbor};
-  std::vector<std::uint32_t> surf;
+  // Each surface point with its whole family (one body, all bonds intact).
+  const pd::Bonds& B = sim.bonds();
+  std::vector<std::uint32_t> surf, nb;
+  std::vector<std::uint64_t> off{0};
   for (std::size_t i = 0; i < P.size(); ++i)
-    if (P.surface[i]) surf.push_back(static_cast<std::uint32_t>(i));
+    if (P.surface[i]) {
+      surf.push_back(static_cast<std::uint32_t>(i));
+      nb.insert(nb.end(), B.neighbor.begin() + static_cast<std::ptrdiff_t>(B.offset[i]),
+                B.neighbor.begin() + static_cast<std::ptrdiff_t>(B.offset[i + 1]));
+      off.push_back(nb.size());
+    }
+  const pd::NormalRequest request{surf, off, nb};
   std::vector<double> nn(3 * surf.size()), nc(3 * surf.size());
-  pd::current_normals(P.x, y, P.volume, P.body, fam, P.normal, pd::NormalMethod::deformed_reference, surf, nn);
-  pd::current_normals(P.x, y, P.volume, P.body, fam, P.normal, pd::NormalMethod::centroid, surf, nc);
+  pd::current_normals(P.x, y, P.volume, P.normal, pd::NormalMethod::deformed_reference, request, nn);
+  pd::current_normals(P.x, y, P.volume, P.normal, pd::NormalMethod::centroid, request, nc);
   double worst_nanson = 0, worst_centroid_edge = 0;
   for (std::size_t k = 0; k < surf.size(); ++k) {
     const std::uint32_t i = surf[k];

@@ -82,11 +82,20 @@ struct ContactBodies {
   std::span<const int> bondable_pairs;  ///< #P×2 body pairs that may hold bonds (rock–cement)
 };
 
-/// Fills the current outward unit normals of the listed points.
-/// @param[in]  points   #P point indices (ascending, distinct)
+/// The points whose normals are wanted, with their neighbours: for point p, the members of its
+/// family (same body, bonded) within 2 r_c + 2 skin of it, CSR. A PD body finds its current
+/// normal from them (surface_normals.hpp); a rigid body rotates its reference normal.
+struct NormalRequest {
+  std::span<const std::uint32_t> points;            ///< #P point indices (ascending, distinct)
+  std::span<const std::uint64_t> neighbor_offset;   ///< #P+1
+  std::span<const std::uint32_t> neighbor;          ///< neighbours of point p at [offset[p], offset[p+1])
+};
+
+/// Fills the current outward unit normals of the requested points.
+/// @param[in]  request  points and their neighbours
 /// @param[out] normals  #P×3 unit normals; a zero row means "unknown" (the contact then uses
 ///                      the direction to the touching point)
-using NormalFunction = std::function<void(std::span<const std::uint32_t> points, std::span<double> normals)>;
+using NormalFunction = std::function<void(const NormalRequest& request, std::span<double> normals)>;
 
 /// A direct contact of the last evaluation: point i of body A touching body B.
 struct DirectContact {
@@ -206,6 +215,9 @@ class TouchAwareContact {
   std::vector<std::uint32_t> active_;           // indices into capable_ with touch candidates
   std::vector<std::uint64_t> near_offset_;      // #active+1
   std::vector<std::uint32_t> near_;             // points of other bodies within r_c + 2 skin
+  std::vector<std::uint64_t> fam_offset_;       // #active+1
+  std::vector<std::uint32_t> fam_;              // same-body bonded points within 2 r_c + 2 skin
+  std::vector<std::uint32_t> fam_count_;        // #active valid entries (bonds break)
   std::size_t capable_count_ = 0;               // capable points at the search (for re-search)
 
   // Per evaluation.

@@ -27,15 +27,16 @@ enum class NormalMethod {
 /// @param[in]  x        #N×3 reference positions [m]
 /// @param[in]  y        #N×3 current positions [m]
 /// @param[in]  volume   #N point volumes [m³]
-/// @param[in]  body     #N body index
-/// @param[in]  f        families (intact entries of the same body are used)
 /// @param[in]  reference_normal  #N×3 reference outward normals (zero rows: unknown), or empty
 /// @param[in]  method   centroid or deformed_reference
-/// @param[in]  points   #P point indices
-/// @param[out] normals  #P×3 unit normals; a zero row where none is defined (no family, or a
-///                      family whose centroid is the point itself)
+/// @param[in]  request  #P points and, for each, the neighbours (same body, bonded) to use: the
+///                      contact passes the family within 2 r_c + 2 skin (the centroid of that
+///                      part of the family; F is exact for affine motion from any ≥ 3
+///                      non-coplanar neighbours)
+/// @param[out] normals  #P×3 unit normals; a zero row where none is defined (no neighbours,
+///                      or a centroid on the point itself)
 void current_normals(std::span<const double> x, std::span<const double> y, std::span<const double> volume,
-                     std::span<const int> body, const ContactFamilies& f, std::span<const double> reference_normal,
-                     NormalMethod method, std::span<const std::uint32_t> points, std::span<double> normals);
+                     std::span<const double> reference_normal, NormalMethod method, const NormalRequest& request,
+                     std::span<double> normals);
 
 }  // namespace pd
