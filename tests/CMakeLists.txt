@@ -1,5 +1,10 @@
 include(GoogleTest)
 
+# ctest runs tests side by side on few cores: OpenMP threads that spin-wait for a descheduled
+# partner stall each other (measured: 10× slower at 2 threads under load), so tests use the
+# passive wait policy (scripts/test.sh also exports it, which covers the validation tests).
+set(PDCGM_TEST_ENV "OMP_WAIT_POLICY=passive")
+
 # One GoogleTest binary per folder: geom (libgeom), pd (libpd), physics (validation against
 # closed forms). Tests in physics/ and any test whose name contains "Validation" get the
 # `validation` label; CI runs every label.
@@ -14,13 +19,23 @@ foreach(_suite geom pd physics tools)
       PDCGM_NIST_DIR="${PDCGM_NIST_DIR}"
       PDCGM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       PDCGM_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    set(_labels ${_suite})
+    # Tests named *Validation* (slow validation against the paper's numbers) get the
+    # `validation` label in every suite, and physics/ is `validation` as a whole.
+    # gtest_discover_tests splits list-valued properties into separate arguments, so each
+    # test gets one label and one environment variable.
+    set(_label ${_suite})
     if(_suite STREQUAL physics)
-      list(APPEND _labels validation)
+      set(_label validation)
     endif()
     gtest_discover_tests(test_${_suite}
+      TEST_FILTER "-*Validation*"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-      PROPERTIES LABELS "${_labels}"
+      PROPERTIES LABELS ${_label} ENVIRONMENT "${PDCGM_TEST_ENV}"
+      DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(test_${_suite}
+      TEST_FILTER "*Validation*"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+      PROPERTIES LABELS validation ENVIRONMENT PDCGM_VALIDATION=1
       DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
@@ -32,5 +47,5 @@ foreach(_script ${_cli})
   add_test(NAME cli.${_name} COMMAND bash ${_script})
   set_tests_properties(cli.${_name} PROPERTIES
     LABELS cli
-    ENVIRONMENT "PDCGM_BIN=${CMAKE_BINARY_DIR}/tools;PDCGM_SOURCE_DIR=${CMAKE_SOURCE_DIR};PDCGM_NIST_DIR=${PDCGM_NIST_DIR}")
+    ENVIRONMENT "${PDCGM_TEST_ENV};PDCGM_BIN=${CMAKE_BINARY_DIR}/tools;PDCGM_SOURCE_DIR=${CMAKE_SOURCE_DIR};PDCGM_NIST_DIR=${PDCGM_NIST_DIR}")
 endforeach()
