@@ -5,88 +5,206 @@
 # variable, so a run is reproducible. Override any variable on the command line, e.g.
 #   make -C pipelines quickstart OUT=/tmp/q THREADS=2
 #
-# Targets
+# Targets (docs/pipelines.md gives their run times)
 #   quickstart  the README's main job on the embedded default (generated particles):
-#               particles + the pure-cement cylinder test → $(OUT)/quickstart/report/
+#               70 rocks → packing → one cemented sample per scheme and the pure-cement
+#               cylinder, each loaded to failure → $(OUT)/quickstart/report/
+#   smoke       the same chain, small and coarse (≤ 5 min on 2 cores; CI runs it)
 #   particles   rockgen → mesh2points: $(OUT)/particles/particles.h5
+#   packing     pack: $(OUT)/packings/seed1/packing.h5
 #   cylinder    pure-cement cylinder D 50 × H 100 mm → pdsolve → postproc
 #   calibrate   cement critical stretch such that the cylinder's UCS is 85 ± 1 MPa (paper
 #               §4.2) → $(OUT)/calibration/cement.mk, read by every later target
+#   scheme1 scheme2 scheme3
+#               the paper's sweeps: SCHEMEn_FRACTIONS × REPLICATES samples → $(OUT)/schemeN/report/
+#   paper       the three sweeps and the cylinder in one report → $(OUT)/paper/report/
 #   rate-study  the cylinder at RATES strain rates → $(OUT)/rate-study/rate_study.csv
 #   clean       remove $(OUT)
+#
+# SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke) to Slurm as job arrays
+# (pipelines/slurm_sweep.sh); otherwise they run here under make -j.
 
 ROOT    := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
 BIN     ?= $(ROOT)/build/tools
 OUT     ?= $(ROOT)/out
-THREADS ?= 0            # OpenMP threads per tool (0 = all cores)
+# OpenMP threads per tool (0 = all cores); the seed of the generated rocks; local (make -j)
+# or slurm (sweeps as sbatch job arrays).
+THREADS ?= 0
 SEED    ?= 1
+SCHEDULER ?= local
 
 # --- particles (DESIGN.md §4: 70 particles of 14–20 mm) -----------------------------------
 ROCKS         ?= 70
 ROCK_SIZE     ?= 0.014:0.020
-ROCK_SPACING  ?= 0.003
-ROCK_METHOD   ?= tet
+# Lattice points at δ = 3h: the LPS is validated there and tet points cost ≈ 300× more per
+# sample (docs/performance.md). Rocks and cement share the spacing so the sample is uniform.
+SPACING       ?= 0.0033
+HORIZON       ?= 0.01
+ROCK_METHOD   ?= lattice
+ROCK_SPACING  ?= $(SPACING)
+
+# --- packing (paper §4.1: 70 particles in a mould of D 50 mm, μ 0.5) ----------------------
+PACK_COUNT    ?= $(ROCKS)
+PACK_MOULD    ?= 0.05
+PACK_FRICTION ?= 0.5
+PACK_MODEL    ?= rigid
+
+# --- samples (paper §4.3: D 50 × H 100 mm cut from the packing) ---------------------------
+DIAMETER      ?= 0.05
+HEIGHT        ?= 0.1
+PLATENS       ?= rigid
+# Points of different bodies (touching rocks, rock and cement) at least this × SPACING apart:
+# nearly coincident points make contact pairs that start in violent overlap or need a tiny
+# time step (pd/thin_close_points.hpp).
+MIN_POINT_DISTANCE ?= 0.5
+CEMENT_METHOD ?= lattice
+# The paper's fractions (DESIGN.md §4). Scheme 1's 30 % and 50 % need wider bonds than the
+# default cap (docs/cement.md): BOND_RADIUS_<fraction> passes --max-bond-radius.
+SCHEME1_FRACTIONS ?= 0.02 0.05 0.1 0.15 0.3 0.5
+SCHEME2_FRACTIONS ?= 0.065 0.115 0.165 0.215 0.265 0.365
+SCHEME3_FRACTIONS ?= 0.165 0.215 0.265 0.365 0.415
+BOND_RADIUS_0.3   ?= 0.75
+BOND_RADIUS_0.5   ?= 3
+# Samples per fraction: packings (and cement seeds) 1..REPLICATES.
+REPLICATES        ?= 1
+QUICK_SAMPLES     ?= bonds/0.15 clogs/0.265 clogs-defects/0.265
 
 # --- the cement cylinder (paper §4.2: D 5 × H 10 cm, E 20 GPa, ν 0.2, δ 10 mm) -------------
 CYL_SIZE      ?= 0.05:0.1
-CYL_SPACING   ?= 0.0033
+CYL_SPACING   ?= $(SPACING)
 # The calibrated cement s_c: from `make calibrate` when it has run, else the committed value
 # (made by the same script, see the file).
 CALIBRATION   ?= $(firstword $(wildcard $(OUT)/calibration/cement.mk) $(ROOT)/data/calibration/cement.mk)
 include $(CALIBRATION)
+
+# --- loading ------------------------------------------------------------------------------
 # 1/s: the rate study of the cylinder shows UCS within 0.5 % of 0.5/s (docs/pipelines.md);
 # the paper's 0.01/s costs 100× the steps.
 STRAIN_RATE   ?= 1
 MAX_STRAIN    ?= 0.02
 RATES         ?= 4 2 1 0.5
+MEASURED      ?= $(ROOT)/data/experiments/paper_measured.csv
+
+# --- smoke: the whole chain, half size and coarse (≤ 5 min on 2 cores) ---------------------
+SMOKE_VARS ?= ROCKS=40 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MOULD=0.025 \
+              DIAMETER=0.025 HEIGHT=0.03 STRAIN_RATE=2 QUICK_SAMPLES="bonds/0.1 clogs/0.165 clogs-defects/0.265"
 
 T := --threads $(THREADS)
 # Steps run side by side under make -j: OpenMP threads must not spin-wait for a descheduled
 # partner (measured: 10× slower at 2 threads on a loaded 2-core machine).
 export OMP_WAIT_POLICY ?= passive
 
-.PHONY: quickstart particles cylinder calibrate rate-study clean
+seeds   = $(shell seq 1 $(REPLICATES))
+# Result files of a scheme and its fractions: $(call results,SCHEME,FRACTIONS)
+results = $(foreach f,$(2),$(foreach k,$(seeds),$(OUT)/samples/$(1)/$(f)/seed$(k)/result.h5))
+quick_results = $(foreach s,$(QUICK_SAMPLES),$(OUT)/samples/$(s)/seed1/result.h5)
+# Parts of a sample stem SCHEME/FRACTION/seedK.
+stem_word = $(word $(2),$(subst /, ,$(1)))
+
+SCHEME1_RESULTS = $(call results,bonds,$(SCHEME1_FRACTIONS))
+SCHEME2_RESULTS = $(call results,clogs,$(SCHEME2_FRACTIONS))
+SCHEME3_RESULTS = $(call results,clogs-defects,$(SCHEME3_FRACTIONS))
+CYLINDER_RESULT = $(OUT)/cylinder/result.h5
+
+.PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
+        rate-study clean
 .DELETE_ON_ERROR:
 .SECONDARY:
+.SECONDEXPANSION:
 
-quickstart: $(OUT)/particles/particles.h5 $(OUT)/quickstart/report/summary.csv
-	@echo "quickstart: report in $(OUT)/quickstart/report"
-	@cat $(OUT)/quickstart/report/summary.csv
+smoke:
+	$(MAKE) quickstart OUT=$(OUT)/smoke $(SMOKE_VARS)
 
 particles: $(OUT)/particles/particles.h5
+packing: $(OUT)/packings/seed1/packing.h5
 cylinder: $(OUT)/cylinder/report/summary.csv
 
+ifeq ($(strip $(SCHEDULER)),slurm)
+# One array task per sample; the report waits for all of them (pipelines/slurm_sweep.sh).
+quickstart scheme1 scheme2 scheme3 paper:
+	MAKEFILE=$(abspath $(firstword $(MAKEFILE_LIST))) $(ROOT)/pipelines/slurm_sweep.sh $@ $(OUT) $(MAKEOVERRIDES)
+else
+quickstart: $(OUT)/quickstart/report/summary.csv
+	@echo "quickstart: report in $(OUT)/quickstart/report"
+	@column -s, -t < $< | cut -c1-160
+scheme1: $(OUT)/scheme1/report/summary.csv
+scheme2: $(OUT)/scheme2/report/summary.csv
+scheme3: $(OUT)/scheme3/report/summary.csv
+paper: $(OUT)/paper/report/summary.csv
+endif
+
+# Print the files a sweep needs, stage by stage (used by slurm_sweep.sh).
+print-%-files:
+	@echo $($*_FILES)
+scheme1_RESULT_FILES = $(SCHEME1_RESULTS)
+scheme2_RESULT_FILES = $(SCHEME2_RESULTS)
+scheme3_RESULT_FILES = $(SCHEME3_RESULTS)
+quickstart_RESULT_FILES = $(quick_results) $(CYLINDER_RESULT)
+paper_RESULT_FILES   = $(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3_RESULTS) $(CYLINDER_RESULT)
+PACKING_FILES        = $(foreach k,$(seeds),$(OUT)/packings/seed$(k)/packing.h5)
+
+# --- steps --------------------------------------------------------------------------------
 $(OUT)/particles/rocks/rocks.csv:
 	@mkdir -p $(@D)
 	$(BIN)/rockgen -n $(ROCKS) --size $(ROCK_SIZE) --seed $(SEED) -o $(@D) $(T) -q
 
 $(OUT)/particles/particles.h5: $(OUT)/particles/rocks/rocks.csv
 	$(BIN)/mesh2points $(OUT)/particles/rocks/*.stl --method $(ROCK_METHOD) \
-	  --spacing $(ROCK_SPACING) -o $@ $(T) -q
+	  --spacing $(ROCK_SPACING) --horizon $(HORIZON) -o $@ $(T) -q
+
+$(OUT)/packings/seed%/packing.h5: $(OUT)/particles/particles.h5
+	@mkdir -p $(@D)
+	$(BIN)/pack $< -o $@ --count $(PACK_COUNT) --mould-diameter $(PACK_MOULD) \
+	  --friction $(PACK_FRICTION) --model $(PACK_MODEL) --seed $* $(T) -q
+
+# A sample SCHEME/FRACTION/seedK is cut from packing K with cement seed K.
+$(OUT)/samples/%/sample.h5: $(OUT)/packings/$$(call stem_word,$$*,3)/packing.h5
+	@mkdir -p $(@D)
+	$(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
+	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(DIAMETER) --height $(HEIGHT) \
+	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
+	  --cement-critical-stretch $(CEMENT_SC) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
+	  $(if $(BOND_RADIUS_$(call stem_word,$*,2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$*,2))) $(T) -q
+
+$(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5
+	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
 
 # The pure-cement cylinder, lattice points (exact flat ends), loaded between rigid platens.
-$(OUT)/%/cylinder.stl:
+$(OUT)/cylinder/cylinder.stl:
 	@mkdir -p $(@D)
 	$(BIN)/rockgen --cylinder $(CYL_SIZE) -o $@ -q
 
-$(OUT)/%/cylinder.h5: $(OUT)/%/cylinder.stl
+$(OUT)/cylinder/cylinder.h5: $(OUT)/cylinder/cylinder.stl
 	$(BIN)/mesh2points $< --method lattice --spacing $(CYL_SPACING) --material cement \
-	  --critical-stretch $(CEMENT_SC) -o $@ $(T) -q
+	  --critical-stretch $(CEMENT_SC) --horizon $(HORIZON) -o $@ $(T) -q
 
-$(OUT)/%/cylinder-sample.h5: $(OUT)/%/cylinder.h5
+$(OUT)/cylinder/sample.h5: $(OUT)/cylinder/cylinder.h5
 	$(BIN)/cement $< --scheme none --platens rigid -o $@ -q
 
-$(OUT)/%/cylinder-result.h5: $(OUT)/%/cylinder-sample.h5
-	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T)
+$(OUT)/cylinder/result.h5: $(OUT)/cylinder/sample.h5
+	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
 
-$(OUT)/%/report/summary.csv: $(OUT)/%/cylinder-result.h5
-	$(BIN)/postproc $^ -o $(@D) --measured $(ROOT)/data/experiments/paper_measured.csv
+# --- reports ------------------------------------------------------------------------------
+report = $(BIN)/postproc $(1) -o $(@D) --measured $(MEASURED) -q
+
+$(OUT)/cylinder/report/summary.csv: $(CYLINDER_RESULT)
+	$(call report,$^)
+$(OUT)/quickstart/report/summary.csv: $$(quick_results) $(CYLINDER_RESULT)
+	$(call report,$^)
+$(OUT)/scheme1/report/summary.csv: $(SCHEME1_RESULTS)
+	$(call report,$^)
+$(OUT)/scheme2/report/summary.csv: $(SCHEME2_RESULTS)
+	$(call report,$^)
+$(OUT)/scheme3/report/summary.csv: $(SCHEME3_RESULTS)
+	$(call report,$^)
+$(OUT)/paper/report/summary.csv: $(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3_RESULTS) $(CYLINDER_RESULT)
+	$(call report,$^)
 
 calibrate:
 	BIN=$(BIN) STRAIN_RATE=$(STRAIN_RATE) CYL_SPACING=$(CYL_SPACING) CYL_SIZE=$(CYL_SIZE) \
 	  THREADS=$(THREADS) $(ROOT)/pipelines/calibrate.sh $(OUT)/calibration
 
-rate-study: $(OUT)/rate-study/cylinder-sample.h5
+rate-study: $(OUT)/cylinder/sample.h5
 	BIN=$(BIN) THREADS=$(THREADS) MAX_STRAIN=$(MAX_STRAIN) \
 	  $(ROOT)/pipelines/rate_study.sh $< $(OUT)/rate-study $(RATES)
 

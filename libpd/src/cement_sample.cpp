@@ -16,6 +16,7 @@
 #include "geom/truncate.hpp"
 #include "geom/validate_surface.hpp"
 #include "pd/particles_from_surfaces.hpp"
+#include "pd/thin_close_points.hpp"
 
 namespace pd {
 
@@ -108,6 +109,8 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
     throw InputError("--spacing must be a positive length in metres");
   if (opt.cement_method != "tet" && opt.cement_method != "lattice")
     throw InputError("--cement-method '" + opt.cement_method + "': use tet or lattice");
+  if (opt.rock_method != "tet" && opt.rock_method != "lattice")
+    throw InputError("--rock-method '" + opt.rock_method + "': use tet or lattice");
   const std::size_t B = in.bodies.size();
   if (B == 0) throw InputError("the packing has no bodies");
   for (std::size_t b = 0; b < B; ++b) {
@@ -229,6 +232,7 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   if (rocks.empty()) throw InputError("no rock lies in the sample cylinder: check the packing's coordinates");
   ParticleOptions po;
   po.spacing = opt.spacing;
+  po.method = opt.rock_method;
   error.assign(rocks.size(), nullptr);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < rocks.size(); ++k) {
@@ -410,6 +414,9 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
     add_body(int(BodyKind::cement), cement_material, "cement#" + std::to_string(c + 1), g.solids[c],
              cement_points[c].volume_correction, to_points(cement_points[c]), -1);
   }
+  // Rocks of the packing that touch (and cement bodies that touch each other) have points as
+  // close as the cement's were to the rocks: the same gap for them (thin_close_points.hpp).
+  if (opt.min_point_distance > 0) sum.points_thinned = thin_close_points(m, opt.min_point_distance * opt.spacing);
   if (m.packing) m.packing->contact_force.assign(3 * m.points.size(), 0.0);
   sum.cement_bodies = static_cast<int>(m.bodies.size()) - static_cast<int>(rocks.size());
 

@@ -62,7 +62,9 @@ std::string encode(const CompressionOptions& o) {
       << "\ncontact_radius=" << num(o.contact.contact_radius)
       << "\ncontact_radius_factor=" << num(o.contact.contact_radius_factor) << "\ncontact_skin=" << num(o.contact.skin)
       << "\ncontact_repulsion=" << o.contact.repulsion
-      << "\ncontact_distribution=" << static_cast<int>(o.contact.distribution) << "\n";
+      << "\ncontact_touch_free_reference=" << o.contact.touch_free_reference
+      << "\ncontact_distribution=" << static_cast<int>(o.contact.distribution)
+      << "\ncontact_direction=" << static_cast<int>(o.contact.direction) << "\n";
   return out.str();
 }
 
@@ -113,7 +115,9 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
   o.contact.contact_radius_factor = d("contact_radius_factor");
   o.contact.skin = d("contact_skin");
   o.contact.repulsion = b("contact_repulsion");
+  o.contact.touch_free_reference = b("contact_touch_free_reference");
   o.contact.distribution = static_cast<ContactDistribution>(std::stoi(get("contact_distribution")));
+  o.contact.direction = static_cast<ContactDirection>(std::stoi(get("contact_direction")));
   return o;
 }
 

@@ -331,7 +331,8 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
   for (std::size_t a = 0; a < active_.size(); ++a)
     if (nfound_[a]) cand_points.push_back(active_[a]), cand_active.push_back(static_cast<std::uint32_t>(a));
   std::vector<double> n_buf(3 * cand_points.size(), 0.0);
-  if (!cand_points.empty() && normals) {
+  // Only the surface_normal direction needs the normals (their cost is ~20 % of the contact).
+  if (!cand_points.empty() && normals && opt_.direction == ContactDirection::surface_normal) {
     std::vector<std::uint64_t> nb_offset(cand_points.size() + 1, 0);
     std::vector<std::uint32_t> nb;
     for (std::size_t u = 0; u < cand_points.size(); ++u) {
@@ -364,8 +365,10 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
       c.unique = static_cast<std::uint32_t>(upoints.size() - 1);
       c.d = std::sqrt(b.d2);
       c.R = p.radius[i] + p.radius[b.partner];
-      // Outward normal of A at i; none known: the direction to j*.
-      for (int q = 0; q < 3; ++q) c.n[q] = nn > 0 ? n[q] / nn : (p.y[3 * b.partner + q] - p.y[3 * i + q]) / c.d;
+      // The force's direction: the line from i to j* (centre_line), or the outward normal of A
+      // at i (surface_normal; none known: the line to j*).
+      const bool use_normal = opt_.direction == ContactDirection::surface_normal && nn > 0;
+      for (int q = 0; q < 3; ++q) c.n[q] = use_normal ? n[q] / nn : (p.y[3 * b.partner + q] - p.y[3 * i + q]) / c.d;
       max_overlap = std::max(max_overlap, (c.R - c.d) / c.R);
       contacts_.push_back(c);
     }

@@ -6,6 +6,7 @@
 
 #include "parallel.hpp"
 #include "pd/simulation.hpp"
+#include "pd/touch_free_radii.hpp"
 
 namespace pd {
 
@@ -27,15 +28,22 @@ std::vector<int> bonded_body_pairs(const Simulation& sim) {
   return out;
 }
 
-ContactPoints reference_points(const Simulation& sim) {
+std::vector<double> contact_radii(const Simulation& sim, const ContactOptions& opt) {
   const SolverPoints& P = sim.points();
-  return {P.x, P.x, sim.state().v, P.radius, P.volume, P.density, P.bulk_modulus, P.body, P.surface};
+  if (!opt.touch_free_reference) return P.radius;
+  return touch_free_radii(P.x, P.radius, P.body, P.surface);
 }
 
 }  // namespace
 
+ContactPoints ContactForce::reference_points(const Simulation& sim) const {
+  const SolverPoints& P = sim.points();
+  return {P.x, P.x, sim.state().v, radius_, P.volume, P.density, P.bulk_modulus, P.body, P.surface};
+}
+
 ContactForce::ContactForce(const Simulation& sim, const ContactOptions& opt, NormalMethod normals)
     : bond_pairs_(bonded_body_pairs(sim)),
+      radius_(contact_radii(sim, opt)),
       model_(opt, sim.horizon(), ContactBodies{sim.body_kind(), bond_pairs_}, reference_points(sim)),
       normals_(normals) {
   y_.assign(sim.points().x.size(), 0.0);
@@ -43,7 +51,7 @@ ContactForce::ContactForce(const Simulation& sim, const ContactOptions& opt, Nor
 
 ContactPoints ContactForce::points(const Simulation& sim) const {
   const SolverPoints& P = sim.points();
-  return {P.x, y_, sim.state().v, P.radius, P.volume, P.density, P.bulk_modulus, P.body, P.surface};
+  return {P.x, y_, sim.state().v, radius_, P.volume, P.density, P.bulk_modulus, P.body, P.surface};
 }
 
 ContactFamilies ContactForce::families(const Simulation& sim) const {

@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
                  "cement points: tet (one per Mesh_3 tetrahedron, as mesh2points) or lattice")
       ->check(CLI::IsMember({"tet", "lattice"}))
       ->capture_default_str();
+  app.add_option("--rock-method", opt.rock_method,
+                 "points of the rocks the cylinder cuts: tet or lattice (use the packing's method)")
+      ->check(CLI::IsMember({"tet", "lattice"}))
+      ->capture_default_str();
   app.add_option("--min-point-distance", opt.min_point_distance,
                  "remove cement points closer than this x --spacing to a rock point, keeping the "
                  "cement's volume (0 = none) [-]")
@@ -132,9 +136,11 @@ int main(int argc, char** argv) {
     for (auto k : g.bond_kept) kept += k;
     std::fprintf(stderr,
                  "cement: %zu bonds (%d kept), bond factor %.4g, %zu clogs, clog factor %.4g; %d cement bodies "
-                 "(%d at a finer spacing), %zu cement points (%zu thinned), %zu in a rock\n",
+                 "(%d at a finer spacing), %zu cement points (%zu thinned), %zu in a rock; %zu points thinned between "
+                 "touching bodies\n",
                  g.bond_kept.size(), kept, g.bond_scale, g.clog_centre.size() / 3, g.clog_scale, s.cement_bodies,
-                 s.cement_bodies_refined, s.cement_points, s.cement_points_thinned, s.cement_points_in_rock);
+                 s.cement_bodies_refined, s.cement_points, s.cement_points_thinned, s.cement_points_in_rock,
+                 s.points_thinned);
     std::fprintf(stderr,
                  "cement: fractions: cement %.4f (target %.4f, lattice check %.4f), rock %.4f, void %.4f; "
                  "%.1f s truncation, %.1f s cement (%.1f s Booleans), %.1f s points\n",

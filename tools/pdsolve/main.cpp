@@ -10,9 +10,10 @@
 int main(int argc, char** argv) {
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
-  std::string input, output, restart, influence = "unit", correction = "none", precision = "single";
+  std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
+              contact_direction = "centre-line";
   pd::CompressionOptions opt;
-  bool no_damage = false, no_partial = false, no_filter = false, no_contact = false;
+  bool no_damage = false, no_partial = false, no_filter = false, no_contact = false, keep_overlap = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
   app.add_option("-o,--output", output, "result.h5 (with result.xmf for ParaView)")->required();
   auto* rs = app.add_option("--restart", restart,
@@ -37,6 +38,14 @@ int main(int argc, char** argv) {
                  "contact neighbourhood radius r_c [m] (0: 1.5 x point spacing; the paper: the horizon, "
                  "much stiffer and slower, docs/contact.md)")
       ->capture_default_str();
+  app.add_option("--contact-direction", contact_direction,
+                 "direction of a contact's normal force: centre-line (between the touching points; "
+                 "conservative) or surface-normal (the paper's eq. 12; can pump energy, docs/contact.md)")
+      ->check(CLI::IsMember({"centre-line", "surface-normal"}))
+      ->capture_default_str();
+  app.add_flag("--keep-initial-overlap", keep_overlap,
+               "points of different bodies closer than touching at the start keep their radii (default: "
+               "the radii shrink so the sample starts free of contact, docs/contact.md)");
   app.add_flag("--no-contact", no_contact,
                "no contact between bodies nor repulsion across broken bonds (rigid platens only)");
   app.add_option("--ramp-time", opt.ramp_time,
@@ -83,6 +92,9 @@ int main(int argc, char** argv) {
     opt.solver.partial_volumes = !no_partial;
     opt.bond_filter = !no_filter;
     opt.use_contact = !no_contact;
+    opt.contact.touch_free_reference = !keep_overlap;
+    opt.contact.direction =
+        contact_direction == "centre-line" ? pd::ContactDirection::centre_line : pd::ContactDirection::surface_normal;
     opt.solver.influence = influence == "unit" ? pd::Influence::unit : pd::Influence::inverse_length;
     opt.solver.surface_correction =
         correction == "affine" ? pd::SurfaceCorrection::affine : pd::SurfaceCorrection::none;

@@ -21,12 +21,19 @@ struct CementSampleOptions {
   bool truncate = true;          ///< false: keep the whole packing (D, H from the mould and the rocks)
   double spacing = 0.003;        ///< point spacing of re-discretised rocks and of the cement [m]
   std::string cement_method = "tet";  ///< tet (as mesh2points) | lattice
+  /// Points of the rocks the cylinder cuts: tet | lattice. Use the method that made the
+  /// packing's points, so that cut and whole rocks have the same point size (a tet cut rock
+  /// in a lattice sample has points ~10× smaller in volume, which multiply the bonds and cut
+  /// the time step).
+  std::string rock_method = "tet";
   int cylinder_segments = 128;   ///< sides of the sample cylinder's mesh
   /// Rock pieces of a truncation below this volume are dropped (slivers of rocks that touch
   /// the cylinder) [m³].
   double min_piece_volume = 1e-9;
   /// > 0: cement points closer than this × spacing to a rock point are removed, their volume
-  /// shared by the rest of their body (tet points of mesh2points lie as close as 0.05 ×
+  /// shared by the rest of their body; then, of any two points of different bodies closer
+  /// than that (touching rocks, touching cement bodies), the later body's (thin_close_points.hpp).
+  /// (Tet points of mesh2points lie as close as 0.05 ×
   /// spacing to a body's surface, so rock and cement points meet that close across an
   /// interface); a body left without points is dropped (cement_volume_dropped) and the
   /// achieved fraction counts only the bodies kept. 0: none removed.
@@ -55,6 +62,9 @@ struct CementSummary {
   std::size_t cement_points = 0, rock_points = 0;
   /// Cement points removed by min_point_distance, and the volume of bodies left without any.
   std::size_t cement_points_thinned = 0;
+  /// Points then removed for lying closer than min_point_distance × spacing to a point of
+  /// another body: of touching rocks, touching cement bodies (thin_close_points.hpp).
+  std::size_t points_thinned = 0;
   double cement_volume_dropped = 0;  ///< [m³]
   /// Cement points found inside a rock (SurfaceQuery::inside); must be 0.
   std::size_t cement_points_in_rock = 0;

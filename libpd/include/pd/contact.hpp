@@ -27,6 +27,21 @@ enum class ContactDistribution {
   indirect,
 };
 
+/// The direction of a direct contact's normal force (docs/contact.md §2).
+enum class ContactDirection {
+  /// Along the line from i to the touching point j*: a central pair force, conservative
+  /// (its work depends only on the distance) and exact in linear and angular momentum. The
+  /// default.
+  centre_line,
+  /// Along the current outward surface normal n_i of i, as the paper's eq. 12 writes it. The
+  /// pair force then does not lie on the line between the points, and where n_i and −n_j* of
+  /// the pair's two evaluations differ (curved or coarse surfaces) it pumps energy into the
+  /// contact: measured on a rigid-packed lattice sample of 37 rocks, the kinetic energy grew
+  /// ×3 per 10 steps until it blew up, at any time step (0.2 × the stable one too), with or
+  /// without friction and damping.
+  surface_normal,
+};
+
 /// Parameters of the contact model. Defaults: the paper's Table 3, except r_c (see below).
 struct ContactOptions {
   double stiffness = 550e6;      ///< s [N/m]: c = 18 s/(π δ⁴) (paper eq. 12)
@@ -46,7 +61,12 @@ struct ContactOptions {
   /// Repulsion between points of one body whose bond has broken (fragments must not pass
   /// through each other; Peridigm issue #96).
   bool repulsion = true;
+  /// Reduce the radii of surface points of different bodies that are closer than touching at
+  /// the reference, so that the sample starts free of contact (touch_free_radii.hpp). Off,
+  /// such pairs start with their full overlap.
+  bool touch_free_reference = true;
   ContactDistribution distribution = ContactDistribution::direct;
+  ContactDirection direction = ContactDirection::centre_line;
 };
 
 /// The points as the contact model sees them (structure of arrays, N points, one order).

@@ -39,9 +39,11 @@ class ContactForce final : public ExternalForce {
 
  private:
   ContactPoints points(const Simulation& sim) const;
+  ContactPoints reference_points(const Simulation& sim) const;
   ContactFamilies families(const Simulation& sim) const;
 
   std::vector<int> bond_pairs_;    // #P×2 body pairs joined by bonds at the start
+  std::vector<double> radius_;     // #N contact radii (touch_free_radii, or the points' radii)
   TouchAwareContact model_;
   NormalMethod normals_;
   std::vector<double> y_;          // #N×3 current positions
