@@ -1,0 +1,419 @@
+// The rigid-body packing model (docs/pack.md §2): every particle a rigid body whose surface
+// points feel the touch-aware contact (contact.hpp) of the other particles and the mould's
+// penalty contact (mould.hpp); velocity Verlet on the centroids and quaternions.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <set>
+#include <utility>
+
+#include "geom/error.hpp"
+#include "pack_detail.hpp"
+#include "parallel.hpp"
+#include "pd/contact.hpp"
+#include "geom/surface_query.hpp"
+#include "pd/rigid_body.hpp"
+
+namespace pd::detail {
+
+namespace {
+
+// Loops over the balls run on one thread below this size: a parallel region per step costs
+// more than such a loop on a loaded machine (measured: 10 particles, 4,100 balls, 2 threads
+// under a load of 6: 20× slower than 1 thread).
+constexpr std::size_t kRigidParallelMin = 32768;
+
+void cross(const double* a, const double* b, double* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+void mat_vec(const double* R, const double* a, double* out) {
+  for (int r = 0; r < 3; ++r) out[r] = R[3 * r] * a[0] + R[3 * r + 1] * a[1] + R[3 * r + 2] * a[2];
+}
+
+void mat_t_vec(const double* R, const double* a, double* out) {
+  for (int r = 0; r < 3; ++r) out[r] = R[r] * a[0] + R[3 + r] * a[1] + R[6 + r] * a[2];
+}
+
+}  // namespace
+
+PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
+  const Model& m = *st.placed;
+  const Points& P = m.points;
+  const std::size_t B = m.bodies.size(), N = P.size();
+  std::vector<std::vector<std::uint32_t>> points_of(B);
+  for (std::size_t i = 0; i < N; ++i) points_of[P.body[i]].push_back(static_cast<std::uint32_t>(i));
+
+  // Bodies: mass properties in the placed configuration; body frame = principal axes.
+  RigidBodies rb;
+  std::vector<double> q0(4 * B), c0(3 * B), density(B);
+  double horizon = 0;
+  for (std::size_t b = 0; b < B; ++b) {
+    const Material& mat = m.materials[m.bodies.material[b]];
+    density[b] = mat.density;
+    horizon = std::max(horizon, mat.horizon);
+    std::vector<double> x, V;
+    for (std::uint32_t i : points_of[b]) {
+      x.insert(x.end(), &P.x[3 * i], &P.x[3 * i] + 3);
+      V.push_back(P.volume[i]);
+    }
+    const RigidBodyProperties props = rigid_body_properties(x, V, mat.density);
+    const Quaternion q = quaternion_from_matrix(props.axes);
+    rb.add(props.mass, props.inertia, props.centroid, q);
+    std::copy(q.begin(), q.end(), &q0[4 * b]);
+    std::copy(props.centroid.begin(), props.centroid.end(), &c0[3 * b]);
+  }
+
+  // Contact balls (docs/pack.md §4): one per surface point, all of radius r' = ball_radius ×
+  // the median surface-point spacing, tangent to the particle's surface mesh at the point's closest
+  // surface point c_i (centre c_i − r' n, n the face normal there). The balls of the
+  // particles' own points (tet insphere radii down to 1/20 of the spacing; lattice points up
+  // to a spacing deep) would make the stiffness of a point, ∝ 1/r, and the overlap where
+  // surfaces meet vary point by point.
+  std::vector<std::uint32_t> model_index;
+  for (std::size_t b = 0; b < B; ++b)
+    for (std::uint32_t i : points_of[b])
+      if (P.surface[i]) model_index.push_back(i);
+  const std::size_t C = model_index.size();
+  std::vector<double> spacing(C);
+  for (std::size_t c = 0; c < C; ++c) spacing[c] = std::cbrt(P.volume[model_index[c]]);
+  std::nth_element(spacing.begin(), spacing.begin() + C / 2, spacing.end());
+  const double h_s = spacing[C / 2];
+  const double r_ball = opt.ball_radius * h_s;
+  const geom::SurfaceQuery surfaces(m.bodies.surface);
+  std::vector<double> pb(3 * C), nb(3 * C), x0(3 * C), n0(3 * C), radius(C, r_ball), volume(C), cmass(C), bulk(C, 1.0);
+  std::vector<int> cbody(C);
+  std::vector<std::uint8_t> csurf(C, 1);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t c = 0; c < C; ++c) {
+    const std::uint32_t i = model_index[c];
+    const int b = P.body[i];
+    const auto near = surfaces.closest(&P.x[3 * i], std::numeric_limits<double>::infinity(), b);
+    for (int d = 0; d < 3; ++d) {
+      n0[3 * c + d] = near.normal[d];
+      x0[3 * c + d] = near.point[d] - r_ball * near.normal[d];
+    }
+    volume[c] = P.volume[i];
+    cbody[c] = b;
+  }
+  for (std::size_t c = 0; c < C; ++c) {
+    const int b = cbody[c];
+    const auto R0 = rotation_matrix({q0[4 * b], q0[4 * b + 1], q0[4 * b + 2], q0[4 * b + 3]});
+    const double rel[3] = {x0[3 * c] - c0[3 * b], x0[3 * c + 1] - c0[3 * b + 1], x0[3 * c + 2] - c0[3 * b + 2]};
+    mat_t_vec(R0.data(), rel, &pb[3 * c]);
+    mat_t_vec(R0.data(), &n0[3 * c], &nb[3 * c]);
+    // The contact's dashpot works on the masses of the two points in touch: a rigid body's
+    // contact point carries the whole body (docs/pack.md §4), so each point "weighs" M.
+    cmass[c] = rb.mass[b] / volume[c];
+  }
+  std::vector<double> y(x0), v(3 * C, 0.0);
+  auto points = [&]() {
+    return ContactPoints{x0, y, v, radius, volume, cmass, bulk, cbody, csurf};
+  };
+
+  ContactOptions copt;
+  copt.friction = opt.friction;
+  copt.damping_ratio = opt.damping_ratio;
+  copt.contact_radius = opt.contact_radius;
+  copt.repulsion = false;  // rigid: no broken bonds
+  // Particles move as wholes, so the candidate lists stay good for longer: a skin of one
+  // surface-point spacing cuts the searches against the contact's default (half the median
+  // radius) for a few % more candidates (docs/pack.md §4).
+  copt.skin = opt.skin > 0 ? opt.skin : h_s;
+  const std::vector<BodyKind> kinds(B, BodyKind::rock);
+  // Built once at a trial stiffness to find r_c, the families and the stiffness per point
+  // (all linear in s), then at the stiffness used.
+  constexpr double kTrialStiffness = 1e6;
+  copt.stiffness = opt.contact_stiffness > 0 ? opt.contact_stiffness : kTrialStiffness;
+  auto contact = std::make_unique<TouchAwareContact>(copt, horizon, ContactBodies{kinds, {}}, points());
+
+  // Families H_i: the balls of the same body within min(δ, 2 r_c) (farther ones have no
+  // contact-neighbourhood point in common with i), ascending, all intact.
+  const double fam_r = std::min(horizon, 2 * contact->contact_radius());
+  std::vector<std::vector<std::uint32_t>> rows(C);
+  std::vector<std::size_t> first(B + 1, 0);
+  for (std::size_t c = 0; c < C; ++c) first[cbody[c] + 1] = c + 1;
+  for (std::size_t b = 0; b < B; ++b) first[b + 1] = std::max(first[b + 1], first[b]);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::size_t c = 0; c < C; ++c) {
+    const int b = cbody[c];
+    for (std::size_t k = first[b]; k < first[b + 1]; ++k) {
+      if (k == c) continue;
+      const double dx = pb[3 * k] - pb[3 * c], dy = pb[3 * k + 1] - pb[3 * c + 1], dz = pb[3 * k + 2] - pb[3 * c + 2];
+      if (dx * dx + dy * dy + dz * dz <= fam_r * fam_r) rows[c].push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+  std::vector<std::uint64_t> fam_offset(C + 1, 0);
+  std::vector<std::uint32_t> fam_count(C), fam_neighbor;
+  for (std::size_t c = 0; c < C; ++c) {
+    fam_count[c] = static_cast<std::uint32_t>(rows[c].size());
+    fam_offset[c + 1] = fam_offset[c] + rows[c].size();
+  }
+  fam_neighbor.reserve(fam_offset[C]);
+  for (auto& r : rows) fam_neighbor.insert(fam_neighbor.end(), r.begin(), r.end());
+  rows.clear();
+  rows.shrink_to_fit();
+  const ContactFamilies fam{fam_offset, fam_count, fam_neighbor};
+
+  // Stiffness k_n of each ball against a flat body of the same point density, at touch:
+  // k_n = ½ c S R/d² with d = R = 2r' (contact.hpp), S = Σ_k V_k Σ_j V_j/|y_k − y_j| over the
+  // family balls k and the balls j of the other body within r_c of i and of k; the other body
+  // is i's own patch flattened into the tangent plane and mirrored 2r' away (tangential
+  // offsets kept). Curvature is left out: it only removes terms (convex) or adds a few
+  // (concave), and the contact's own estimate, which mirrors the curved patch, puts a
+  // concave patch's balls next to their own images (outliers of 1000× the median).
+  std::vector<double> k_n(C, 0.0);
+  {
+    const double rc2 = contact->contact_radius() * contact->contact_radius();
+    const double gap2 = 4 * r_ball * r_ball;
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t c = 0; c < C; ++c) {
+      const double* n = &nb[3 * c];
+      std::vector<double> t;  // tangential offsets (2 coordinates via a basis), volume
+      double e1[3], e2[3];
+      const double a[3] = {std::abs(n[0]) < 0.9 ? 1.0 : 0.0, std::abs(n[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+      cross(n, a, e1);
+      const double l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      for (double& q : e1) q /= l1;
+      cross(n, e1, e2);
+      auto push = [&](std::size_t k) {
+        const double r[3] = {pb[3 * k] - pb[3 * c], pb[3 * k + 1] - pb[3 * c + 1], pb[3 * k + 2] - pb[3 * c + 2]};
+        t.insert(t.end(), {r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2], r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2], volume[k]});
+      };
+      push(c);
+      for (std::uint64_t e = fam_offset[c]; e < fam_offset[c + 1]; ++e) push(fam_neighbor[e]);
+      double S = 0;
+      for (std::size_t j = 0; j < t.size(); j += 3) {
+        if (t[j] * t[j] + t[j + 1] * t[j + 1] + gap2 >= rc2) continue;  // j ∉ L_i
+        for (std::size_t k = 0; k < t.size(); k += 3) {
+          const double d2 = (t[j] - t[k]) * (t[j] - t[k]) + (t[j + 1] - t[k + 1]) * (t[j + 1] - t[k + 1]) + gap2;
+          if (d2 < rc2) S += t[k + 2] * t[j + 2] / std::sqrt(d2);
+        }
+      }
+      k_n[c] = contact->c() * S / (4 * r_ball);
+    }
+  }
+  std::vector<double> sorted(k_n);
+  std::nth_element(sorted.begin(), sorted.begin() + C / 2, sorted.end());
+  const double kn_median = sorted[C / 2];
+  double stiffness = copt.stiffness;
+  if (!(opt.contact_stiffness > 0)) {
+    // Automatic s: one ball of median stiffness carrying the weight of a mean particle
+    // overlaps by overlap_ratio × r' (docs/pack.md §4).
+    double mass_sum = 0;
+    for (double M : rb.mass) mass_sum += M;
+    const double k_target = mass_sum / static_cast<double>(B) * st.field.magnitude / (opt.overlap_ratio * r_ball);
+    stiffness = kTrialStiffness * k_target / kn_median;
+    for (double& k : k_n) k *= stiffness / kTrialStiffness;
+    copt.stiffness = stiffness;
+    contact = std::make_unique<TouchAwareContact>(copt, horizon, ContactBodies{kinds, {}}, points());
+  }
+  // A few balls (tiny tet volumes, concave spots) get outlying estimates; the mould takes the
+  // stiffness clamped to the 1st..99th percentile, and so does the stable step.
+  std::vector<double> pct(k_n);
+  std::sort(pct.begin(), pct.end());
+  const double k_lo = pct[C / 100], k_hi = pct[std::min(C - 1, C - 1 - C / 100)];
+  std::vector<double> k_wall(C), wall_mass(C);
+  for (std::size_t c = 0; c < C; ++c) {
+    k_wall[c] = std::clamp(k_n[c], k_lo, k_hi);
+    wall_mass[c] = rb.mass[cbody[c]];
+  }
+  MouldContactOptions mopt;
+  mopt.friction = opt.mould_friction >= 0 ? opt.mould_friction : opt.friction;
+  mopt.damping_ratio = opt.damping_ratio;
+  MouldContact mould(st.mould, mopt, k_wall, wall_mass);
+
+  // Stable step (docs/pack.md §4): kContactBalls balls of the 99th-percentile stiffness
+  // pressed at once, each touch held by two springs k_n (one per direction of the
+  // touch-aware search), against the effective mass of both bodies at the ball,
+  // 1/m* = 1/M + |r|²/I_min: ω² = 2 · 2 n k_n / m*, Δt = safety · 2/ω. (Measured on 10
+  // NIST particles: stable and at rest in the same time up to 8× the step of a whole patch
+  // of balls, the bound this replaces.)
+  constexpr double kContactBalls = 4;
+  double dt = opt.time_step;
+  if (!(dt > 0)) {
+    double w2_max = 0;
+    for (std::size_t c = 0; c < C; ++c) {
+      const int b = cbody[c];
+      const double I_min = std::min({rb.inertia[3 * b], rb.inertia[3 * b + 1], rb.inertia[3 * b + 2]});
+      const double r2 = pb[3 * c] * pb[3 * c] + pb[3 * c + 1] * pb[3 * c + 1] + pb[3 * c + 2] * pb[3 * c + 2];
+      w2_max = std::max(w2_max, 2.0 * 2.0 * kContactBalls * k_hi * (1.0 / rb.mass[b] + r2 / I_min));
+    }
+    dt = opt.safety_factor * 2.0 / std::sqrt(w2_max);
+  }
+  // Bounding radius of each body's balls about its centroid (mould candidates).
+  std::vector<double> bound(B, 0.0);
+  for (std::size_t c = 0; c < C; ++c)
+    bound[cbody[c]] = std::max(bound[cbody[c]], std::sqrt(pb[3 * c] * pb[3 * c] + pb[3 * c + 1] * pb[3 * c + 1] +
+                                                          pb[3 * c + 2] * pb[3 * c + 2]) + r_ball);
+  if (std::getenv("PACK_DEBUG")) {
+    std::vector<double> ff;
+    for (std::size_t c = 0; c < C; ++c) ff.push_back(fam_count[c]);
+    std::sort(ff.begin(), ff.end());
+    std::fprintf(stderr, "DEBUG C %zu r' %.3g rc %.3g skin %.3g s %.3g | k_n 1%% %.3g med %.3g 99%% %.3g max %.3g | fam med %.0f max %.0f | M0 %.3g dt %.3g\n",
+      C, r_ball, contact->contact_radius(), contact->skin(), stiffness, k_lo, kn_median * stiffness / copt.stiffness, k_hi, pct[C-1], ff[C/2], ff[C-1], rb.mass[0], dt);
+  }
+  // Drag must stay well inside the explicit limit γΔt < 2.
+  if (!(opt.drag * dt < 0.5))
+    throw geom::InputError("pack: drag " + std::to_string(opt.drag) + " /s with a step of " + std::to_string(dt) +
+                           " s (γΔt ≥ 0.5); lower --drag");
+
+  std::vector<double> R(9 * B), w(3 * B), F(3 * B), T(3 * B), F_sum(3 * B, 0.0);
+  std::size_t summed = 0;  // evaluations in F_sum
+  double max_overlap = 0;  // largest ball overlap over the run, (R − d)/R
+  std::vector<std::uint32_t> mould_candidates;
+  const double g = st.field.magnitude;
+  auto update_points = [&]() {
+    for (std::size_t b = 0; b < B; ++b) {
+      const auto M = rotation_matrix({rb.q[4 * b], rb.q[4 * b + 1], rb.q[4 * b + 2], rb.q[4 * b + 3]});
+      std::copy(M.begin(), M.end(), &R[9 * b]);
+      const auto om = rb.angular_velocity(b);
+      std::copy(om.begin(), om.end(), &w[3 * b]);
+    }
+#pragma omp parallel for schedule(static) if (C >= kRigidParallelMin)
+    for (std::size_t c = 0; c < C; ++c) {
+      const int b = cbody[c];
+      double r[3], wr[3];
+      mat_vec(&R[9 * b], &pb[3 * c], r);
+      cross(&w[3 * b], r, wr);
+      for (int d = 0; d < 3; ++d) {
+        y[3 * c + d] = rb.x[3 * b + d] + r[d];
+        v[3 * c + d] = rb.v[3 * b + d] + wr[d];
+      }
+    }
+  };
+  const NormalFunction normals = [&](std::span<const std::uint32_t> pts, std::span<double> out) {
+    for (std::size_t u = 0; u < pts.size(); ++u) mat_vec(&R[9 * cbody[pts[u]]], &nb[3 * pts[u]], &out[3 * u]);
+  };
+  // Net force and torque of every body at the current configuration; F_sum accumulates the
+  // net force without the drag for the rest check.
+  auto evaluate = [&](double h) {
+    contact->evaluate(points(), fam, normals, h);
+    // Only the balls of bodies whose bounding sphere reaches the wall or the floor.
+    mould_candidates.clear();
+    const double R_m = 0.5 * st.mould.diameter;
+    for (std::size_t b = 0; b < B; ++b) {
+      const double* xb = &rb.x[3 * b];
+      if (std::sqrt(xb[0] * xb[0] + xb[1] * xb[1]) + bound[b] > R_m || xb[2] - bound[b] < st.mould.floor_z)
+        for (std::size_t c = first[b]; c < first[b + 1]; ++c) mould_candidates.push_back(static_cast<std::uint32_t>(c));
+    }
+    mould.evaluate(y, v, radius, h, mould_candidates);
+    max_overlap = std::max({max_overlap, contact->stats().max_overlap_ratio, mould.max_overlap() / r_ball});
+    const auto Fc = contact->force();
+    const auto Fm = mould.force();
+    for (std::size_t b = 0; b < B; ++b) {
+      const auto a = st.field.acceleration(&rb.x[3 * b]);
+      for (int d = 0; d < 3; ++d) F[3 * b + d] = rb.mass[b] * a[d], T[3 * b + d] = 0;
+    }
+    auto add = [&](std::span<const std::uint32_t> loaded, std::span<const double> f) {
+      for (std::uint32_t c : loaded) {
+        const int b = cbody[c];
+        double r[3], t[3];
+        for (int d = 0; d < 3; ++d) r[d] = y[3 * c + d] - rb.x[3 * b + d];
+        cross(r, &f[3 * c], t);
+        for (int d = 0; d < 3; ++d) F[3 * b + d] += f[3 * c + d], T[3 * b + d] += t[d];
+      }
+    };
+    add(contact->loaded_points(), Fc);
+    add(mould.loaded_points(), Fm);
+    for (std::size_t k = 0; k < 3 * B; ++k) F_sum[k] += F[k];
+    ++summed;
+    for (std::size_t b = 0; b < B; ++b)
+      for (int d = 0; d < 3; ++d) {
+        F[3 * b + d] -= opt.drag * rb.mass[b] * rb.v[3 * b + d];
+        T[3 * b + d] -= opt.drag * rb.L[3 * b + d];
+      }
+  };
+  auto check = [&]() {
+    RestCheck r;
+    r.kinetic_ratio = rb.kinetic_energy() / st.reference_energy;
+    double sum = 0;
+    for (std::size_t b = 0; b < B; ++b) {
+      // The mean over the steps since the last check: the contact forces of a packing at rest
+      // still ring at the contact period (~1 ms, a few steps), which the mean filters out.
+      const double* Fs = &F_sum[3 * b];
+      const double f = std::sqrt(Fs[0] * Fs[0] + Fs[1] * Fs[1] + Fs[2] * Fs[2]) / static_cast<double>(summed);
+      sum += g > 0 ? f / (rb.mass[b] * g) : 0.0;
+    }
+    r.unbalanced = sum / static_cast<double>(B);
+    std::fill(F_sum.begin(), F_sum.end(), 0.0);
+    summed = 0;
+    return r;
+  };
+
+  PackEnd end;
+  end.contact_stiffness = stiffness;
+  PackReport& rep = end.report;
+  rep.time_step = dt;
+  const auto t_start = std::chrono::steady_clock::now();
+  update_points();
+  evaluate(0.0);
+  const std::uint64_t max_steps = static_cast<std::uint64_t>(std::ceil(opt.max_time / dt));
+  const int every = std::max(1, opt.check_every);
+  RestCheck last = check();
+  end.history.insert(end.history.end(), {0.0, last.kinetic_ratio * st.reference_energy, last.unbalanced});
+  std::uint64_t step = 0;
+  while (step < max_steps) {
+    rb.kick(F, T, 0.5 * dt);
+    rb.drift(dt);
+    update_points();
+    evaluate(dt);
+    rb.kick(F, T, 0.5 * dt);
+    ++step;
+    if (step % every == 0 || step == max_steps) {
+      last = check();
+      end.history.insert(end.history.end(),
+                         {static_cast<double>(step), last.kinetic_ratio * st.reference_energy, last.unbalanced});
+      if (opt.progress) opt.progress({step, step * dt, opt.max_time, last.kinetic_ratio, last.unbalanced});
+      if (last.at_rest(opt)) {
+        rep.converged = true;
+        break;
+      }
+    }
+  }
+  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  rep.steps = step;
+  rep.time = step * dt;
+  rep.kinetic_ratio = last.kinetic_ratio;
+  rep.unbalanced = last.unbalanced;
+  end.searches = contact->stats().searches;
+  rep.max_ball_overlap = max_overlap;
+
+  // Final positions of all points, the rigid motion of every body, forces per point.
+  end.y.assign(3 * N, 0.0);
+  end.rotation.resize(4 * B);
+  end.centroid = rb.x;
+  end.placed_centroid = c0;
+  for (std::size_t b = 0; b < B; ++b) {
+    const Quaternion qb{rb.q[4 * b], rb.q[4 * b + 1], rb.q[4 * b + 2], rb.q[4 * b + 3]};
+    const Quaternion q0b{q0[4 * b], q0[4 * b + 1], q0[4 * b + 2], q0[4 * b + 3]};
+    const Quaternion dq = quaternion_multiply(qb, quaternion_conjugate(q0b));
+    std::copy(dq.begin(), dq.end(), &end.rotation[4 * b]);
+    const auto M = rotation_matrix(dq);
+    for (std::uint32_t i : points_of[b]) {
+      double rel[3] = {P.x[3 * i] - c0[3 * b], P.x[3 * i + 1] - c0[3 * b + 1], P.x[3 * i + 2] - c0[3 * b + 2]}, r[3];
+      mat_vec(M.data(), rel, r);
+      for (int d = 0; d < 3; ++d) end.y[3 * i + d] = rb.x[3 * b + d] + r[d];
+    }
+  }
+  end.contact_force.assign(3 * N, 0.0);
+  for (std::size_t c = 0; c < C; ++c)
+    for (int d = 0; d < 3; ++d)
+      end.contact_force[3 * model_index[c] + d] = contact->force()[3 * c + d] + mould.force()[3 * c + d];
+  std::set<std::pair<int, int>> pairs;
+  for (const DirectContact& dc : contact->contacts()) {
+    if (!(dc.normal_force > 0)) continue;
+    const int a = cbody[dc.point], b = dc.body;
+    pairs.insert({std::min(a, b), std::max(a, b)});
+  }
+  end.coordination_number = 2.0 * static_cast<double>(pairs.size()) / static_cast<double>(B);
+  return end;
+}
+
+}  // namespace pd::detail
