@@ -288,7 +288,10 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
       }
     }
   };
-  const NormalFunction normals = [&](std::span<const std::uint32_t> pts, std::span<double> out) {
+  // A rigid ball's normal is its reference normal rotated with its body (NormalRequest's
+  // neighbours are not needed).
+  const NormalFunction normals = [&](const NormalRequest& req, std::span<double> out) {
+    const auto pts = req.points;
     for (std::size_t u = 0; u < pts.size(); ++u) mat_vec(&R[9 * cbody[pts[u]]], &nb[3 * pts[u]], &out[3 * u]);
   };
   // Net force and torque of every body at the current configuration; F_sum accumulates the
