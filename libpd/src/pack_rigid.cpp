@@ -9,13 +9,15 @@
 #include <limits>
 #include <memory>
 #include <set>
+#include <unordered_map>
+#include <array>
 #include <utility>
 
 #include "geom/error.hpp"
 #include "pack_detail.hpp"
 #include "parallel.hpp"
 #include "pd/contact.hpp"
-#include "geom/surface_query.hpp"
+#include "geom/mesh.hpp"
 #include "pd/rigid_body.hpp"
 
 namespace pd::detail {
@@ -39,6 +41,69 @@ void mat_vec(const double* R, const double* a, double* out) {
 
 void mat_t_vec(const double* R, const double* a, double* out) {
   for (int r = 0; r < 3; ++r) out[r] = R[r] * a[0] + R[3 + r] * a[1] + R[6 + r] * a[2];
+}
+
+// Vertices of a closed surface thinned to a spacing: kept greedily in vertex order when no
+// kept vertex lies within `spacing` (a hash grid of cells `spacing` wide), with their
+// area-weighted vertex normals. Deterministic.
+struct SurfaceSamples {
+  std::vector<double> p;  // #S×3 positions [m]
+  std::vector<double> n;  // #S×3 outward unit normals
+  double area = 0;        // of the surface [m²]
+};
+
+SurfaceSamples surface_samples(const geom::Mesh& mesh, double spacing) {
+  const std::size_t V = mesh.num_vertices();
+  std::vector<double> vn(3 * V, 0.0);
+  SurfaceSamples out;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const int* t = &mesh.F[3 * f];
+    const double* a = &mesh.V[3 * t[0]];
+    const double* b = &mesh.V[3 * t[1]];
+    const double* c = &mesh.V[3 * t[2]];
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double fn[3];
+    cross(e1, e2, fn);  // |fn| = twice the face's area
+    out.area += 0.5 * std::sqrt(fn[0] * fn[0] + fn[1] * fn[1] + fn[2] * fn[2]);
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) vn[3 * t[k] + d] += fn[d];
+  }
+  auto cell = [&](const double* x) {
+    std::array<long long, 3> k;
+    for (int d = 0; d < 3; ++d) k[d] = static_cast<long long>(std::floor(x[d] / spacing));
+    return k;
+  };
+  auto key = [](long long i, long long j, long long k) {
+    const auto u = [](long long v) { return static_cast<std::uint64_t>(v + (1LL << 20)) & 0x1FFFFF; };
+    return u(i) | (u(j) << 21) | (u(k) << 42);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  const double s2 = spacing * spacing;
+  for (std::size_t v = 0; v < V; ++v) {
+    const double* x = &mesh.V[3 * v];
+    const auto k = cell(x);
+    bool near = false;
+    for (long long dk = -1; dk <= 1 && !near; ++dk)
+      for (long long dj = -1; dj <= 1 && !near; ++dj)
+        for (long long di = -1; di <= 1 && !near; ++di) {
+          const auto it = grid.find(key(k[0] + di, k[1] + dj, k[2] + dk));
+          if (it == grid.end()) continue;
+          for (std::uint32_t u : it->second) {
+            const double* y = &out.p[3 * u];
+            const double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
+            if (dx * dx + dy * dy + dz * dz < s2) {
+              near = true;
+              break;
+            }
+          }
+        }
+    const double l = std::sqrt(vn[3 * v] * vn[3 * v] + vn[3 * v + 1] * vn[3 * v + 1] + vn[3 * v + 2] * vn[3 * v + 2]);
+    if (near || !(l > 0)) continue;
+    grid[key(k[0], k[1], k[2])].push_back(static_cast<std::uint32_t>(out.p.size() / 3));
+    out.p.insert(out.p.end(), x, x + 3);
+    for (int d = 0; d < 3; ++d) out.n.push_back(vn[3 * v + d] / l);
+  }
+  return out;
 }
 
 }  // namespace
@@ -70,37 +135,70 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
     std::copy(props.centroid.begin(), props.centroid.end(), &c0[3 * b]);
   }
 
-  // Contact balls (docs/pack.md §4): one per surface point, all of radius r' = ball_radius ×
-  // the median surface-point spacing, tangent to the particle's surface mesh at the point's closest
-  // surface point c_i (centre c_i − r' n, n the face normal there). The balls of the
-  // particles' own points (tet insphere radii down to 1/20 of the spacing; lattice points up
-  // to a spacing deep) would make the stiffness of a point, ∝ 1/r, and the overlap where
-  // surfaces meet vary point by point.
-  std::vector<std::uint32_t> model_index;
+  // Contact balls (docs/pack.md §4): the vertices of each particle's surface mesh, thinned
+  // to a spacing of about h (the median surface-point spacing of the particles file, or
+  // opt.ball_spacing), each the centre of a ball of radius r' = ball_radius × h tangent to
+  // the surface from inside (centre v − r' n, n the area-weighted vertex normal). Balls on
+  // the mesh cover its convex tips and edges, which the closest surface points of the
+  // particle's own material points miss (a tip between them reached 1 mm into a neighbour);
+  // one radius for all keeps the stiffness per ball (∝ 1/r) and the overlap uniform.
+  double h_file = opt.ball_spacing;
+  if (!(h_file > 0)) {
+    std::vector<double> spacing;
+    for (std::size_t i = 0; i < N; ++i)
+      if (P.surface[i]) spacing.push_back(std::cbrt(P.volume[i]));
+    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+    h_file = spacing[spacing.size() / 2];
+  }
+  std::vector<SurfaceSamples> samples(B);
+#pragma omp parallel for schedule(dynamic, 1)
+  // Greedy thinning at a radius ρ leaves an area of about (1.3 ρ)² per kept vertex (measured on
+  // the rockgen and NIST meshes), so ρ = 0.75 h gives balls about h apart.
+  for (std::size_t b = 0; b < B; ++b) samples[b] = surface_samples(m.bodies.surface[b], 0.75 * h_file);
+  std::vector<double> ball_spacing(B);
   for (std::size_t b = 0; b < B; ++b)
-    for (std::uint32_t i : points_of[b])
-      if (P.surface[i]) model_index.push_back(i);
-  const std::size_t C = model_index.size();
-  std::vector<double> spacing(C);
-  for (std::size_t c = 0; c < C; ++c) spacing[c] = std::cbrt(P.volume[model_index[c]]);
-  std::nth_element(spacing.begin(), spacing.begin() + C / 2, spacing.end());
-  const double h_s = spacing[C / 2];
+    ball_spacing[b] = std::sqrt(samples[b].area / static_cast<double>(samples[b].n.size() / 3));
+  std::vector<double> sorted_spacing(ball_spacing);
+  std::nth_element(sorted_spacing.begin(), sorted_spacing.begin() + B / 2, sorted_spacing.end());
+  // h_s: the spacing the balls have (coarser than h_file where the mesh is coarser).
+  const double h_s = sorted_spacing[B / 2];
   const double r_ball = opt.ball_radius * h_s;
-  const geom::SurfaceQuery surfaces(m.bodies.surface);
+  std::vector<std::size_t> first(B + 1, 0);
+  for (std::size_t b = 0; b < B; ++b) first[b + 1] = first[b] + samples[b].n.size() / 3;
+  const std::size_t C = first[B];
   std::vector<double> pb(3 * C), nb(3 * C), x0(3 * C), n0(3 * C), radius(C, r_ball), volume(C), cmass(C), bulk(C, 1.0);
   std::vector<int> cbody(C);
   std::vector<std::uint8_t> csurf(C, 1);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t c = 0; c < C; ++c) {
-    const std::uint32_t i = model_index[c];
-    const int b = P.body[i];
-    const auto near = surfaces.closest(&P.x[3 * i], std::numeric_limits<double>::infinity(), b);
-    for (int d = 0; d < 3; ++d) {
-      n0[3 * c + d] = near.normal[d];
-      x0[3 * c + d] = near.point[d] - r_ball * near.normal[d];
+  for (std::size_t b = 0; b < B; ++b)
+    for (std::size_t c = first[b]; c < first[b + 1]; ++c) {
+      const std::size_t u = c - first[b];
+      for (int d = 0; d < 3; ++d) {
+        n0[3 * c + d] = samples[b].n[3 * u + d];
+        x0[3 * c + d] = samples[b].p[3 * u + d] - r_ball * n0[3 * c + d];
+      }
+      // A ball stands for its share of the surface, a patch h_b × h_b one h_b deep (the
+      // volume a surface material point of that spacing has).
+      volume[c] = ball_spacing[b] * ball_spacing[b] * ball_spacing[b];
+      cbody[c] = static_cast<int>(b);
     }
-    volume[c] = P.volume[i];
-    cbody[c] = b;
+  samples.clear();
+  // The surface material point each ball hands its contact force to (the nearest one of its
+  // body, in the placed configuration), for /packing/contact_force.
+  std::vector<std::uint32_t> model_index(C);
+  {
+    std::vector<std::vector<std::uint32_t>> surface_of(B);
+    for (std::size_t b = 0; b < B; ++b)
+      for (std::uint32_t i : points_of[b])
+        if (P.surface[i]) surface_of[b].push_back(i);
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t c = 0; c < C; ++c) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::uint32_t i : surface_of[cbody[c]]) {
+        const double dx = P.x[3 * i] - x0[3 * c], dy = P.x[3 * i + 1] - x0[3 * c + 1], dz = P.x[3 * i + 2] - x0[3 * c + 2];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < best) best = d2, model_index[c] = i;
+      }
+    }
   }
   for (std::size_t c = 0; c < C; ++c) {
     const int b = cbody[c];
@@ -120,7 +218,9 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   ContactOptions copt;
   copt.friction = opt.friction;
   copt.damping_ratio = opt.damping_ratio;
-  copt.contact_radius = opt.contact_radius;
+  // r_c must exceed the touch distance 2r'; 2.2 r' keeps the contact neighbourhoods small
+  // (cost ∝ r_c⁴) while the balls themselves, r' ≥ h, already cover the surface smoothly.
+  copt.contact_radius = opt.contact_radius > 0 ? opt.contact_radius : 2.2 * r_ball;
   copt.repulsion = false;  // rigid: no broken bonds
   // Particles move as wholes, so the candidate lists stay good for longer: a skin of one
   // surface-point spacing cuts the searches against the contact's default (half the median
@@ -133,13 +233,13 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   copt.stiffness = opt.contact_stiffness > 0 ? opt.contact_stiffness : kTrialStiffness;
   auto contact = std::make_unique<TouchAwareContact>(copt, horizon, ContactBodies{kinds, {}}, points());
 
-  // Families H_i: the balls of the same body within min(δ, 2 r_c) (farther ones have no
-  // contact-neighbourhood point in common with i), ascending, all intact.
-  const double fam_r = std::min(horizon, 2 * contact->contact_radius());
+  // Families H_i: the balls of the same body within min(δ, r_c), ascending, all intact. The
+  // exact family reaches 2 r_c (a ball k shares L_i ∩ L_k with i up to there), but its outer
+  // ring adds only terms of |y_k − y_j| near r_c and costs 4× the evaluation; the automatic
+  // stiffness below is calibrated on the same families, so the packing does not see it
+  // (docs/pack.md §4).
+  const double fam_r = std::min(horizon, contact->contact_radius());
   std::vector<std::vector<std::uint32_t>> rows(C);
-  std::vector<std::size_t> first(B + 1, 0);
-  for (std::size_t c = 0; c < C; ++c) first[cbody[c] + 1] = c + 1;
-  for (std::size_t b = 0; b < B; ++b) first[b + 1] = std::max(first[b + 1], first[b]);
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::size_t c = 0; c < C; ++c) {
     const int b = cbody[c];
@@ -252,13 +352,6 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   for (std::size_t c = 0; c < C; ++c)
     bound[cbody[c]] = std::max(bound[cbody[c]], std::sqrt(pb[3 * c] * pb[3 * c] + pb[3 * c + 1] * pb[3 * c + 1] +
                                                           pb[3 * c + 2] * pb[3 * c + 2]) + r_ball);
-  if (std::getenv("PACK_DEBUG")) {
-    std::vector<double> ff;
-    for (std::size_t c = 0; c < C; ++c) ff.push_back(fam_count[c]);
-    std::sort(ff.begin(), ff.end());
-    std::fprintf(stderr, "DEBUG C %zu r' %.3g rc %.3g skin %.3g s %.3g | k_n 1%% %.3g med %.3g 99%% %.3g max %.3g | fam med %.0f max %.0f | M0 %.3g dt %.3g\n",
-      C, r_ball, contact->contact_radius(), contact->skin(), stiffness, k_lo, kn_median * stiffness / copt.stiffness, k_hi, pct[C-1], ff[C/2], ff[C-1], rb.mass[0], dt);
-  }
   // Drag must stay well inside the explicit limit γΔt < 2.
   if (!(opt.drag * dt < 0.5))
     throw geom::InputError("pack: drag " + std::to_string(opt.drag) + " /s with a step of " + std::to_string(dt) +

@@ -40,6 +40,15 @@ int main(int argc, char** argv) {
   app.add_option("--contact-stiffness", opt.contact_stiffness,
                  "touch-aware contact stiffness s [N/m] (0: rigid 2e6, pd 550e6)")
       ->capture_default_str();
+  app.add_option("--ball-radius", opt.ball_radius,
+                 "rigid model: radius of the contact balls / median surface-point spacing")
+      ->capture_default_str();
+  app.add_option("--ball-spacing", opt.ball_spacing,
+                 "rigid model: spacing of the contact balls on the surface meshes [m] (0: the surface points' median)")
+      ->capture_default_str();
+  app.add_option("--overlap-ratio", opt.overlap_ratio,
+                 "rigid model, automatic stiffness: overlap of one ball under one particle's weight / ball radius")
+      ->capture_default_str();
   app.add_option("--damping", opt.damping_ratio, "contact damping ratio zeta")->capture_default_str();
   app.add_option("--contact-radius", opt.contact_radius, "contact radius r_c [m] (0: 1.5 x point spacing)")
       ->capture_default_str();

@@ -56,7 +56,10 @@ struct PackOptions {
   /// Rigid model: radius r' of the contact balls over the median surface-point spacing h
   /// (docs/pack.md §4). The envelope of balls r' apart h dips by up to r'(1 − sqrt(1 − h²/(3r'²)))
   /// between them, the depth two surfaces can interpenetrate; r_c ≥ 2.5 r' grows with it.
-  double ball_radius = 0.5;
+  double ball_radius = 1.0;
+  /// Rigid model: spacing h of the contact balls on each particle's surface mesh [m]; 0: the
+  /// median spacing V^(1/3) of the surface points of the particles file.
+  double ball_spacing = 0;
   double damping_ratio = 0.05;   ///< contact damping ζ (the paper: 5 %)
   /// Contact radius r_c [m] of the touch-aware contact; 0: its default (1.5 × the median
   /// point spacing, at least 2.5 r_max).
