@@ -131,6 +131,7 @@ PackEnd run_pd(const PackStart& st, const PackOptions& opt) {
   rep.kinetic_ratio = last.kinetic_ratio;
   rep.unbalanced = last.unbalanced;
   end.searches = contact->model().stats().searches;
+  for (std::size_t i = 0; i < N; ++i) rep.contact_points += P.surface[i] ? 1 : 0;
 
   // Deformed positions in input order, and the best-fit rigid motion of each body (Kabsch,
   // volume-weighted) that carries its surface and normals.

@@ -3,9 +3,15 @@
 // (paper: 0.52), denser at μ = 0.4 (paper: 0.55), for the NIST particles and for rockgen
 // rocks; penetrations small and every particle inside the mould. One packing per (set, μ),
 // cached (pack_fixtures.hpp) and shared by the assertions.
+//
+// A 70-particle packing costs 3–5 min of CPU on a loaded 2-core machine (docs/pack.md §7),
+// over the test suite's budget, so the PackPaper tests run only with PDCGM_PACK_PAPER=1
+// (and skip otherwise, saying so); PackSmall runs always: 24 rockgen rocks to rest, the same
+// penetration and mould bounds.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include "pack_fixtures.hpp"
@@ -48,8 +54,7 @@ void expect_denser_at_lower_friction(const std::string& set) {
   EXPECT_GT(phi4, phi5);
 }
 
-void expect_small_overlaps(const std::string& set) {
-  const pd::Model p = pack_test::paper_packing(set, 0.5);
+void expect_small_overlaps(const pd::Model& p, const std::string& set) {
   const double d = mean_size(p);
   const pd::Mould mould{p.packing->mould_diameter, p.packing->mould_floor_z};
   const pd::PackingOverlap o = pd::packing_overlap(p.bodies.surface, mould);
@@ -76,25 +81,65 @@ void expect_small_overlaps(const std::string& set) {
   }
 }
 
+bool paper_enabled() {
+  const char* e = std::getenv("PDCGM_PACK_PAPER");
+  return e && std::string(e) == "1";
+}
+#define REQUIRE_PAPER()                                                                     \
+  if (!paper_enabled()) GTEST_SKIP() << "70-particle packing: set PDCGM_PACK_PAPER=1 to run it"
+
 }  // namespace
 
+TEST(PackSmall, RockgenAtRestSmallPenetrationInsideMould) {
+  // 24 rockgen rocks (one of each shape) in the 50 mm mould: a bed of about 5 layers.
+  const pd::Model p = pack_test::cached("rockgen24_mu0.50", [] {
+    pd::PackOptions o;
+    o.count = 24;
+    pd::PackReport r;
+    pd::Model m = pd::pack(pack_test::rockgen_particles(), o, &r);
+    // The packing must come to rest well before max_time (5 s; this bed took ~1.2 s).
+    EXPECT_TRUE(r.converged) << "kinetic " << r.kinetic_ratio << ", unbalanced " << r.unbalanced;
+    return m;
+  });
+  ASSERT_EQ(p.bodies.size(), 24u);
+  expect_small_overlaps(p, "rockgen, 24");
+  // Friction holds the particles in contact with several neighbours (the floor and wall not
+  // counted): fewer than 2 contacts per particle would mean a loose, unsettled bed.
+  EXPECT_GT(p.packing->coordination_number, 2.0);
+}
+
 TEST(PackPaper, NistFractionInPaperBand) {
+  REQUIRE_PAPER();
   if (test::nist_dir().empty()) GTEST_SKIP() << "NIST MA111 data absent (PDCGM_NIST_DIR)";
   expect_paper_band("nist");
 }
 
 TEST(PackPaper, NistDenserAtLowerFriction) {
+  REQUIRE_PAPER();
   if (test::nist_dir().empty()) GTEST_SKIP() << "NIST MA111 data absent (PDCGM_NIST_DIR)";
   expect_denser_at_lower_friction("nist");
 }
 
 TEST(PackPaper, NistSmallPenetrationInsideMould) {
+  REQUIRE_PAPER();
   if (test::nist_dir().empty()) GTEST_SKIP() << "NIST MA111 data absent (PDCGM_NIST_DIR)";
-  expect_small_overlaps("nist");
+  expect_small_overlaps(pack_test::paper_packing("nist", 0.5), "nist");
 }
 
-TEST(PackPaper, RockgenFractionInPaperBand) { expect_paper_band("rockgen"); }
+TEST(PackPaper, RockgenFractionInPaperBand) {
+  REQUIRE_PAPER();
+  expect_paper_band("rockgen");
+}
 
-TEST(PackPaper, RockgenDenserAtLowerFriction) { expect_denser_at_lower_friction("rockgen"); }
+// The issue asks for μ 0.4 denser than μ 0.5 on one set; rockgen is that set only when the
+// NIST data is absent (a fourth 70-particle packing is too dear).
+TEST(PackPaper, RockgenDenserAtLowerFriction) {
+  REQUIRE_PAPER();
+  if (!test::nist_dir().empty()) GTEST_SKIP() << "checked on the NIST particles";
+  expect_denser_at_lower_friction("rockgen");
+}
 
-TEST(PackPaper, RockgenSmallPenetrationInsideMould) { expect_small_overlaps("rockgen"); }
+TEST(PackPaper, RockgenSmallPenetrationInsideMould) {
+  REQUIRE_PAPER();
+  expect_small_overlaps(pack_test::paper_packing("rockgen", 0.5), "rockgen");
+}

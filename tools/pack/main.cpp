@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--scale-range", scale_range, "MIN:MAX random scale of each particle about its centroid")
       ->capture_default_str();
   app.add_option("--contact-stiffness", opt.contact_stiffness,
-                 "touch-aware contact stiffness s [N/m] (0: rigid 2e6, pd 550e6)")
+                 "touch-aware contact stiffness s [N/m] (0: rigid: one ball under one particle weight overlaps --overlap-ratio; pd: 550e6)")
       ->capture_default_str();
   app.add_option("--ball-radius", opt.ball_radius,
                  "rigid model: radius of the contact balls / median surface-point spacing")
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
                  "rigid model, automatic stiffness: overlap of one ball under one particle's weight / ball radius")
       ->capture_default_str();
   app.add_option("--damping", opt.damping_ratio, "contact damping ratio zeta")->capture_default_str();
-  app.add_option("--contact-radius", opt.contact_radius, "contact radius r_c [m] (0: 1.5 x point spacing)")
+  app.add_option("--contact-radius", opt.contact_radius, "contact radius r_c [m] (0: rigid 2.2 x ball radius; pd 1.5 x point spacing)")
       ->capture_default_str();
   app.add_option("--skin", opt.skin, "Verlet skin of the contact search [m] (0: automatic)")->capture_default_str();
   app.add_option("--drag", opt.drag, "mass-proportional drag gamma [1/s] (f = -gamma m v)")->capture_default_str();
@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
       throw geom::InputError("--scale-range '" + scale_range + "': expected two numbers MIN:MAX, e.g. 0.9:1.1");
     }
     const pd::Model particles = pd::read_model(input, {pd::Stage::particles}, "pack");
-    cli::Progress bar("pack", "simulated time", opt.max_time, common.quiet);
+    // The run ends at rest, usually well before --max-time: the ETA is an upper bound.
+    cli::Progress bar("pack", "simulated s (ETA to --max-time at most)", opt.max_time, common.quiet);
     opt.progress = [&](const pd::PackProgress& p) {
       char extra[160];
       std::snprintf(extra, sizeof extra, "step %llu, kinetic %.2e, unbalanced %.3f",

@@ -53,18 +53,20 @@ struct PackOptions {
   /// Rigid model, automatic stiffness: overlap of one ball under one particle's weight, as a
   /// fraction of the ball radius (docs/pack.md §4).
   double overlap_ratio = 0.02;
-  /// Rigid model: radius r' of the contact balls over the median surface-point spacing h
-  /// (docs/pack.md §4). The envelope of balls r' apart h dips by up to r'(1 − sqrt(1 − h²/(3r'²)))
-  /// between them, the depth two surfaces can interpenetrate; r_c ≥ 2.5 r' grows with it.
+  /// Rigid model: radius r' of the contact balls over their spacing h (docs/pack.md §4).
+  /// The balls' envelope dips between them by ~a²/(2r') at a distance a from a centre, the
+  /// depth two surfaces can interpenetrate: r' = h keeps it below h/4; a larger r' needs a
+  /// larger r_c (> 2r'), whose cost grows as r_c⁴.
   double ball_radius = 1.0;
   /// Rigid model: spacing h of the contact balls on each particle's surface mesh [m]; 0: the
   /// median spacing V^(1/3) of the surface points of the particles file.
   double ball_spacing = 0;
   double damping_ratio = 0.05;   ///< contact damping ζ (the paper: 5 %)
-  /// Contact radius r_c [m] of the touch-aware contact; 0: its default (1.5 × the median
-  /// point spacing, at least 2.5 r_max).
+  /// Contact radius r_c [m] of the touch-aware contact; 0: rigid model 2.2 r' (it must
+  /// exceed the touch distance 2r'), pd model the contact's default (1.5 × the median point
+  /// spacing, at least 2.5 r_max).
   double contact_radius = 0;
-  /// Verlet skin of the contact search [m]; 0: rigid model the median surface-point spacing
+  /// Verlet skin of the contact search [m]; 0: rigid model the ball spacing h
   /// (particles move together, so a larger skin saves searches), pd model the contact's own
   /// default (half the median point radius).
   double skin = 0;
@@ -82,8 +84,11 @@ struct PackOptions {
   /// 0.5 mm/s) …
   double kinetic_tolerance = 1e-6;
   /// … and the mean over the particles of |F_net|/(M g) ≤ unbalanced_tolerance (drag left
-  /// out of F_net), at a check.
-  double unbalanced_tolerance = 0.01;
+  /// out of F_net, F_net averaged over the steps since the last check). A packing at rest
+  /// keeps a noise floor of about 1 % (its contacts ring at their period of a few ms):
+  /// measured on 70 NIST particles, the ratio wanders between 0.8 and 1.6 % for the last
+  /// 40 % of the run at 0.01, while the particles no longer move.
+  double unbalanced_tolerance = 0.02;
   double max_time = 5.0;         ///< simulated time after which the run stops at rest or not [s]
   int check_every = 50;          ///< steps between rest checks (and rows of the history)
 
@@ -121,6 +126,9 @@ struct PackReport {
   /// floor), over d̄ [-].
   double max_mould_penetration = 0;
   std::uint64_t contact_searches = 0;  ///< candidate searches of the touch-aware contact
+  /// Points the contact works on: rigid model its balls, pd model the surface points.
+  std::size_t contact_points = 0;
+  double ball_radius = 0;        ///< rigid model: r' [m]
   /// Rigid model: the largest overlap of two contact balls over the run, (R − d)/R with
   /// R = r_i + r_j (a ball and the mould: overlap/r'). Near 1 a ball reaches through the
   /// surface layer the contact sees.
