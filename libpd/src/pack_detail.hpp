@@ -2,6 +2,8 @@
 /// @file pack_detail.hpp (private)
 /// The two condensation models of `pack` behind one interface: both start from the placed
 /// particles and return their final positions and rigid motions.
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -45,5 +47,43 @@ struct RestCheck {
     return kinetic_ratio <= opt.kinetic_tolerance && unbalanced <= opt.unbalanced_tolerance;
   }
 };
+
+/// The condensation loop both models share: from the state after the first force
+/// evaluation, `step()` advances one step until the rest criteria hold at a check (every
+/// opt.check_every steps) or max_time is reached. Fills end.history (a row per check, and
+/// one at the start) and end.report's steps, time, converged, ratios and wall time.
+/// @param[in]     dt     the time step [s]
+/// @param[in]     e_ref  E_ref of the kinetic ratio [J]
+/// @param[in]     step   void(): one step
+/// @param[in]     check  RestCheck(): the rest measures now
+/// @param[in,out] end    the run's record
+template <class Step, class Check>
+void run_to_rest(double dt, const PackOptions& opt, double e_ref, Step step, Check check, PackEnd& end) {
+  const auto t_start = std::chrono::steady_clock::now();
+  PackReport& rep = end.report;
+  rep.time_step = dt;
+  RestCheck last = check();
+  end.history.insert(end.history.end(), {0.0, last.kinetic_ratio * e_ref, last.unbalanced});
+  const std::uint64_t max_steps = static_cast<std::uint64_t>(std::ceil(opt.max_time / dt));
+  const std::uint64_t every = static_cast<std::uint64_t>(opt.check_every > 1 ? opt.check_every : 1);
+  std::uint64_t n = 0;
+  while (n < max_steps) {
+    step();
+    ++n;
+    if (n % every != 0 && n != max_steps) continue;
+    last = check();
+    end.history.insert(end.history.end(), {static_cast<double>(n), last.kinetic_ratio * e_ref, last.unbalanced});
+    if (opt.progress) opt.progress({n, n * dt, opt.max_time, last.kinetic_ratio, last.unbalanced});
+    if (last.at_rest(opt)) {
+      rep.converged = true;
+      break;
+    }
+  }
+  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  rep.steps = n;
+  rep.time = static_cast<double>(n) * dt;
+  rep.kinetic_ratio = last.kinetic_ratio;
+  rep.unbalanced = last.unbalanced;
+}
 
 }  // namespace pd::detail

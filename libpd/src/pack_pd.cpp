@@ -103,33 +103,8 @@ PackEnd run_pd(const PackStart& st, const PackOptions& opt) {
   PackEnd end;
   end.contact_stiffness = opt.contact_stiffness;
   PackReport& rep = end.report;
-  rep.time_step = dt;
-  const auto t_start = std::chrono::steady_clock::now();
   sim.compute_forces();
-  RestCheck last = check();
-  end.history.insert(end.history.end(), {0.0, last.kinetic_ratio * st.reference_energy, last.unbalanced});
-  const std::uint64_t max_steps = static_cast<std::uint64_t>(std::ceil(opt.max_time / dt));
-  const int every = std::max(1, opt.check_every);
-  std::uint64_t step = 0;
-  while (step < max_steps) {
-    sim.step();
-    ++step;
-    if (step % every == 0 || step == max_steps) {
-      last = check();
-      end.history.insert(end.history.end(),
-                         {static_cast<double>(step), last.kinetic_ratio * st.reference_energy, last.unbalanced});
-      if (opt.progress) opt.progress({step, step * dt, opt.max_time, last.kinetic_ratio, last.unbalanced});
-      if (last.at_rest(opt)) {
-        rep.converged = true;
-        break;
-      }
-    }
-  }
-  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  rep.steps = step;
-  rep.time = step * dt;
-  rep.kinetic_ratio = last.kinetic_ratio;
-  rep.unbalanced = last.unbalanced;
+  run_to_rest(dt, opt, st.reference_energy, [&] { sim.step(); }, check, end);
   end.searches = contact->model().stats().searches;
   for (std::size_t i = 0; i < N; ++i) rep.contact_points += P.surface[i] ? 1 : 0;
 

@@ -452,38 +452,16 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   PackEnd end;
   end.contact_stiffness = stiffness;
   PackReport& rep = end.report;
-  rep.time_step = dt;
-  const auto t_start = std::chrono::steady_clock::now();
   update_points();
   evaluate(0.0);
-  const std::uint64_t max_steps = static_cast<std::uint64_t>(std::ceil(opt.max_time / dt));
-  const int every = std::max(1, opt.check_every);
-  RestCheck last = check();
-  end.history.insert(end.history.end(), {0.0, last.kinetic_ratio * st.reference_energy, last.unbalanced});
-  std::uint64_t step = 0;
-  while (step < max_steps) {
+  auto step = [&] {
     rb.kick(F, T, 0.5 * dt);
     rb.drift(dt);
     update_points();
     evaluate(dt);
     rb.kick(F, T, 0.5 * dt);
-    ++step;
-    if (step % every == 0 || step == max_steps) {
-      last = check();
-      end.history.insert(end.history.end(),
-                         {static_cast<double>(step), last.kinetic_ratio * st.reference_energy, last.unbalanced});
-      if (opt.progress) opt.progress({step, step * dt, opt.max_time, last.kinetic_ratio, last.unbalanced});
-      if (last.at_rest(opt)) {
-        rep.converged = true;
-        break;
-      }
-    }
-  }
-  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  rep.steps = step;
-  rep.time = step * dt;
-  rep.kinetic_ratio = last.kinetic_ratio;
-  rep.unbalanced = last.unbalanced;
+  };
+  run_to_rest(dt, opt, st.reference_energy, step, check, end);
   end.searches = contact->stats().searches;
   rep.max_ball_overlap = max_overlap;
   rep.contact_points = C;
