@@ -108,6 +108,8 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
     throw InputError("--spacing must be a positive length in metres");
   if (opt.cement_method != "tet" && opt.cement_method != "lattice")
     throw InputError("--cement-method '" + opt.cement_method + "': use tet or lattice");
+  if (opt.rock_method != "tet" && opt.rock_method != "lattice")
+    throw InputError("--rock-method '" + opt.rock_method + "': use tet or lattice");
   const std::size_t B = in.bodies.size();
   if (B == 0) throw InputError("the packing has no bodies");
   for (std::size_t b = 0; b < B; ++b) {
@@ -229,6 +231,7 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   if (rocks.empty()) throw InputError("no rock lies in the sample cylinder: check the packing's coordinates");
   ParticleOptions po;
   po.spacing = opt.spacing;
+  po.method = opt.rock_method;
   error.assign(rocks.size(), nullptr);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < rocks.size(); ++k) {

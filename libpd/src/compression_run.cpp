@@ -62,7 +62,15 @@ std::string encode(const CompressionOptions& o) {
       << "\ncontact_radius=" << num(o.contact.contact_radius)
       << "\ncontact_radius_factor=" << num(o.contact.contact_radius_factor) << "\ncontact_skin=" << num(o.contact.skin)
       << "\ncontact_repulsion=" << o.contact.repulsion
-      << "\ncontact_distribution=" << static_cast<int>(o.contact.distribution) << "\n";
+      << "\ncontact_distribution=" << static_cast<int>(o.contact.distribution)
+      << "\ncontact_stiffness_cap=" << num(o.contact.stiffness_cap)
+      << "\nintegrator=" << static_cast<int>(o.integrator)
+      << "\nadr_strain_increment=" << num(o.relaxation.strain_increment)
+      << "\nadr_tolerance=" << num(o.relaxation.tolerance)
+      << "\nadr_max_iterations=" << o.relaxation.max_iterations
+      << "\nadr_max_break_cycles=" << o.relaxation.max_break_cycles
+      << "\nadr_safety_factor=" << num(o.relaxation.safety_factor)
+      << "\nadr_break_in_iterations=" << o.relaxation.break_in_iterations << "\n";
   return out.str();
 }
 
@@ -114,6 +122,17 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
   o.contact.skin = d("contact_skin");
   o.contact.repulsion = b("contact_repulsion");
   o.contact.distribution = static_cast<ContactDistribution>(std::stoi(get("contact_distribution")));
+  // Added later: a checkpoint without it ran uncapped.
+  o.contact.stiffness_cap = kv.count("contact_stiffness_cap") ? d("contact_stiffness_cap") : 0.0;
+  if (kv.count("integrator")) {
+    o.integrator = static_cast<Integrator>(std::stoi(get("integrator")));
+    o.relaxation.strain_increment = d("adr_strain_increment");
+    o.relaxation.tolerance = d("adr_tolerance");
+    o.relaxation.max_iterations = u("adr_max_iterations");
+    o.relaxation.max_break_cycles = static_cast<std::uint32_t>(u("adr_max_break_cycles"));
+    o.relaxation.safety_factor = d("adr_safety_factor");
+    o.relaxation.break_in_iterations = b("adr_break_in_iterations");
+  }
   return o;
 }
 
@@ -130,6 +149,12 @@ void check_options(const CompressionOptions& o) {
     throw InputError("--stop-after-peak = " + num(o.stop_after_peak) + " must be in [0, 1) (0 = never)");
   if (!(o.checkpoint_minutes >= 0) || !std::isfinite(o.checkpoint_minutes))
     throw InputError("--checkpoint-minutes must be ≥ 0");
+  if (o.integrator == Integrator::adr) {
+    positive(o.relaxation.strain_increment, "--adr-strain-increment", "default 5e-5");
+    positive(o.relaxation.tolerance, "--adr-tolerance", "default 1e-4");
+    if (!(o.relaxation.safety_factor > 0 && o.relaxation.safety_factor <= 1))
+      throw InputError("--adr-safety-factor must be in (0, 1] (default 0.7)");
+  }
 }
 
 /// The pieces of a run, built the same way for a new run and a restart.
@@ -186,9 +211,16 @@ void build(Run& r) {
   uo.stop_after_peak = r.opt.stop_after_peak;
   r.test = std::make_unique<UniaxialTest>(*r.sim, platens, uo);
   const double dt = r.sim->time_step();
-  // Steps to reach the maximum strain: the half-cosine ramp lags a constant speed by t_r/2.
+  // Steps to reach the maximum strain: the half-cosine ramp lags a constant speed by t_r/2
+  // (adr: load steps).
   double steps = (0.5 * platens->ramp_time() + r.opt.max_strain / r.opt.strain_rate) / dt;
-  if (r.opt.max_steps > 0) steps = std::min(steps, static_cast<double>(r.opt.max_steps));
+  if (r.opt.integrator == Integrator::adr) {
+    // Every load step a row (they are few), ≈ 20 frames.
+    steps = r.opt.max_strain / r.opt.relaxation.strain_increment;
+    if (r.opt.history_every == 0) r.opt.history_every = 1;
+  } else if (r.opt.max_steps > 0) {
+    steps = std::min(steps, static_cast<double>(r.opt.max_steps));
+  }
   if (r.opt.history_every == 0)
     r.opt.history_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(steps / 2000));
   if (r.opt.output_every == 0)
@@ -298,20 +330,27 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
     last_frame = 0;
   }
   auto last_checkpoint = Clock::now();
+  const PhaseTimes times_before = sim.phase_times();
+  double output_time = 0;
   const auto t0 = Clock::now();
   // Bond updates done: intact directed bonds × steps, sampled at each history row.
   double updates = 0;
   std::uint64_t last_step = sim.state().step;
   const double directed = static_cast<double>(sim.bonds().size());
+  const bool adr = o.integrator == Integrator::adr;
   auto observer = [&](const Measurement& m) {
     updates += (directed - 2.0 * static_cast<double>(m.broken_bonds)) * static_cast<double>(m.step - last_step);
     last_step = m.step;
     append_row(history, m);
-    if (m.step % o.output_every == 0) {
+    const auto t_out = Clock::now();
+    // Frames and checkpoints count steps, or load steps (adr: k = approach / increment).
+    const std::uint64_t clock =
+        adr ? static_cast<std::uint64_t>(std::llround(m.strain / o.relaxation.strain_increment)) : m.step;
+    if (clock % o.output_every == 0) {
       writer.write_frame(make_frame(sim));
       last_frame = static_cast<std::int64_t>(m.step);
     }
-    const bool by_steps = o.checkpoint_every > 0 && m.step % o.checkpoint_every == 0;
+    const bool by_steps = o.checkpoint_every > 0 && clock % o.checkpoint_every == 0;
     const bool by_time = o.checkpoint_minutes > 0 &&
                          seconds_since(last_checkpoint) >= 60.0 * o.checkpoint_minutes;
     if (by_steps || by_time) {
@@ -320,6 +359,7 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
       writer.write_checkpoint(checkpoint, history, s, to_state(r, loop_time_before + seconds_since(t0)));
       last_checkpoint = Clock::now();
     }
+    output_time += seconds_since(t_out);
     if (progress) {
       CompressionProgress p;
       p.m = m;
@@ -331,8 +371,26 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
     return true;
   };
   CompressionSummary out;
-  out.reason = r.test->run(observer);
+  out.reason = adr ? r.test->run_relaxation(o.relaxation, observer) : r.test->run(observer);
+  out.relaxation = r.test->relaxation_totals();
   const double loop = seconds_since(t0);
+  {
+    const PhaseTimes& t = sim.phase_times();
+    LoopTimes& l = out.loop_times;
+    l.bonds = t.bond_pass1 + t.bond_pass2 - times_before.bond_pass1 - times_before.bond_pass2;
+    l.energy = t.energy - times_before.energy;
+    l.integration = t.integration - times_before.integration;
+    // The external forces: the platens are the last one (UniaxialTest adds them); with rigid
+    // platens the contact, if any, comes before them; body platens carry the contact.
+    for (std::size_t k = 0; k < t.external.size(); ++k) {
+      const double dt = t.external[k] - times_before.external[k];
+      const bool last = k + 1 == t.external.size();
+      const bool rigid = dynamic_cast<const RigidPlatens*>(r.platens.get()) != nullptr;
+      (last && rigid ? l.platens : l.contact) += dt;
+    }
+    l.output = output_time;
+    l.other = loop - l.bonds - l.energy - l.integration - l.contact - l.platens - l.output;
+  }
   if (last_frame != static_cast<std::int64_t>(sim.state().step)) writer.write_frame(make_frame(sim));
 
   out.points = sim.points().size();
@@ -358,7 +416,20 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
                {"setup_wall_time", out.setup_wall_time},
                {"peak_memory", out.peak_memory},
                {"peak_stress", out.peak_stress},
-               {"peak_strain", out.peak_strain}};
+               {"peak_strain", out.peak_strain},
+               {"loop_time_bonds", out.loop_times.bonds},
+               {"loop_time_contact", out.loop_times.contact},
+               {"loop_time_platens", out.loop_times.platens},
+               {"loop_time_integration", out.loop_times.integration},
+               {"loop_time_energy", out.loop_times.energy},
+               {"loop_time_output", out.loop_times.output},
+               {"loop_time_other", out.loop_times.other}};
+  if (adr) {
+    s.numbers["adr_load_steps"] = static_cast<double>(out.relaxation.load_steps);
+    s.numbers["adr_relaxations"] = static_cast<double>(out.relaxation.relaxations);
+    s.numbers["adr_unconverged"] = static_cast<double>(out.relaxation.unconverged);
+    s.numbers["adr_break_cycles"] = static_cast<double>(out.relaxation.break_cycles);
+  }
   s.texts = {{"stop_reason", to_string(out.reason)}, {"run_options", encode(o)}};
   writer.finish(history, s);
   if (!o.keep_checkpoint) std::filesystem::remove(checkpoint);

@@ -134,6 +134,11 @@ TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, 
       !std::isfinite(opt.contact_radius_factor))
     throw InputError("contact: contact radius " + num(opt.contact_radius) + " m must be ≥ 0 (0 = " +
                      num(opt.contact_radius_factor) + " × point spacing) and its factor positive");
+  if (!finite_nonneg(opt.stiffness_cap))
+    throw InputError("contact: stiffness cap " + num(opt.stiffness_cap) +
+                     " must be ≥ 0 (a multiple of the PD bond stiffness; 0 = no cap)");
+  if (opt.stiffness_cap > 0 && opt.distribution != ContactDistribution::direct)
+    throw InputError("contact: the stiffness cap needs the direct distribution");
   if (!finite_nonneg(opt.skin)) throw InputError("contact: skin " + num(opt.skin) + " m must be ≥ 0 (0 = automatic)");
   if (!(horizon > 0) || !std::isfinite(horizon))
     throw InputError("contact: horizon " + num(horizon) + " m must be positive");
@@ -529,8 +534,10 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
       // The contact as a whole, along the normal n of i (outward of A).
       const double* n = c.n;
       const double delta = (c.R - c.d) / c.d;   // eq. 11, d along the normal
-      const double Fn = half_c * delta * S_tot;  // Σ_kj F_kj
-      const double kn = half_c * S_tot * c.R / (c.d * c.d);  // dFn/d(overlap)
+      // The stiffness cap scales c by the smaller factor of the pair (cap_stiffness).
+      const double half_c_ij = factor_.empty() ? half_c : half_c * std::min(factor_[i], factor_[c.partner]);
+      const double Fn = half_c_ij * delta * S_tot;  // Σ_kj F_kj
+      const double kn = half_c_ij * S_tot * c.R / (c.d * c.d);  // dFn/d(overlap)
       // Relative velocity of A w.r.t. B and effective mass of the contact mode, both with the
       // terms' weights w_k = V_k S_ik/S, w_j = V_j Q_ij/S: v̄ = Σ w_k v_k − Σ w_j v_j,
       // 1/m* = Σ w_k²/m_k + Σ w_j²/m_j.
@@ -711,6 +718,28 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
 
 void TouchAwareContact::add_stiffness(const ContactPoints& p, const ContactFamilies& f,
                                       std::span<const double> reference_normal, std::span<double> kappa) const {
+  if (factor_.empty()) return estimate_stiffness(p, f, reference_normal, kappa);
+  std::vector<double> k(p.size(), 0.0);
+  estimate_stiffness(p, f, reference_normal, k);
+  for (std::size_t i = 0; i < k.size(); ++i) kappa[i] += factor_[i] * k[i];
+}
+
+void TouchAwareContact::cap_stiffness(const ContactPoints& p, const ContactFamilies& f,
+                                      std::span<const double> reference_normal,
+                                      std::span<const double> bond_stiffness) {
+  if (!(opt_.stiffness_cap > 0)) return;
+  if (bond_stiffness.size() != p.size())
+    throw InputError("contact: bond stiffness for " + std::to_string(bond_stiffness.size()) + " points, contact has " +
+                     std::to_string(p.size()));
+  std::vector<double> k(p.size(), 0.0);
+  estimate_stiffness(p, f, reference_normal, k);
+  factor_.assign(p.size(), 1.0);
+  for (std::size_t i = 0; i < k.size(); ++i)
+    if (k[i] > 0 && bond_stiffness[i] > 0) factor_[i] = std::min(1.0, opt_.stiffness_cap * bond_stiffness[i] / k[i]);
+}
+
+void TouchAwareContact::estimate_stiffness(const ContactPoints& p, const ContactFamilies& f,
+                                           std::span<const double> reference_normal, std::span<double> kappa) const {
   const std::size_t N = p.size();
   const double rc = rc_, rc2 = rc_ * rc_;
   // One body alone never touches another: its broken bonds' repulsion has the bond's own

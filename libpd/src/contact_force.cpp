@@ -6,6 +6,7 @@
 
 #include "parallel.hpp"
 #include "pd/simulation.hpp"
+#include "pd/stable_time_step.hpp"
 
 namespace pd {
 
@@ -39,6 +40,10 @@ ContactForce::ContactForce(const Simulation& sim, const ContactOptions& opt, Nor
       model_(opt, sim.horizon(), ContactBodies{sim.body_kind(), bond_pairs_}, reference_points(sim)),
       normals_(normals) {
   y_.assign(sim.points().x.size(), 0.0);
+  if (opt.stiffness_cap > 0)
+    model_.cap_stiffness(reference_points(sim), families(sim), sim.points().normal,
+                         bond_stiffness_density(sim.bonds(), sim.points().bulk_modulus, sim.horizon(),
+                                                sim.options().influence));
 }
 
 ContactPoints ContactForce::points(const Simulation& sim) const {

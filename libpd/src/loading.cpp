@@ -54,33 +54,93 @@ Measurement UniaxialTest::measure(bool with_elastic_energy) const {
   return m;
 }
 
+bool UniaxialTest::stop_now(StopReason& reason, bool after_ramp) {
+  const SolverState& s = sim_.state();
+  const PlatenReading r = boundary_->reading();
+  const double stress = 0.5 * (r.top_force + r.bottom_force) / boundary_->area();
+  const double strain = boundary_->approach(s.time) / boundary_->initial_height();
+  if (stress > state_.peak_stress) {
+    state_.peak_stress = stress;
+    state_.peak_strain = strain;
+    state_.peak_step = s.step;
+  }
+  if (strain >= options_.max_strain) {
+    reason = StopReason::max_strain;
+    return true;
+  }
+  if (options_.max_steps > 0 && s.step >= options_.max_steps) {
+    reason = StopReason::max_steps;
+    return true;
+  }
+  if (options_.stop_after_peak > 0 && sim_.options().damage && after_ramp &&
+      stress < options_.stop_after_peak * state_.peak_stress && sim_.broken_bonds() > 0) {
+    reason = StopReason::post_peak;
+    return true;
+  }
+  return false;
+}
+
 StopReason UniaxialTest::run(const std::function<bool(const Measurement&)>& observer) {
   for (;;) {
     sim_.step();
     const SolverState& s = sim_.state();
-    const PlatenReading r = boundary_->reading();
-    const double stress = 0.5 * (r.top_force + r.bottom_force) / boundary_->area();
-    const double strain = boundary_->approach(s.time) / boundary_->initial_height();
-    if (stress > state_.peak_stress) {
-      state_.peak_stress = stress;
-      state_.peak_strain = strain;
-      state_.peak_step = s.step;
-    }
     StopReason reason{};
-    bool stop = false;
-    if (strain >= options_.max_strain) {
-      stop = true;
-      reason = StopReason::max_strain;
-    } else if (options_.max_steps > 0 && s.step >= options_.max_steps) {
-      stop = true;
-      reason = StopReason::max_steps;
-    } else if (options_.stop_after_peak > 0 && sim_.options().damage &&
-               s.time > boundary_->ramp_time() && stress < options_.stop_after_peak * state_.peak_stress &&
-               sim_.broken_bonds() > 0) {
-      stop = true;
-      reason = StopReason::post_peak;
-    }
+    const bool stop = stop_now(reason, s.time > boundary_->ramp_time());
     if (observer && (stop || s.step % options_.history_every == 0)) {
+      if (!observer(measure(true)) && !stop) return StopReason::observer;
+    }
+    if (stop) return reason;
+  }
+}
+
+StopReason UniaxialTest::run_relaxation(const RelaxationOptions& ro,
+                                        const std::function<bool(const Measurement&)>& observer) {
+  if (!(ro.strain_increment > 0) || !std::isfinite(ro.strain_increment))
+    throw geom::InputError("relaxation: strain increment " + std::to_string(ro.strain_increment) +
+                           " must be positive (default 5e-5)");
+  const double H0 = boundary_->initial_height();
+  const double dd = ro.strain_increment * H0;
+  // The boundary's time at which the approach is d (approach is non-decreasing in t).
+  auto time_for = [&](double d) {
+    double lo = 0, hi = std::max(boundary_->ramp_time(), 1e-9);
+    while (boundary_->approach(hi) < d) lo = hi, hi *= 2;
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (boundary_->approach(mid) < d ? lo : hi) = mid;
+    }
+    return hi;
+  };
+  // The load step of the current state (0 at the start; a restart continues after it).
+  std::uint64_t k = static_cast<std::uint64_t>(std::llround(boundary_->approach(sim_.state().time) / dd));
+  std::uint64_t rows = 0;
+  for (;;) {
+    ++k;
+    const double t = time_for(static_cast<double>(k) * dd);
+    RelaxationResult r = sim_.relax(t, ro);
+    ++totals_.relaxations;
+    if (!r.converged) ++totals_.unconverged;
+    std::uint32_t cycles = 0;
+    while (sim_.options().damage) {
+      if (cycles == ro.max_break_cycles) {
+        ++totals_.capped_steps;
+        break;
+      }
+      if (sim_.break_bonds(t) == 0) break;
+      ++cycles;
+      ++totals_.break_cycles;
+      r = sim_.relax(t, ro);
+      ++totals_.relaxations;
+      if (!r.converged) ++totals_.unconverged;
+      // A failing sample may cascade through many cycles at one load step: the post-peak
+      // rule is checked after each (the peak itself only after the load step).
+      const PlatenReading now = boundary_->reading();
+      const double stress = 0.5 * (now.top_force + now.bottom_force) / boundary_->area();
+      if (options_.stop_after_peak > 0 && stress < options_.stop_after_peak * state_.peak_stress) break;
+    }
+    ++totals_.load_steps;
+    StopReason reason{};
+    const bool stop = stop_now(reason, true);
+    if (observer && (stop || ++rows % options_.history_every == 0)) {
       if (!observer(measure(true)) && !stop) return StopReason::observer;
     }
     if (stop) return reason;

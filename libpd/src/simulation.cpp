@@ -3,10 +3,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <string>
 
 #include "geom/error.hpp"
@@ -68,6 +70,19 @@ double ordered_sum(std::size_t n, F term) {
   for (double s : partial) total += s;
   return total;
 }
+
+// Adds the wall time since its construction to a phase timer when it goes out of scope.
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point t0_;
+};
 
 // A material s_c of 0 means unbreakable.
 double breakable(double s_c) { return s_c > 0 ? s_c : std::numeric_limits<double>::infinity(); }
@@ -286,6 +301,7 @@ void Simulation::add_external_force(std::shared_ptr<ExternalForce> force) {
     throw std::logic_error("Simulation::add_external_force: external forces must be added before "
                            "the time step is fixed (first step, time_step(), restore())");
   forces_.push_back(std::move(force));
+  times_.external.push_back(0.0);
   forces_current_ = false;
 }
 
@@ -322,6 +338,7 @@ void Simulation::finalize_time_step() {
   for (const auto& f : forces_) f->add_stiffness(*this, kappa);
   stable_dt_ = pd::stable_time_step(bonds_, points_.density, stable_bulk_modulus_, horizon_,
                                     options_.influence, kappa);
+  kappa_external_ = std::move(kappa);
   dt_ = options_.time_step > 0 ? options_.time_step : options_.safety_factor * stable_dt_;
   if (!(dt_ > 0) || !std::isfinite(dt_))
     throw geom::InputError("solver: no finite stable time step (no point has bonds or "
@@ -364,42 +381,49 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
   const bool vec = options_.vectorize;
   records_->visit(options_, [&](auto& rec, auto& coef) {
     using Real = std::decay_t<decltype(rec[0].x[0])>;
-    if constexpr (requires { coef[0].t[0]; }) {
-      detail::moment_pass(rec.data(), bonds_, rule, [&](std::size_t i, const double* M) {
-        const double m = P.weighted_volume[i];
-        double* E = &strain_[6 * i];
-        double t[6];
-        const auto c = lps::force_coefficients(P.bulk_modulus[i], P.shear_modulus[i],
-                                               lps::dilatation(M[0] + M[1] + M[2], m), m);
-        if (uses_affine_fit(i)) {
-          affine_lps_point_state(&affine_p_inv_[21 * i], M, P.bulk_modulus[i], P.shear_modulus[i],
-                                 c.b, E, t);
-          theta_[i] = E[0] + E[1] + E[2];
-        } else {
-          // Plain LPS (T = a I): surface_correction.hpp.
-          theta_[i] = lps::dilatation(M[0] + M[1] + M[2], m);
-          for (int q = 0; q < 6; ++q) {
-            t[q] = q < 3 ? c.a : 0.0;
-            E[q] = q < 3 ? theta_[i] / 3.0 : 0.0;
+    {
+      PhaseTimer timer(times_.bond_pass1);
+      if constexpr (requires { coef[0].t[0]; }) {
+        detail::moment_pass(rec.data(), bonds_, rule, [&](std::size_t i, const double* M) {
+          const double m = P.weighted_volume[i];
+          double* E = &strain_[6 * i];
+          double t[6];
+          const auto c = lps::force_coefficients(P.bulk_modulus[i], P.shear_modulus[i],
+                                                 lps::dilatation(M[0] + M[1] + M[2], m), m);
+          if (uses_affine_fit(i)) {
+            affine_lps_point_state(&affine_p_inv_[21 * i], M, P.bulk_modulus[i], P.shear_modulus[i],
+                                   c.b, E, t);
+            theta_[i] = E[0] + E[1] + E[2];
+          } else {
+            // Plain LPS (T = a I): surface_correction.hpp.
+            theta_[i] = lps::dilatation(M[0] + M[1] + M[2], m);
+            for (int q = 0; q < 6; ++q) {
+              t[q] = q < 3 ? c.a : 0.0;
+              E[q] = q < 3 ? theta_[i] / 3.0 : 0.0;
+            }
           }
-        }
-        for (int q = 0; q < 6; ++q) coef[i].t[q] = static_cast<Real>(t[q]);
-        coef[i].b = static_cast<Real>(c.b);
-      }, vec);
-    } else {
-      detail::dilatation_pass(rec.data(), bonds_, rule, [&](std::size_t i, const double* sum) {
-        theta_[i] = lps::dilatation(sum[0], P.weighted_volume[i]);
-        const auto c = lps::force_coefficients(P.bulk_modulus[i], P.shear_modulus[i], theta_[i],
-                                               P.weighted_volume[i]);
-        coef[i].a = static_cast<Real>(c.a);
-        coef[i].b = static_cast<Real>(c.b);
-      }, vec);
+          for (int q = 0; q < 6; ++q) coef[i].t[q] = static_cast<Real>(t[q]);
+          coef[i].b = static_cast<Real>(c.b);
+        }, vec);
+      } else {
+        detail::dilatation_pass(rec.data(), bonds_, rule, [&](std::size_t i, const double* sum) {
+          theta_[i] = lps::dilatation(sum[0], P.weighted_volume[i]);
+          const auto c = lps::force_coefficients(P.bulk_modulus[i], P.shear_modulus[i], theta_[i],
+                                                 P.weighted_volume[i]);
+          coef[i].a = static_cast<Real>(c.a);
+          coef[i].b = static_cast<Real>(c.b);
+        }, vec);
+      }
     }
+    PhaseTimer timer(times_.bond_pass2);
     detail::force_pass(rec.data(), coef.data(), bonds_, f_internal_, vec);
   });
 
   std::fill(f_external_.begin(), f_external_.end(), 0.0);
-  for (const auto& f : forces_) f->add_forces(*this, ForceEvaluation{time, dt}, f_external_);
+  for (std::size_t k = 0; k < forces_.size(); ++k) {
+    PhaseTimer timer(times_.external[k]);
+    forces_[k]->add_forces(*this, ForceEvaluation{time, dt}, f_external_);
+  }
   forces_current_ = true;
 }
 
@@ -420,6 +444,7 @@ void Simulation::step() {
   double* u = state_.u.data();
   double* v = state_.v.data();
   double* a = state_.a.data();
+  std::optional<PhaseTimer> timer(std::in_place, times_.integration);
   // Kick, drift and the records' displacements in one sweep (one barrier).
   records_->visit(options_, [&](auto& rec, auto&) {
     using Real = std::decay_t<decltype(rec[0].x[0])>;
@@ -435,7 +460,9 @@ void Simulation::step() {
   // t from the step count, not accumulated, so that a restart reproduces it exactly.
   state_.time = static_cast<double>(state_.step) * dt;
   if (!motions_.empty()) impose_motion(static_cast<double>(state_.step - 1) * dt, state_.time, dt);
+  timer.reset();
   evaluate(state_.time, dt, true, false);
+  timer.emplace(times_.integration);
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i)
     for (std::size_t k = 3 * i; k < 3 * i + 3; ++k) {
@@ -447,6 +474,115 @@ void Simulation::step() {
     for (std::uint32_t i : m->points())
       for (int c = 0; c < 3; ++c) v[3 * i + c] = vel[c];
   }
+}
+
+std::size_t Simulation::break_bonds(double time) {
+  finalize_time_step();
+  const std::size_t before = broken_bonds();
+  evaluate(time, 0.0, true, true);
+  const std::size_t N = points_.size();
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
+      state_.a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+  return broken_bonds() - before;
+}
+
+RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+    throw geom::InputError("relaxation: tolerance " + num(o.tolerance) + " must be positive (default 1e-4)");
+  if (!(o.safety_factor > 0 && o.safety_factor <= 1))
+    throw geom::InputError("relaxation: safety factor " + num(o.safety_factor) + " must be in (0, 1] (default 0.7)");
+  if (!std::isfinite(time)) throw geom::InputError("relaxation: the loading time must be finite");
+  finalize_time_step();
+  const std::size_t N = points_.size();
+  const SolverPoints& P = points_;
+  double* u = state_.u.data();
+  double* v = state_.v.data();
+  // Fictitious density from the stable-step stiffness of the bonds intact now.
+  std::vector<double> lambda =
+      bond_stiffness_density(bonds_, stable_bulk_modulus_, horizon_, options_.influence);
+  const double scale = 1.0 / (2.0 * o.safety_factor * o.safety_factor);
+  for (std::size_t i = 0; i < N; ++i) lambda[i] = (lambda[i] + kappa_external_[i]) * scale;
+  // Prescribed points sit at their motion's displacement at `time`, at rest; points without
+  // any stiffness (λ = 0) stay where they are.
+  std::vector<std::uint8_t> held(N, 0);
+  for (std::size_t i = 0; i < N; ++i) held[i] = lambda[i] > 0 ? 0 : 1;
+  std::fill(state_.v.begin(), state_.v.end(), 0.0);
+  for (const auto& m : motions_) {
+    const auto d = m->displacement(time);
+    for (std::uint32_t i : m->points()) {
+      held[i] = 1;
+      for (int c = 0; c < 3; ++c) u[3 * i + c] = d[c];
+    }
+  }
+  state_.time = time;
+  evaluate(time, 0.0, false, true);
+
+  std::vector<double> F(3 * N), F_prev(3 * N, 0.0);
+  RelaxationResult res;
+  for (std::uint64_t n = 0;; ++n) {
+    // Residual force density F (zero at held points) and the convergence measure.
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+    for (std::size_t i = 0; i < N; ++i)
+      for (std::size_t k = 3 * i; k < 3 * i + 3; ++k) F[k] = held[i] ? 0.0 : f_internal_[k] + f_external_[k];
+    const double r2 = ordered_sum(N, [&](std::size_t i) {
+      const double V = P.volume[i];
+      return V * V * (F[3 * i] * F[3 * i] + F[3 * i + 1] * F[3 * i + 1] + F[3 * i + 2] * F[3 * i + 2]);
+    });
+    const double f2 = ordered_sum(N, [&](std::size_t i) {
+      if (held[i]) return 0.0;
+      const double V = P.volume[i];
+      const double* f = &f_internal_[3 * i];
+      return V * V * (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    });
+    res.residual = f2 > 0 ? std::sqrt(r2 / f2) : (r2 > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+    if (res.residual <= o.tolerance) {
+      res.converged = true;
+      break;
+    }
+    if (n == o.max_iterations) break;
+    {
+      PhaseTimer timer(times_.integration);
+      // Damping from the local Rayleigh quotient (Kilic & Madenci 2010, eqs. 20–21): only the
+      // components that moved in the last iteration enter ¹K.
+      double c = 0;
+      if (n > 0) {
+        const double num_k = ordered_sum(N, [&](std::size_t i) {
+          double s = 0;
+          for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
+            if (v[k] != 0) s += u[k] * u[k] * (-(F[k] - F_prev[k]) / (lambda[i] * v[k]));
+          return s;
+        });
+        const double den = ordered_sum(N, [&](std::size_t i) {
+          return u[3 * i] * u[3 * i] + u[3 * i + 1] * u[3 * i + 1] + u[3 * i + 2] * u[3 * i + 2];
+        });
+        if (num_k > 0 && den > 0) c = std::min(1.9, 2.0 * std::sqrt(num_k / den));
+      }
+      const bool first = n == 0;
+      records_->visit(options_, [&](auto& rec, auto&) {
+        using Real = std::decay_t<decltype(rec[0].x[0])>;
+  #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+        for (std::size_t i = 0; i < N; ++i) {
+          if (held[i]) continue;
+          for (std::size_t k = 3 * i; k < 3 * i + 3; ++k) {
+            v[k] = first ? F[k] / (2.0 * lambda[i]) : ((2.0 - c) * v[k] + 2.0 * F[k] / lambda[i]) / (2.0 + c);
+            u[k] += v[k];
+            rec[i].u[k - 3 * i] = static_cast<Real>(u[k]);
+          }
+        }
+      });
+      F.swap(F_prev);
+      state_.step += 1;
+      res.iterations += 1;
+    }
+    evaluate(time, 1.0, o.break_in_iterations && options_.damage, false);
+  }
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
+      state_.a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+  return res;
 }
 
 double Simulation::kinetic_energy() const {
@@ -462,6 +598,7 @@ std::vector<double> Simulation::strain_energy_density() {
   if (!forces_current_) compute_forces();
   const std::size_t N = points_.size();
   const SolverPoints& P = points_;
+  PhaseTimer timer(times_.energy);
   std::vector<double> res(N, 0.0);
   const bool affine = options_.surface_correction == SurfaceCorrection::affine;
   records_->visit(options_, [&](auto& rec, auto& coef) {

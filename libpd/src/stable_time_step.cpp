@@ -10,21 +10,34 @@
 
 namespace pd {
 
-double stable_time_step(const Bonds& bonds, std::span<const double> density,
-                        std::span<const double> bulk_modulus, double horizon, Influence omega,
-                        std::span<const double> extra_stiffness) {
+std::vector<double> bond_stiffness_density(const Bonds& bonds, std::span<const double> bulk_modulus,
+                                           double horizon, Influence omega) {
   const std::size_t N = bonds.points();
   const double d4 = std::pow(horizon, 4);
-  std::vector<double> dt(N, std::numeric_limits<double>::infinity());
+  std::vector<double> k(N, 0.0);
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i) {
     // DESIGN §3.5: Σ_j V'_j c_b/|ξ|, c_b = 18K/(πδ⁴).
     const double cb = 18.0 * bulk_modulus[i] / (std::numbers::pi * d4);
     double kappa = 0;
-    for (std::uint64_t k = bonds.offset[i]; k < bonds.offset[i] + bonds.intact_count[i]; ++k) {
-      const double len = bonds.xi_len[k];
-      kappa += bonds.weight[k] / influence(omega, len, horizon) * cb / len;
+    for (std::uint64_t e = bonds.offset[i]; e < bonds.offset[i] + bonds.intact_count[i]; ++e) {
+      const double len = bonds.xi_len[e];
+      kappa += bonds.weight[e] / influence(omega, len, horizon) * cb / len;
     }
+    k[i] = kappa;
+  }
+  return k;
+}
+
+double stable_time_step(const Bonds& bonds, std::span<const double> density,
+                        std::span<const double> bulk_modulus, double horizon, Influence omega,
+                        std::span<const double> extra_stiffness) {
+  const std::size_t N = bonds.points();
+  const std::vector<double> k = bond_stiffness_density(bonds, bulk_modulus, horizon, omega);
+  std::vector<double> dt(N, std::numeric_limits<double>::infinity());
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i) {
+    double kappa = k[i];
     if (!extra_stiffness.empty()) kappa += extra_stiffness[i];
     if (kappa > 0) dt[i] = std::sqrt(2.0 * density[i] / kappa);
   }

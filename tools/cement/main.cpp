@@ -43,6 +43,11 @@ int main(int argc, char** argv) {
                  "cement points: tet (one per Mesh_3 tetrahedron, as mesh2points) or lattice")
       ->check(CLI::IsMember({"tet", "lattice"}))
       ->capture_default_str();
+  app.add_option("--rock-method", opt.rock_method,
+                 "points of the rock pieces cut by the sample cylinder: tet or lattice (whole rocks keep "
+                 "the packing's points)")
+      ->check(CLI::IsMember({"tet", "lattice"}))
+      ->capture_default_str();
   app.add_option("--min-point-distance", opt.min_point_distance,
                  "remove cement points closer than this x --spacing to a rock point, keeping the "
                  "cement's volume (0 = none) [-]")

@@ -10,7 +10,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
-  std::string input, output, restart, influence = "unit", correction = "none", precision = "single";
+  std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
+              integrator = "verlet";
   pd::CompressionOptions opt;
   bool no_damage = false, no_partial = false, no_filter = false, no_contact = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
@@ -20,6 +21,23 @@ int main(int argc, char** argv) {
                             "used; stopping rules and checkpoint options may change)");
   in->excludes(rs);
   app.add_option("--strain-rate", opt.strain_rate, "loading strain rate [1/s]")->capture_default_str();
+  app.add_option("--integrator", integrator,
+                 "verlet: explicit dynamics at the strain rate; adr: quasi-static load steps relaxed by "
+                 "adaptive dynamic relaxation (Kilic & Madenci 2010; docs/solver.md)")
+      ->check(CLI::IsMember({"verlet", "adr"}))
+      ->capture_default_str();
+  app.add_option("--adr-strain-increment", opt.relaxation.strain_increment, "adr: strain per load step [-]")
+      ->capture_default_str();
+  app.add_option("--adr-tolerance", opt.relaxation.tolerance,
+                 "adr: converged when |residual force| <= this x |internal force| [-]")
+      ->capture_default_str();
+  app.add_option("--adr-max-iterations", opt.relaxation.max_iterations, "adr: iterations per relaxation at most")
+      ->capture_default_str();
+  app.add_flag("--adr-break-in-iterations", opt.relaxation.break_in_iterations,
+               "adr: also break bonds inside the relaxation iterations (Kilic & Madenci's scheme)");
+  app.add_option("--adr-max-break-cycles", opt.relaxation.max_break_cycles,
+                 "adr: relax-break cycles per load step at most")
+      ->capture_default_str();
   app.add_option("--max-strain", opt.max_strain, "stop at this axial strain [-]")->capture_default_str();
   app.add_option("--steps", opt.max_steps, "stop after this many steps (0 = no limit)")->capture_default_str();
   app.add_option("--stop-after-peak", opt.stop_after_peak,
@@ -36,6 +54,10 @@ int main(int argc, char** argv) {
   app.add_option("--contact-radius", opt.contact.contact_radius,
                  "contact neighbourhood radius r_c [m] (0: 1.5 x point spacing; the paper: the horizon, "
                  "much stiffer and slower, docs/contact.md)")
+      ->capture_default_str();
+  app.add_option("--contact-stiffness-cap", opt.contact.stiffness_cap,
+                 "cap each contact's stiffness at this multiple of the points' PD bond stiffness, so that "
+                 "stiff contacts of a small horizon do not cut the time step (0 = no cap; docs/profile.md)")
       ->capture_default_str();
   app.add_flag("--no-contact", no_contact,
                "no contact between bodies nor repulsion across broken bonds (rigid platens only)");
@@ -79,6 +101,7 @@ int main(int argc, char** argv) {
   return cli::run(app, common, argc, argv, [&] {
     if (input.empty() && restart.empty())
       throw geom::InputError("give a sample.h5, or --restart CHECKPOINT");
+    opt.integrator = integrator == "adr" ? pd::Integrator::adr : pd::Integrator::verlet;
     opt.solver.damage = !no_damage;
     opt.solver.partial_volumes = !no_partial;
     opt.bond_filter = !no_filter;
@@ -118,5 +141,24 @@ int main(int argc, char** argv) {
                   s.time_step, s.peak_stress / 1e6, s.peak_strain, pd::to_string(s.reason),
                   s.loop_wall_time, s.bond_updates_per_second / 1e6, s.peak_memory / 1e6);
     bar.finish(line);
+    if (!common.quiet) {
+      const pd::LoopTimes& t = s.loop_times;
+      const double total = t.bonds + t.contact + t.platens + t.integration + t.energy + t.output + t.other;
+      auto pc = [&](double v) { return total > 0 ? 100.0 * v / total : 0.0; };
+      std::fprintf(stderr,
+                   "pdsolve: loop time by phase: bonds %.1f s (%.0f %%), contact %.1f s (%.0f %%), platens %.1f s "
+                   "(%.0f %%), integration %.1f s (%.0f %%), history energy %.1f s (%.0f %%), output %.1f s "
+                   "(%.0f %%), other %.1f s (%.0f %%); setup %.1f s\n",
+                   t.bonds, pc(t.bonds), t.contact, pc(t.contact), t.platens, pc(t.platens), t.integration,
+                   pc(t.integration), t.energy, pc(t.energy), t.output, pc(t.output), t.other, pc(t.other),
+                   s.setup_wall_time);
+      if (opt.integrator == pd::Integrator::adr || s.relaxation.load_steps > 0)
+        std::fprintf(stderr,
+                     "pdsolve: adr: %llu load steps, %llu relaxations (%llu unconverged), %llu break cycles\n",
+                     static_cast<unsigned long long>(s.relaxation.load_steps),
+                     static_cast<unsigned long long>(s.relaxation.relaxations),
+                     static_cast<unsigned long long>(s.relaxation.unconverged),
+                     static_cast<unsigned long long>(s.relaxation.break_cycles));
+    }
   });
 }

@@ -21,6 +21,10 @@ struct CementSampleOptions {
   bool truncate = true;          ///< false: keep the whole packing (D, H from the mould and the rocks)
   double spacing = 0.003;        ///< point spacing of re-discretised rocks and of the cement [m]
   std::string cement_method = "tet";  ///< tet (as mesh2points) | lattice
+  /// Points of the rock pieces cut by the cylinder (whole rocks keep the packing's points):
+  /// tet (as mesh2points' default) | lattice (use it with a lattice packing, so that δ/h is
+  /// the same in every body).
+  std::string rock_method = "tet";
   int cylinder_segments = 128;   ///< sides of the sample cylinder's mesh
   /// Rock pieces of a truncation below this volume are dropped (slivers of rocks that touch
   /// the cylinder) [m³].

@@ -14,10 +14,20 @@
 
 namespace pd {
 
+/// How the run advances (pdsolve --integrator).
+enum class Integrator {
+  verlet,  ///< explicit velocity Verlet at the physical strain rate (DESIGN §3.5)
+  adr,     ///< quasi-static load steps, each relaxed by adaptive dynamic relaxation
+};
+
 /// Everything that defines a run. Stored in checkpoints, so that a restart continues the
 /// same run whatever its command line says (apart from the stopping rules and outputs).
 struct CompressionOptions {
   SolverOptions solver;
+  Integrator integrator = Integrator::verlet;
+  /// The quasi-static path's options (integrator adr); its strain is then the platen
+  /// approach of the load steps, and ε̇ only maps it to the boundary's time.
+  RelaxationOptions relaxation;
   double strain_rate = 0.01;     ///< ε̇ [1/s] (paper §5.1)
   double friction = 0.5;         ///< platen–sample Coulomb μ (rigid planes or platen bodies)
   /// Touch-aware contact between the bodies (DESIGN §3.4); its platen_friction is `friction`.
@@ -28,11 +38,12 @@ struct CompressionOptions {
   double max_strain = 0.01;      ///< stop at this strain (--max-strain)
   std::uint64_t max_steps = 0;   ///< stop after this many steps; 0: no limit (--steps)
   double stop_after_peak = 0.7;  ///< stop when σ < this × peak after the peak; 0: never
-  std::uint64_t history_every = 0;  ///< steps per /history row; 0: ≈ 2000 rows per run
-  std::uint64_t output_every = 0;   ///< steps per frame; 0: ≈ 20 frames per run
+  /// steps (adr: load steps) per /history row; 0: ≈ 2000 rows per run (adr: every load step)
+  std::uint64_t history_every = 0;
+  std::uint64_t output_every = 0;   ///< steps (adr: load steps) per frame; 0: ≈ 20 frames per run
   bool bond_filter = true;       ///< no bond through void (Embree segment query, DESIGN §3.3)
   std::string checkpoint;        ///< checkpoint file; "" = "<output>.ckpt.h5"
-  std::uint64_t checkpoint_every = 0;  ///< steps between checkpoints; 0: by time only
+  std::uint64_t checkpoint_every = 0;  ///< steps (adr: load steps) between checkpoints; 0: by time only
   double checkpoint_minutes = 10;      ///< wall minutes between checkpoints; 0: by steps only
   bool keep_checkpoint = false;  ///< keep the checkpoint after a finished run
 };
@@ -44,15 +55,28 @@ struct CompressionProgress {
   double done = 0;         ///< estimated fraction of the run done, in [0, 1]
 };
 
+/// Where the wall time of the stepping loop went [s] (this session; docs/profile.md).
+struct LoopTimes {
+  double bonds = 0;        ///< both bond passes: extensions, breaking, θ, internal force
+  double contact = 0;      ///< touch-aware contact (search, forces, repulsion; body platens)
+  double platens = 0;      ///< rigid platens
+  double integration = 0;  ///< kicks, drift, prescribed motions
+  double energy = 0;       ///< the strain-energy pass of each /history row
+  double output = 0;       ///< frames and checkpoints
+  double other = 0;        ///< the rest: measurements, stopping rules, progress
+};
+
 /// What a finished run did.
 struct CompressionSummary {
   std::size_t points = 0;
   std::size_t bonds = 0;             ///< directed bonds (each pair twice) at the start
-  std::uint64_t steps = 0;
-  double time_step = 0;              ///< Δt [s]
+  std::uint64_t steps = 0;           ///< steps (adr: relaxation iterations)
+  double time_step = 0;              ///< Δt [s] (adr: the explicit step it would have had)
+  RelaxationTotals relaxation;       ///< adr: load steps, relaxations, unconverged ones (this session)
   double loop_wall_time = 0;         ///< wall time of the stepping loop [s] (this session)
   double bond_updates_per_second = 0;  ///< Σ intact directed bonds per step / loop wall time
   double setup_wall_time = 0;        ///< bonds, filter, setup [s]
+  LoopTimes loop_times;              ///< the loop's wall time by phase (this session)
   double peak_memory = 0;            ///< resident set high-water mark [bytes]
   double peak_stress = 0;            ///< [Pa]
   double peak_strain = 0;

@@ -47,6 +47,12 @@ struct ContactOptions {
   /// through each other; Peridigm issue #96).
   bool repulsion = true;
   ContactDistribution distribution = ContactDistribution::direct;
+  /// Cap on the contact stiffness, as a multiple of the points' own PD bond stiffness
+  /// (TouchAwareContact::cap_stiffness): with a small horizon (c = 18 s/(π δ⁴) grows as δ⁻⁴)
+  /// or fine points the paper's s makes contacts far stiffer than the solids they join, and
+  /// the stable step shrinks with them. Then the step stays ≥ 1/√(1 + cap) of the PD one.
+  /// 0: no cap (the paper's s everywhere). `direct` distribution only.
+  double stiffness_cap = 0;
 };
 
 /// The points as the contact model sees them (structure of arrays, N points, one order).
@@ -166,6 +172,17 @@ class TouchAwareContact {
   void add_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
                      std::span<double> kappa) const;
 
+  /// Applies ContactOptions::stiffness_cap: λ_i = min(1, cap · k_i / κ_i), κ_i the estimate
+  /// of add_stiffness and k_i the point's bond stiffness density; a contact (i, j*) then uses
+  /// c · min(λ_i, λ_j*), and add_stiffness reports λ_i κ_i. Call once, before the first
+  /// evaluation; does nothing when the cap is 0.
+  /// @param[in] p, f, reference_normal  as add_stiffness
+  /// @param[in] bond_stiffness  #N k_i [N/m⁴] (bond_stiffness_density)
+  void cap_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
+                     std::span<const double> bond_stiffness);
+  /// #N λ_i of cap_stiffness (empty: no cap).
+  std::span<const double> stiffness_factor() const { return factor_; }
+
   /// The friction springs: per point kSlots slots of (t_x, t_y, t_z [N], partner body or −1),
   /// #N × kSlots × 4, fixed size. A slot belongs to the contact of the point with one body.
   std::span<double> history() { return springs_; }
@@ -195,6 +212,9 @@ class TouchAwareContact {
     double n[3] = {0, 0, 0};    // unit normal, outward of A at i
   };
   void search(const ContactPoints& p, const ContactFamilies& f);
+  // add_stiffness without the cap
+  void estimate_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
+                          std::span<double> kappa) const;
   bool needs_search(const ContactPoints& p, const ContactFamilies& f) const;
   bool bondable(int a, int b) const;
   double mu(int a, int b) const;
@@ -234,6 +254,7 @@ class TouchAwareContact {
   std::vector<std::uint32_t> loaded_;
   std::vector<std::uint8_t> loaded_mark_;
   std::vector<double> springs_;
+  std::vector<double> factor_;  // #N λ_i of the stiffness cap; empty: none
   ContactStats stats_;
 };
 

@@ -59,6 +59,19 @@ class UniaxialTest {
   ///                  (it may save frames or checkpoints); empty: none
   StopReason run(const std::function<bool(const Measurement&)>& observer = {});
 
+  /// Quasi-static loading by load steps (pdsolve --integrator adr): step k moves the platens
+  /// to the approach k · strain_increment · H₀ (the boundary's time for it, found by
+  /// bisection of approach(t)), relaxes the sample (Simulation::relax), breaks the bonds past
+  /// s_c and relaxes again until none breaks (at most max_break_cycles times), then measures.
+  /// The stopping rules are those of run() (max_steps counts relaxation iterations; the
+  /// post-peak rule needs a broken bond, not the ramp's end); the observer sees every
+  /// history_every-th load step and the last. Continues after the load step of the current
+  /// state (a restart).
+  StopReason run_relaxation(const RelaxationOptions& relaxation,
+                            const std::function<bool(const Measurement&)>& observer = {});
+  /// Totals of run_relaxation so far (this object).
+  const RelaxationTotals& relaxation_totals() const { return totals_; }
+
   /// The measurement at the current state.
   /// @param with_elastic_energy  false: skip the extra bond pass (elastic_energy = NaN)
   Measurement measure(bool with_elastic_energy = true) const;
@@ -74,8 +87,12 @@ class UniaxialTest {
  private:
   Simulation& sim_;
   std::shared_ptr<LoadingBoundary> boundary_;
+  // Tracks the peak and applies the stopping rules after a step or load step.
+  bool stop_now(StopReason& reason, bool after_ramp);
+
   UniaxialOptions options_;
   UniaxialState state_;
+  RelaxationTotals totals_;
 };
 
 }  // namespace pd

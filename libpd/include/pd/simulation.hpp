@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pd/bonds.hpp"
+#include "pd/dynamic_relaxation.hpp"
 #include "pd/external_force.hpp"
 #include "pd/influence.hpp"
 #include "pd/model.hpp"
@@ -91,6 +92,17 @@ struct SolverSnapshot {
   std::uint64_t topology_hash = 0;
 };
 
+/// Wall time spent in each phase of the simulation's work so far [s] (for profiles: the run
+/// summary reports them, docs/profile.md). Not part of the state: a restore does not set it.
+struct PhaseTimes {
+  /// pass 1 of the bond loop: extensions, bond breaking (DESIGN §3.2), θ and coefficients
+  double bond_pass1 = 0;
+  double bond_pass2 = 0;   ///< pass 2: the internal force density (DESIGN §3.1)
+  double energy = 0;       ///< strain-energy passes (elastic_energy, strain_energy_density)
+  double integration = 0;  ///< kicks, drift, records' displacements, prescribed motions
+  std::vector<double> external;  ///< add_forces of each external force, in the order added
+};
+
 class Simulation {
  public:
   /// Sets up points (internal Morton order), bonds (DESIGN §3.3), bond types and critical
@@ -122,6 +134,21 @@ class Simulation {
   /// Evaluates bond breaking, forces and accelerations at the current state without
   /// advancing it (used once before the first step, and after set_displacement).
   void compute_forces();
+
+  /// Relaxes the state to static equilibrium with the loading frozen at `time` (external
+  /// forces and prescribed motions see t = time) by adaptive dynamic relaxation (Kilic &
+  /// Madenci 2010): fictitious diagonal density λ_i = k_i/(2 safety²) from the stable-step
+  /// stiffness, unit fictitious step, and at each iteration n the damping
+  /// c = 2 sqrt(uᵀ¹K u / uᵀu), ¹K_ii = −(F_i^n − F_i^{n−1})/(λ_i v_i^{n−½}) (the local Rayleigh
+  /// quotient), v^{n+½} = ((2 − c) v^{n−½} + 2 F^n/λ)/(2 + c), u^{n+1} = u^n + v^{n+½}, starting
+  /// from rest (v^{½} = F⁰/(2λ)). No bond breaks (unless options.break_in_iterations); each iteration is one force evaluation and
+  /// counts as a step; state().time becomes `time`. Friction springs advance with the
+  /// fictitious slip (v times the unit step).
+  /// @throws geom::InputError for bad options
+  RelaxationResult relax(double time, const RelaxationOptions& options);
+  /// Breaks the bonds stretched past s_c at the current state (DESIGN §3.2), with the loading
+  /// at `time`, and re-evaluates the forces. @return bonds broken (pairs)
+  std::size_t break_bonds(double time);
 
   /// Δt [s]; fixed by the first step (or time_step()) from the options and external forces.
   double time_step();
@@ -167,6 +194,9 @@ class Simulation {
   /// A per-point array (internal order, `components` values per point) in input order.
   std::vector<double> to_input_order(std::span<const double> internal, int components) const;
 
+  /// Wall time of each phase so far (steps, force evaluations, energies).
+  const PhaseTimes& phase_times() const { return times_; }
+
   SolverSnapshot snapshot() const;
   /// Continues from a snapshot of this simulation (same model, options, forces).
   /// @throws geom::InputError if the snapshot does not fit (sizes, bonds, Δt)
@@ -199,10 +229,12 @@ class Simulation {
   std::vector<std::uint8_t> affine_lps_mode_;  // #N 1: plain LPS in the affine model
   std::vector<double> affine_p_inv_;           // #N×21
   std::vector<double> strain_;                 // #N×6 reference strain of each point
+  std::vector<double> kappa_external_;  // #N external stiffness densities of the stable step
   double stable_dt_ = 0;
   double dt_ = 0;
   bool dt_fixed_ = false;
   bool forces_current_ = false;
+  PhaseTimes times_;
 };
 
 }  // namespace pd

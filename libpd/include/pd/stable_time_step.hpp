@@ -2,11 +2,23 @@
 /// @file stable_time_step.hpp
 /// Explicit stable time step of DESIGN.md §3.5.
 #include <span>
+#include <vector>
 
 #include "pd/bonds.hpp"
 #include "pd/influence.hpp"
 
 namespace pd {
+
+/// Stiffness density of each point's intact bonds by the PD estimate of DESIGN §3.5,
+/// k_i = Σ_j V'_j c_b/|ξ_ij|, c_b = 18 K_i/(π δ⁴) [N/m⁴]: what the stable step, the contact's
+/// stiffness cap and the fictitious density of dynamic relaxation are measured against.
+/// @param[in] bonds         bonds (broken ones do not count)
+/// @param[in] bulk_modulus  #N K_i [Pa]
+/// @param[in] horizon       δ [m]
+/// @param[in] influence     the ω folded into bonds.weight
+/// @return #N k_i [N/m⁴]
+std::vector<double> bond_stiffness_density(const Bonds& bonds, std::span<const double> bulk_modulus,
+                                           double horizon, Influence influence);
 
 /// Largest stable step of velocity Verlet by the PD estimate (Silling & Askari 2005),
 /// Δt_i = sqrt(2ρ_i / (Σ_j V'_j c_b/|ξ_ij| + κ_i)), c_b = 18 K_i/(π δ⁴), minimised over the

@@ -1,0 +1,121 @@
+// Adaptive dynamic relaxation (pdsolve --integrator adr, docs/solver.md §5) against explicit
+// velocity-Verlet runs of the same pure-cement cylinder between rigid platens.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "pd/contact_force.hpp"
+#include "pd/curve_analysis.hpp"
+#include "pd/loading.hpp"
+#include "pd/platens.hpp"
+#include "pd/simulation.hpp"
+#include "pd_fixtures.hpp"
+
+namespace {
+
+struct Curve {
+  std::vector<double> strain, stress;
+  pd::StopReason reason{};
+  std::uint64_t steps = 0;
+};
+
+// The cylinder D 50 × H 100 mm at spacing h, δ = `horizon`, loaded by rigid platens (μ 0.5).
+// rate > 0: explicit at that ε̇ with the default ramp; rate = 0: ADR with `adr`.
+Curve compress(double h, double horizon, double s_c, bool damage, double max_strain, double rate,
+               const pd::RelaxationOptions& adr = {}) {
+  const double D = 0.05, H = 0.1;
+  pd::Model model = test::cylinder_sample(D, H, h, test::cement(horizon, s_c));
+  pd::SolverOptions so;
+  so.damage = damage;
+  pd::Simulation sim(model, so);
+  // As pdsolve: the contact (here only the repulsion across broken bonds acts) before the
+  // platens.
+  pd::ContactOptions co;
+  co.platen_friction = 0.5;
+  sim.add_external_force(std::make_shared<pd::ContactForce>(sim, co));
+  pd::RigidPlatenOptions po = pd::rigid_platen_options(*model.sample);
+  po.strain_rate = rate > 0 ? rate : 0.01;
+  auto platens = std::make_shared<pd::RigidPlatens>(sim, po);
+  pd::UniaxialOptions uo;
+  uo.max_strain = max_strain;
+  uo.history_every = 1;
+  pd::UniaxialTest test(sim, platens, uo);
+  Curve c;
+  auto observe = [&](const pd::Measurement& m) {
+    c.strain.push_back(m.strain);
+    c.stress.push_back(m.stress);
+    return true;
+  };
+  c.reason = rate > 0 ? test.run(observe) : test.run_relaxation(adr, observe);
+  c.steps = sim.state().step;
+  return c;
+}
+
+// Least-squares slope of σ(ε) over a ≤ ε ≤ b.
+double slope(const Curve& c, double a, double b) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < c.strain.size(); ++k) {
+    const double x = c.strain[k], y = c.stress[k];
+    if (x < a || x > b) continue;
+    n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// Elastic (no damage), h = 5 mm, δ = 3h: the slope of four ADR load steps against the explicit
+// run's (ε̇ = 1/s, fitted past the ramp). Measured −1.7 % (explicit 22.58 GPa, ADR 22.2 GPa),
+// within the 2 %.
+TEST(DynamicRelaxation, ElasticModulusMatchesExplicit) {
+  test::ScopedThreads threads(1);
+  const double h = 5e-3;
+  pd::RelaxationOptions adr;
+  adr.strain_increment = 1e-4;
+  const Curve e = compress(h, 3 * h, 0, false, 4e-4, 1.0);
+  const Curve a = compress(h, 3 * h, 0, false, 4e-4, 0.0, adr);
+  const double E_explicit = slope(e, 1e-4, 4e-4), E_adr = slope(a, 1e-4, 4e-4);
+  std::printf("elastic cylinder h = 5 mm: E explicit %.4g GPa (%llu steps), ADR %.4g GPa (%zu load steps, %llu "
+              "iterations)\n",
+              E_explicit / 1e9, static_cast<unsigned long long>(e.steps), E_adr / 1e9, a.strain.size(),
+              static_cast<unsigned long long>(a.steps));
+  ASSERT_EQ(a.strain.size(), 4u);
+  EXPECT_NEAR(E_adr / E_explicit, 1.0, 0.02);
+  // Nearly a line through the origin: the secant σ/ε falls by 1.3 % from the first load step to
+  // the fourth (measured; the platens' stick springs hold the slip of the relaxation path).
+  for (std::size_t k = 0; k < a.strain.size(); ++k) EXPECT_NEAR(a.stress[k] / a.strain[k] / E_adr, 1.0, 0.03);
+}
+
+// The pipelines' calibrated cylinder (lattice ≈ 3.3 mm, δ 10 mm, s_c 1.2325e-3) to failure:
+// ADR (both breaking schemes) against the explicit run at ε̇ = 1/s — the slowest rate this
+// test can afford (≈ 8,000 steps; the paper's 0.01/s is ≈ 800,000: docs/solver.md §5 gives
+// the slower explicit runs measured by hand). E agrees within 2 %. UCS does not: quasi-static
+// breaking between relaxations gives +13 %, breaking inside the iterations +6 % (measured
+// 2026-12-12); explicit dynamics sheds a broken bond's load as a stress wave that overloads
+// its neighbours whatever the loading rate, and static relaxation does not. The bounds below
+// pin the measured differences (with ≈ 2 % of room for the fracture path's scatter).
+TEST(DynamicRelaxationValidation, CementCylinderAgainstExplicit) {
+  test::ScopedThreads threads(1);
+  // 30 layers in H (the fixture's platens sit at z = 0 and H; 3.3 mm would leave a 1 mm gap).
+  const double h = 0.1 / 30, delta = 0.01, s_c = 1.2325e-3;
+  pd::RelaxationOptions adr;
+  adr.strain_increment = 1e-4;
+  adr.break_in_iterations = true;
+  const Curve e = compress(h, delta, s_c, true, 8e-3, 1.0);
+  const Curve a = compress(h, delta, s_c, true, 8e-3, 0.0, adr);
+  std::printf("explicit: %zu rows (%s), ADR: %zu rows (%s)\n", e.stress.size(), pd::to_string(e.reason),
+              a.stress.size(), pd::to_string(a.reason));
+  const pd::CurveAnalysis ce = pd::analyse_curve(e.strain, e.stress);
+  const pd::CurveAnalysis ca = pd::analyse_curve(a.strain, a.stress);
+  std::printf("cement cylinder: explicit 1/s UCS %.2f MPa E %.4g GPa (%llu steps); ADR (break in iterations) "
+              "UCS %.2f MPa E %.4g GPa (%llu iterations)\n",
+              ce.ucs / 1e6, ce.youngs_modulus / 1e9, static_cast<unsigned long long>(e.steps), ca.ucs / 1e6,
+              ca.youngs_modulus / 1e9, static_cast<unsigned long long>(a.steps));
+  EXPECT_EQ(a.reason, pd::StopReason::post_peak);
+  EXPECT_NEAR(ca.youngs_modulus / ce.youngs_modulus, 1.0, 0.02);
+  EXPECT_GT(ca.ucs / ce.ucs, 1.0);
+  EXPECT_LT(ca.ucs / ce.ucs, 1.08);
+}
+
+}  // namespace
