@@ -40,6 +40,19 @@ if command -v h5diff >/dev/null; then
     h5dump -a "/history/$a" r1.h5 >/dev/null 2>&1 || fail "summary attribute /history@$a missing"
   done
   h5dump -a /stage r1.h5 | grep -q '"result"' || fail "r1.h5 stage is not result"
+  h5dump -a /history/loop_time_bonds r1.h5 >/dev/null 2>&1 || fail "summary attribute /history@loop_time_bonds missing"
+
+  # The quasi-static path (--integrator adr): identical for 1 and 2 threads and after a
+  # restart from a checkpoint between load steps.
+  adr=("$bindir/pdsolve" sample.h5 --integrator adr --adr-strain-increment 2e-4 --max-strain 0.0008 -q)
+  run "${adr[@]}" -o a1.h5 --threads 1
+  run "${adr[@]}" -o a2.h5 --threads 2 --checkpoint-every 2 --keep-checkpoint --checkpoint ack.h5
+  run "$bindir/pdsolve" --restart ack.h5 -o a3.h5 -q --threads 2
+  for c in $(h5ls a1.h5/history | awk '{print $1}'); do
+    h5diff a1.h5 a2.h5 "/history/$c" "/history/$c" >/dev/null || fail "adr: /history/$c differs for 1 and 2 threads"
+    h5diff a2.h5 a3.h5 "/history/$c" "/history/$c" >/dev/null || fail "adr: /history/$c differs after restart"
+  done
+  h5dump -a /history/adr_load_steps a1.h5 >/dev/null 2>&1 || fail "summary attribute /history@adr_load_steps missing"
 fi
 
 # expect STATUS NEEDLE -- ARGS...: pdsolve fails with this status and message, leaves nothing.

@@ -88,13 +88,11 @@ TEST(DynamicRelaxation, ElasticModulusMatchesExplicit) {
 }
 
 // The pipelines' calibrated cylinder (lattice ≈ 3.3 mm, δ 10 mm, s_c 1.2325e-3) to failure:
-// ADR (both breaking schemes) against the explicit run at ε̇ = 1/s — the slowest rate this
-// test can afford (≈ 8,000 steps; the paper's 0.01/s is ≈ 800,000: docs/solver.md §5 gives
-// the slower explicit runs measured by hand). E agrees within 2 %. UCS does not: quasi-static
-// breaking between relaxations gives +13 %, breaking inside the iterations +6 % (measured
-// 2026-12-12); explicit dynamics sheds a broken bond's load as a stress wave that overloads
-// its neighbours whatever the loading rate, and static relaxation does not. The bounds below
-// pin the measured differences (with ≈ 2 % of room for the fracture path's scatter).
+// ADR with breaking inside the iterations against the explicit run at ε̇ = 1/s — the slowest
+// rate this test can afford (≈ 8,000 steps; the paper's 0.01/s is ≈ 800,000). Measured
+// 2026-12-12: explicit UCS 85.86 MPa, E 21.62 GPa; ADR UCS 84.92 MPa (−1.1 %), E 21.60 GPa
+// (−0.1 %), within the 2 %. The agreement of UCS is not robust: on the same cylinder
+// made by mesh2points (3.3 mm, bond filter) ADR gave +6 % (docs/solver.md §5).
 TEST(DynamicRelaxationValidation, CementCylinderAgainstExplicit) {
   test::ScopedThreads threads(1);
   // 30 layers in H (the fixture's platens sit at z = 0 and H; 3.3 mm would leave a 1 mm gap).
@@ -114,8 +112,7 @@ TEST(DynamicRelaxationValidation, CementCylinderAgainstExplicit) {
               ca.youngs_modulus / 1e9, static_cast<unsigned long long>(a.steps));
   EXPECT_EQ(a.reason, pd::StopReason::post_peak);
   EXPECT_NEAR(ca.youngs_modulus / ce.youngs_modulus, 1.0, 0.02);
-  EXPECT_GT(ca.ucs / ce.ucs, 1.0);
-  EXPECT_LT(ca.ucs / ce.ucs, 1.08);
+  EXPECT_NEAR(ca.ucs / ce.ucs, 1.0, 0.02);
 }
 
 }  // namespace
