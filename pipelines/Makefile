@@ -87,7 +87,7 @@ MEASURED      ?= $(ROOT)/data/experiments/paper_measured.csv
 
 # --- smoke: the whole chain, half size and coarse (≤ 5 min on 2 cores) ---------------------
 SMOKE_VARS ?= ROCKS=40 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MOULD=0.025 \
-              DIAMETER=0.025 HEIGHT=0.03 STRAIN_RATE=2 QUICK_SAMPLES="bonds/0.1 clogs/0.165 clogs-defects/0.265"
+              DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=2 QUICK_SAMPLES="bonds/0.1 clogs/0.165 clogs-defects/0.265"
 
 T := --threads $(THREADS)
 # Steps run side by side under make -j: OpenMP threads must not spin-wait for a descheduled
@@ -104,7 +104,7 @@ stem_word = $(word $(2),$(subst /, ,$(1)))
 SCHEME1_RESULTS = $(call results,bonds,$(SCHEME1_FRACTIONS))
 SCHEME2_RESULTS = $(call results,clogs,$(SCHEME2_FRACTIONS))
 SCHEME3_RESULTS = $(call results,clogs-defects,$(SCHEME3_FRACTIONS))
-CYLINDER_RESULT = $(OUT)/cylinder/result.h5
+CYLINDER_RESULT = $(OUT)/cylinder/pure-cement.h5
 
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
         rate-study clean
@@ -181,7 +181,7 @@ $(OUT)/cylinder/cylinder.h5: $(OUT)/cylinder/cylinder.stl
 $(OUT)/cylinder/sample.h5: $(OUT)/cylinder/cylinder.h5
 	$(BIN)/cement $< --scheme none --platens rigid -o $@ -q
 
-$(OUT)/cylinder/result.h5: $(OUT)/cylinder/sample.h5
+$(CYLINDER_RESULT): $(OUT)/cylinder/sample.h5
 	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
 
 # --- reports ------------------------------------------------------------------------------

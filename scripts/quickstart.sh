@@ -5,4 +5,5 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
-make -C "$root/pipelines" quickstart "$@"
+# Samples side by side, one OpenMP thread each (the steps scale better across samples).
+make -C "$root/pipelines" quickstart -j "$(nproc)" THREADS=1 "$@"

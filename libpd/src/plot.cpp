@@ -307,7 +307,8 @@ void plot_vs_cement(const std::string& png_path, const std::vector<ResultRow>& r
      << "set xlabel 'Cement volume fraction φ [%]'\n"
      << "set ylabel " << (ucs ? "'UCS σ_c [MPa]'" : "'Young''s modulus Ē [GPa]'") << "\n"
      << "set xrange [0:*]\n"
-     << "set yrange [0:*]\n"
+     // From 0 up, unless a value is negative (a failed fit must show, not break the plot).
+     << "set yrange [*<0:*]\n"
      << "set offsets 0, graph 0.04, graph 0.08, 0\n"
      << "set bars 1.5\n"
      // UCS and modulus rise with the cement fraction: the lower right corner is free.

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The smoke pipeline end to end (issue 7): generated rocks → mesh2points → pack → cement (one
+# sample per scheme) → pdsolve → postproc, and the pure-cement cylinder. Asserts a finite,
+# positive UCS and Young's modulus for every sample, one row per sample, and the PNGs.
+# With SLURM_CONF set (a running Slurm, scripts/slurm-local.sh), the same sweep goes through
+# sbatch job arrays into a second folder and must give the same summary.csv.
+set -u
+root="${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}"
+bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+check_report() {  # check_report DIR
+  local rep="$1/smoke/quickstart/report"
+  [ -f "$rep/summary.csv" ] || { fail "no $rep/summary.csv"; return; }
+  for png in stress_strain ucs_vs_cement modulus_vs_cement; do
+    [ -s "$rep/$png.png" ] || fail "no $png.png in the report"
+  done
+  # One row per sample: three schemes and the cylinder.
+  local rows
+  rows="$(($(wc -l < "$rep/summary.csv") - 1))"
+  [ "$rows" -eq 4 ] || fail "summary.csv has $rows rows, expected 4"
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+    { u = $col["ucs_pa"]; e = $col["youngs_modulus_pa"];
+      if (!(u + 0 > 0) || !(e + 0 > 0) || u ~ /nan|inf/ || e ~ /nan|inf/) {
+        print "FAIL: " $1 ": UCS " u ", E " e; bad = 1 } }
+    END { exit bad }' "$rep/summary.csv" || failures=$((failures + 1))
+}
+
+make -C "$root/pipelines" smoke OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 > "$work/local.log" 2>&1 ||
+  fail "make smoke exited $?: $(tail -5 "$work/local.log")"
+check_report "$work/local"
+cat "$work/local/smoke/quickstart/report/summary.csv" 2>/dev/null | cut -d, -f1-6
+
+if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
+  # The particles and packing are deterministic: reuse them, so the array tasks redo only the
+  # samples (cement → pdsolve) and the report.
+  mkdir -p "$work/slurm/smoke"
+  cp -r "$work/local/smoke/particles" "$work/local/smoke/packings" "$work/slurm/smoke/"
+  SLURM_WAIT=1 make -C "$root/pipelines" smoke SCHEDULER=slurm OUT="$work/slurm" BIN="$bindir" \
+    > "$work/slurm.log" 2>&1 || fail "make smoke SCHEDULER=slurm exited $?: $(tail -5 "$work/slurm.log")"
+  check_report "$work/slurm"
+  # Same numbers (the file column names the folder, so compare the rest).
+  diff <(cut -d, -f2- "$work/local/smoke/quickstart/report/summary.csv" | cut -d, -f1-12) \
+       <(cut -d, -f2- "$work/slurm/smoke/quickstart/report/summary.csv" | cut -d, -f1-12) ||
+    fail "the Slurm sweep's summary.csv differs from the local one"
+  grep -q "samples" "$work/slurm.log" || fail "no job arrays were submitted: $(tail -3 "$work/slurm.log")"
+fi
+[ "$failures" -eq 0 ] && echo "pipeline smoke: all checks passed"
+exit "$failures"
