@@ -14,6 +14,7 @@ packages=(
   libomp-dev                                        # OpenMP runtime headers (GCC uses libgomp)
   libgtest-dev googletest libbenchmark-dev          # tests and benchmarks
   gnuplot-nox fonts-dejavu-core                     # PNG plots in postproc
+  slurm-wlm munge                                   # SCHEDULER=slurm pipelines and their test
 )
 
 missing=()

@@ -8,4 +8,12 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PDCGM_BUILD_DIR:-$root/build}"
 # Tests run side by side: OpenMP threads must not spin-wait for descheduled partners.
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
+# A real single-node Slurm for the pipeline test's sbatch sweep (needs root: slurmd runs the
+# jobs as their user). PDCGM_NO_SLURM=1 skips it; without it the test runs the local sweep only.
+if [ "$(id -u)" -eq 0 ] && [ -z "${PDCGM_NO_SLURM:-}" ] && command -v slurmd > /dev/null; then
+  slurm_dir="$build/slurm-local"
+  "$root/scripts/slurm-local.sh" start "$slurm_dir"
+  trap '"$root/scripts/slurm-local.sh" stop "$slurm_dir"' EXIT
+  export SLURM_CONF="$slurm_dir/slurm.conf"
+fi
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" "$@"

@@ -233,6 +233,11 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   ParticleOptions po;
   po.spacing = opt.spacing;
   po.method = opt.rock_method;
+  // Lattices of the cut rocks and the cement share one grid with a cube face on the sample's
+  // bottom: their end layers lie h/2 inside the cut planes together. (Each body on its own
+  // grid left the ends ragged by up to h, and the platens first met a few points of one
+  // body: measured on a smoke sample, the bottom platen touched a 21-point sliver.)
+  po.lattice_origin = {cyl.cx, cyl.cy, cyl.z0};
   error.assign(rocks.size(), nullptr);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < rocks.size(); ++k) {

@@ -74,6 +74,7 @@ geom::PointSample surface_points(const geom::Mesh& mesh, const ParticleOptions& 
   }
   geom::LatticeOptions l;
   l.spacing = opt.spacing;
+  l.origin = opt.lattice_origin;
   return geom::lattice_points(mesh, l);
 }
 

@@ -39,7 +39,7 @@ if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
   # samples (cement → pdsolve) and the report.
   mkdir -p "$work/slurm/smoke"
   cp -r "$work/local/smoke/particles" "$work/local/smoke/packings" "$work/slurm/smoke/"
-  SLURM_WAIT=1 make -C "$root/pipelines" smoke SCHEDULER=slurm OUT="$work/slurm" BIN="$bindir" \
+  SLURM_WAIT=1 SLURM_CPUS=1 make -C "$root/pipelines" smoke SCHEDULER=slurm OUT="$work/slurm" BIN="$bindir" \
     > "$work/slurm.log" 2>&1 || fail "make smoke SCHEDULER=slurm exited $?: $(tail -5 "$work/slurm.log")"
   check_report "$work/slurm"
   # Same numbers (the file column names the folder, so compare the rest).

@@ -1,5 +1,6 @@
 #pragma once
 /// @file particles_from_surfaces.hpp
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -27,6 +28,10 @@ struct ParticleOptions {
   /// [deg]; 0 = none (scanned particles are smooth, and protecting their facet edges gives
   /// slivers). Use e.g. 60 for boxes and cylinders.
   double feature_angle = 0.0;
+  /// Lattice mode: the grid's origin [m] (points at origin + h·(i+½, j+½, k+½)). `cement`
+  /// puts it on the sample's bottom centre, so that every cut body's end layer lies h/2 from
+  /// the cut plane and the platens seat on all of them at once.
+  std::array<double, 3> lattice_origin{0.0, 0.0, 0.0};
   Material material = default_material("rock");  ///< material of every body
   BodyKind kind = BodyKind::rock;                ///< kind of every body
   /// Called after each surface is discretised (done, total), from one thread at a time.
