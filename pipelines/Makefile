@@ -52,7 +52,7 @@ PACK_MODEL    ?= rigid
 # --- samples (paper §4.3: D 50 × H 100 mm cut from the packing) ---------------------------
 DIAMETER      ?= 0.05
 HEIGHT        ?= 0.1
-PLATENS       ?= rigid
+PLATENS       ?= body
 # Points of different bodies (touching rocks, rock and cement) at least this × SPACING apart:
 # nearly coincident points make contact pairs that start in violent overlap or need a tiny
 # time step (pd/thin_close_points.hpp).

@@ -438,7 +438,14 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   s.seed = opt.seed;
   m.sample = s;
   sum.rock_fraction = s.rock_fraction, sum.cement_fraction = s.cement_fraction, sum.void_fraction = s.void_fraction;
-  m = wrap_sample(m, opt.wrap);
+  WrapOptions wrap = opt.wrap;
+  // Lattice samples: the platens on the sample's grid and spacing (the median V^(1/3) can be
+  // a thinned body's, whose volumes were scaled).
+  if (po.method == "lattice" || opt.cement_method == "lattice") {
+    wrap.grid_origin = {cyl.cx, cyl.cy};
+    if (wrap.spacing <= 0) wrap.spacing = opt.spacing;
+  }
+  m = wrap_sample(m, wrap);
   // Bondable pairs: rock–cement bodies whose surfaces meet (the Booleans' interfaces), which
   // point proximity (wrap_sample's estimate) can miss where tet points lie deep.
   std::vector<std::pair<int, int>> pairs;

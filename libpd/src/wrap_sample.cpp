@@ -57,15 +57,18 @@ double median_spacing(const Points& p) {
   return h[h.size() / 2];
 }
 
-/// Lattice disc of spacing h, radius R, between z0 and z0 + T (T a multiple of h).
-Points disc_points(double cx, double cy, double R, double z0, double T, double h, int body) {
+/// Lattice disc of spacing h, radius R about (cx, cy), between z0 and z0 + T (T a multiple
+/// of h), its cube corners on (gx + i h, gy + j h).
+Points disc_points(double cx, double cy, double R, double z0, double T, double h, int body, double gx, double gy) {
   Points d;
   const int nz = std::max(1, static_cast<int>(std::lround(T / h)));
-  const int nr = static_cast<int>(std::ceil(R / h));
+  const int nr = static_cast<int>(std::ceil(R / h)) + 1;
+  // Grid offset of the disc's centre: points at cx + ox + (i + ½) h.
+  const double ox = (gx - cx) - h * std::round((gx - cx) / h), oy = (gy - cy) - h * std::round((gy - cy) / h);
   for (int k = 0; k < nz; ++k)
     for (int j = -nr; j < nr; ++j)
       for (int i = -nr; i < nr; ++i) {
-        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = z0 + (k + 0.5) * h;
+        const double x = ox + (i + 0.5) * h, y = oy + (j + 0.5) * h, z = z0 + (k + 0.5) * h;
         const double r = std::hypot(x, y);
         if (r > R) continue;  // cell centres inside the disc: area ≈ π R² on average
         d.x.insert(d.x.end(), {cx + x, cy + y, z});
@@ -161,7 +164,9 @@ Model wrap_sample(const Model& in, const WrapOptions& opt) {
       m.bodies.name.push_back(names[k]);
       m.bodies.surface.push_back(geom::cylinder_mesh({e.cx, e.cy, z0[k]}, R, T));
       m.bodies.volume_correction.push_back(1.0);
-      m.points.append(disc_points(e.cx, e.cy, R, z0[k], T, h, 0), b);
+      const double gx = std::isnan(opt.grid_origin[0]) ? e.cx : opt.grid_origin[0];
+      const double gy = std::isnan(opt.grid_origin[1]) ? e.cy : opt.grid_origin[1];
+      m.points.append(disc_points(e.cx, e.cy, R, z0[k], T, h, 0, gx, gy), b);
       s.platen_bodies[k] = b;
     }
   }

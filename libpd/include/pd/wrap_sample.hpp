@@ -1,5 +1,7 @@
 #pragma once
 /// @file wrap_sample.hpp
+#include <array>
+#include <cmath>
 #include <string>
 
 #include "pd/model.hpp"
@@ -15,6 +17,12 @@ struct WrapOptions {
   double platen_diameter = 0;      ///< [m]; 0 = 1.2 × the sample diameter
   double spacing = 0;              ///< platen lattice spacing [m]; 0 = median V^(1/3) of the sample
   Material platen = default_material("platen");  ///< its horizon is set to the sample's
+  /// Body mode: x, y [m] of a cube corner of the platens' lattice; NaN: the sample's axis.
+  /// `cement` passes the grid of its lattice points, so that each end point of the sample
+  /// faces a platen point exactly one spacing away and the platens seat on all at once (on
+  /// grids offset sideways a platen first met a few points: the stress stayed near zero
+  /// for the first 0.09 % of strain of a 100 mm sample).
+  std::array<double, 2> grid_origin{NAN, NAN};
 };
 
 /// Wraps every body of a particles or packing model into a sample loaded along z: measures
