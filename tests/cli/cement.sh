@@ -12,23 +12,8 @@ if [ ! -e "$packing" ]; then
   "$bindir/../tests/test_pd" --gtest_filter=CementPacking.FixtureIsPaperSized >/dev/null ||
     { echo "FAIL: test_pd could not make the test packing"; exit 1; }
 fi
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}/tests/support/cli_common.sh"
 
-# expect STATUS NEEDLE -- ARGS...: run cement, check status, message, no output left.
-expect() {
-  local status="$1" needle="$2"
-  shift 3
-  rm -f out.h5 out.h5.tmp
-  "$bin" "$@" -o out.h5 >out.txt 2>err.txt
-  local rc=$?
-  [ "$rc" -eq "$status" ] || fail "cement $* exited $rc, expected $status ($(cat err.txt))"
-  grep -qi -- "$needle" err.txt || fail "cement $*: stderr lacks '$needle': $(cat err.txt)"
-  [ ! -e out.h5 ] && [ ! -e out.h5.tmp ] || fail "cement $*: left an output file behind"
-}
 
 "$bin" --help >help.txt 2>&1 || fail "cement --help exited $?"
 for opt in --scheme --cement-fraction --diameter --height --no-truncate --bond-gap --spacing \

@@ -5,23 +5,8 @@
 set -u
 bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
 bin="$bindir/mesh2points"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}/tests/support/cli_common.sh"
 
-# expect STATUS NEEDLE -- ARGS...: run mesh2points, check status, message, no output left.
-expect() {
-  local status="$1" needle="$2"
-  shift 3
-  rm -f out.h5 out.h5.tmp
-  "$bin" "$@" -o out.h5 >out.txt 2>err.txt
-  local rc=$?
-  [ "$rc" -eq "$status" ] || fail "mesh2points $* exited $rc, expected $status ($(cat err.txt))"
-  grep -qi -- "$needle" err.txt || fail "mesh2points $*: stderr lacks '$needle': $(cat err.txt)"
-  [ ! -e out.h5 ] && [ ! -e out.h5.tmp ] || fail "mesh2points $*: left an output file behind"
-}
 
 # A closed tetrahedron (OFF), the same with one face missing, and a cube whose top corner
 # (1,1,1) is pulled through the bottom face: closed and manifold but self-intersecting.

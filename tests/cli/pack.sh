@@ -6,28 +6,13 @@
 set -u
 bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
 bin="$bindir/pack"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}/tests/support/cli_common.sh"
 
 "$bindir/rockgen" -n 3 --size 0.014:0.020 --seed 1 -o rocks -q || { echo "FAIL: rockgen"; exit 1; }
 "$bindir/mesh2points" rocks/*.stl --method lattice --spacing 0.003 -o particles.h5 -q ||
   { echo "FAIL: mesh2points"; exit 1; }
 echo "not an HDF5 file" > text.h5
 
-# expect STATUS NEEDLE -- ARGS...: run pack, check status, message, no output left.
-expect() {
-  local status="$1" needle="$2"
-  shift 3
-  rm -f out.h5 out.h5.tmp
-  "$bin" "$@" -o out.h5 >out.txt 2>err.txt
-  local rc=$?
-  [ "$rc" -eq "$status" ] || fail "pack $* exited $rc, expected $status ($(cat err.txt))"
-  grep -qi -- "$needle" err.txt || fail "pack $*: stderr lacks '$needle': $(cat err.txt)"
-  [ ! -e out.h5 ] && [ ! -e out.h5.tmp ] || fail "pack $*: left an output file behind"
-}
 
 "$bin" --help >help.txt 2>&1 || fail "pack --help exited $?"
 for opt in --count --mould-diameter --model --friction --body-force --seed --scale-range --threads \

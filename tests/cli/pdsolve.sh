@@ -5,11 +5,8 @@
 # bad input → exit 1 with a named error and no output left.
 set -u
 bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+bin="$bindir/pdsolve"
+source "${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}/tests/support/cli_common.sh"
 run() { "$@" >log.txt 2>&1 || { fail "$* exited $?: $(tail -3 log.txt)"; return 1; }; }
 
 # A 10 × 20 mm cement cylinder, lattice points 1.25 mm, horizon 3.75 mm, loaded fast.
@@ -55,17 +52,6 @@ if command -v h5diff >/dev/null; then
   h5dump -a /history/adr_load_steps a1.h5 >/dev/null 2>&1 || fail "summary attribute /history@adr_load_steps missing"
 fi
 
-# expect STATUS NEEDLE -- ARGS...: pdsolve fails with this status and message, leaves nothing.
-expect() {
-  local status="$1" needle="$2"
-  shift 3
-  rm -f bad.h5 bad.h5.tmp
-  "$bindir/pdsolve" "$@" -o bad.h5 >out.txt 2>err.txt
-  local rc=$?
-  [ "$rc" -eq "$status" ] || fail "pdsolve $* exited $rc, expected $status ($(cat err.txt))"
-  grep -qi -- "$needle" err.txt || fail "pdsolve $*: stderr lacks '$needle': $(cat err.txt)"
-  [ ! -e bad.h5 ] && [ ! -e bad.h5.tmp ] || fail "pdsolve $*: left an output file behind"
-}
 expect 1 "run cement first" -- cyl.h5
 expect 1 "strain-rate" -- sample.h5 --strain-rate -1
 expect 1 "strain-rate" -- sample.h5 --strain-rate nan
