@@ -12,8 +12,11 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 # jobs as their user). PDCGM_NO_SLURM=1 skips it; without it the test runs the local sweep only.
 if [ "$(id -u)" -eq 0 ] && [ -z "${PDCGM_NO_SLURM:-}" ] && command -v slurmd > /dev/null; then
   slurm_dir="$build/slurm-local"
-  "$root/scripts/slurm-local.sh" start "$slurm_dir"
-  trap '"$root/scripts/slurm-local.sh" stop "$slurm_dir"' EXIT
-  export SLURM_CONF="$slurm_dir/slurm.conf"
+  trap '"$root/scripts/slurm-local.sh" stop "$slurm_dir" > /dev/null' EXIT
+  if "$root/scripts/slurm-local.sh" start "$slurm_dir"; then
+    export SLURM_CONF="$slurm_dir/slurm.conf"
+  else
+    echo "test: no local Slurm (see $slurm_dir/log); the pipeline test runs the local sweep only" >&2
+  fi
 fi
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" "$@"
