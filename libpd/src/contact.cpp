@@ -9,6 +9,7 @@
 
 #include "geom/error.hpp"
 #include "parallel.hpp"
+#include "format_number.hpp"
 
 namespace pd {
 
@@ -16,11 +17,7 @@ namespace {
 
 using geom::InputError;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::num;
 
 double dist2(const double* a, const double* b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];

@@ -4,17 +4,14 @@
 #include <cstdio>
 
 #include "geom/error.hpp"
+#include "format_number.hpp"
 
 namespace pd {
 namespace {
 
 std::string prefix(const CurveOptions& opt) { return opt.source.empty() ? "" : opt.source + ": "; }
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::num;
 
 void check_finite(const std::vector<double>& a, const std::string& name, const CurveOptions& opt) {
   for (std::size_t k = 0; k < a.size(); ++k) {

@@ -12,6 +12,7 @@
 #include "pd/pack_overlap.hpp"
 #include "pd/pack_placement.hpp"
 #include "pd/rigid_body.hpp"
+#include "format_number.hpp"
 
 namespace pd {
 
@@ -19,11 +20,7 @@ namespace {
 
 using geom::InputError;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::num;
 
 void check_options(const PackOptions& o) {
   auto finite = [](double v) { return std::isfinite(v); };

@@ -12,6 +12,7 @@
 
 #include "geom/error.hpp"
 #include "pd/rigid_body.hpp"
+#include "format_number.hpp"
 
 namespace pd {
 
@@ -19,11 +20,7 @@ namespace {
 
 using geom::InputError;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::num;
 
 // Uniform in [0, 1) from the generator's 64 bits (STYLE: no std distributions).
 double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }

@@ -8,16 +8,13 @@
 #include "geom/error.hpp"
 #include "parallel.hpp"
 #include "pd/simulation.hpp"
+#include "format_number.hpp"
 
 namespace pd {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::num;
 
 }  // namespace
 

@@ -21,6 +21,7 @@
 
 
 #include "parallel.hpp"
+#include "format_number.hpp"
 
 namespace pd {
 
@@ -47,11 +48,7 @@ struct Simulation::Records {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::num;
 
 // Σ term(i) for i < n in a fixed order whatever the thread count: fixed chunks summed in
 // parallel, then the chunk sums in sequence.
