@@ -15,6 +15,7 @@ packages=(
   libgtest-dev googletest libbenchmark-dev          # tests and benchmarks
   gnuplot-nox fonts-dejavu-core                     # PNG plots in postproc
   slurm-wlm munge                                   # SCHEDULER=slurm pipelines and their test
+  libopenmpi-dev openmpi-bin                        # pdsolve under MPI (docs/mpi.md)
 )
 
 missing=()
