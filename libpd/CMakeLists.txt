@@ -6,3 +6,9 @@ target_link_libraries(pdcore
   PUBLIC pdgeom OpenMP::OpenMP_CXX
   PRIVATE HDF5::HDF5 Eigen3::Eigen)
 target_compile_definitions(pdcore PRIVATE PDCGM_VERSION="${PROJECT_VERSION}")
+# MPI is optional (docs/mpi.md): pdsolve then runs distributed under mpirun.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_link_libraries(pdcore PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(pdcore PRIVATE PDCGM_HAVE_MPI=1)
+endif()

@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "distributed_run.hpp"
 #include "geom/error.hpp"
 #include "pd/body_platens.hpp"
 #include "pd/contact_force.hpp"
@@ -171,7 +172,10 @@ struct Run {
   std::unique_ptr<Simulation> sim;
   std::shared_ptr<LoadingBoundary> platens;
   std::unique_ptr<UniaxialTest> test;
+  /// Under MPI: the decomposition and this rank's subdomain; null for a single process.
+  std::unique_ptr<detail::DistributedRun> dist;
   double setup_time = 0;
+  bool root() const { return !dist || dist->root(); }
 };
 
 void build(Run& r) {
@@ -184,13 +188,30 @@ void build(Run& r) {
   if (s.platen_mode == "body" && !r.opt.use_contact)
     throw InputError("the sample has PD platen bodies, which load it through the contact: drop "
                      "--no-contact, or re-run cement with --platens rigid");
+  if (detail::mpi_active()) {
+    // docs/mpi.md: what runs distributed; anything else runs on one rank as before.
+    std::string missing;
+    if (r.opt.use_contact) missing = "contact (use --no-contact)";
+    if (s.platen_mode != "rigid") missing = "PD platen bodies (re-run cement with --platens rigid)";
+    if (r.opt.integrator != Integrator::verlet) missing = "--integrator adr";
+    if (r.opt.solver.surface_correction != SurfaceCorrection::none) missing = "--surface-correction affine";
+    if (missing.empty())
+      r.dist = detail::DistributedRun::create(r.model, r.opt.solver);
+    else if (detail::mpi_world_size() > 1)
+      throw InputError("pdsolve under MPI with " + std::to_string(detail::mpi_world_size()) + " ranks: " + missing +
+                       " is not distributed yet; run it on one rank (without mpirun or with -np 1)");
+  }
   BondFilter filter;
   if (r.opt.bond_filter) {
     double horizon = r.opt.solver.horizon;
     for (const auto& m : r.model.materials) horizon = std::max(horizon, m.horizon);
     filter = solid_bond_filter(r.model, horizon);
   }
-  r.sim = std::make_unique<Simulation>(r.model, r.opt.solver, filter);
+  if (r.dist)
+    r.sim = std::make_unique<Simulation>(r.dist->local_model(), r.opt.solver, r.dist->local_filter(filter),
+                                         r.dist->subdomain());
+  else
+    r.sim = std::make_unique<Simulation>(r.model, r.opt.solver, filter);
   std::shared_ptr<ContactForce> contact;
   if (r.opt.use_contact) {
     ContactOptions co = r.opt.contact;
@@ -251,14 +272,19 @@ void append_row(History& h, const Measurement& m) {
             {"contacting_points", static_cast<double>(m.contacts)}});
 }
 
-Frame make_frame(const Simulation& sim) {
+// The frame at the current state; under MPI gathered on rank 0 (the other ranks get the
+// step and time only).
+Frame make_frame(const Simulation& sim, detail::DistributedRun* dist) {
   Frame f;
   const SolverState& s = sim.state();
   f.step = static_cast<std::int64_t>(s.step);
   f.t = s.time;
-  f.u = sim.to_input_order(s.u, 3);
-  f.v = sim.to_input_order(s.v, 3);
-  f.damage = sim.to_input_order(sim.damage(), 1);
+  auto to_input = [&](std::span<const double> a, int c) {
+    return dist ? dist->to_model_order(a, c) : sim.to_input_order(a, c);
+  };
+  f.u = to_input(s.u, 3);
+  f.v = to_input(s.v, 3);
+  f.damage = to_input(sim.damage(), 1);
   // Contact force per point: the external force density times the volume. The only external
   // forces of a run are the contact and the rigid platens, so this is the contact force.
   const auto fe = sim.external_force_density();
@@ -266,12 +292,13 @@ Frame make_frame(const Simulation& sim) {
   std::vector<double> fc(fe.size());
   for (std::size_t i = 0; i < V.size(); ++i)
     for (int k = 0; k < 3; ++k) fc[3 * i + k] = fe[3 * i + k] * V[i];
-  f.contact_force = sim.to_input_order(fc, 3);
+  f.contact_force = to_input(fc, 3);
   return f;
 }
 
 CheckpointState to_state(const Run& r, double loop_time) {
-  const SolverSnapshot s = r.sim->snapshot();
+  // Under MPI the serial run's snapshot, on rank 0.
+  const SolverSnapshot s = r.dist ? r.dist->global_snapshot(*r.sim) : r.sim->snapshot();
   CheckpointState st;
   st.f8["u"] = s.state.u;
   st.f8["v"] = s.state.v;
@@ -315,7 +342,10 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
   auto it = st.u1.find("intact");
   if (it == st.u1.end()) throw InputError(file + ": checkpoint lacks /state/u1/intact");
   s.intact = it->second;
-  r.sim->restore(s);
+  if (r.dist)
+    r.sim->restore(r.dist->local_snapshot(s, *r.sim));
+  else
+    r.sim->restore(s);
   UniaxialState u;
   u.peak_stress = f8("peak").at(0);
   u.peak_strain = f8("peak").at(1);
@@ -326,16 +356,24 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
 
 /// Steps the run to its end, writing rows, frames and checkpoints; then finishes the file.
 /// @param last_frame step of the last frame already written, or -1 for a new run
-CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::int64_t last_frame,
+/// @param writer  the result file; null on the ranks other than 0 under MPI
+CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::int64_t last_frame,
                          double loop_time_before, const std::string& checkpoint,
                          const std::function<void(const CompressionProgress&)>& progress) {
   Simulation& sim = *r.sim;
   const CompressionOptions& o = r.opt;
+  detail::DistributedRun* dist = r.dist.get();
+  auto write_frame = [&] {
+    const Frame f = make_frame(sim, dist);
+    if (writer) writer->write_frame(f);
+  };
   if (last_frame < 0) {
     append_row(history, r.test->measure(true));
-    writer.write_frame(make_frame(sim));
+    write_frame();
     last_frame = 0;
   }
+  if (dist) dist->mark_loop_start();
+  const std::uint64_t first_step = sim.state().step;
   auto last_checkpoint = Clock::now();
   const PhaseTimes times_before = sim.phase_times();
   double output_time = 0;
@@ -343,7 +381,7 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
   // Bond updates done: intact directed bonds × steps, sampled at each history row.
   double updates = 0;
   std::uint64_t last_step = sim.state().step;
-  const double directed = static_cast<double>(sim.bonds().size());
+  const double directed = static_cast<double>(dist ? dist->global_bonds(sim) : sim.bonds().size());
   const bool adr = o.integrator == Integrator::adr;
   auto observer = [&](const Measurement& m) {
     updates += (directed - 2.0 * static_cast<double>(m.broken_bonds)) * static_cast<double>(m.step - last_step);
@@ -354,16 +392,18 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
     const std::uint64_t clock =
         adr ? static_cast<std::uint64_t>(std::llround(m.strain / o.relaxation.strain_increment)) : m.step;
     if (clock % o.output_every == 0) {
-      writer.write_frame(make_frame(sim));
+      write_frame();
       last_frame = static_cast<std::int64_t>(m.step);
     }
     const bool by_steps = o.checkpoint_every > 0 && clock % o.checkpoint_every == 0;
-    const bool by_time = o.checkpoint_minutes > 0 &&
-                         seconds_since(last_checkpoint) >= 60.0 * o.checkpoint_minutes;
+    bool by_time = o.checkpoint_minutes > 0 && seconds_since(last_checkpoint) >= 60.0 * o.checkpoint_minutes;
+    // Rank 0's clock decides for all, so that every rank joins the checkpoint's gathers.
+    if (dist) by_time = dist->decide(by_time);
     if (by_steps || by_time) {
       Summary s;
       s.texts["run_options"] = encode(o);
-      writer.write_checkpoint(checkpoint, history, s, to_state(r, loop_time_before + seconds_since(t0)));
+      const CheckpointState state = to_state(r, loop_time_before + seconds_since(t0));
+      if (writer) writer->write_checkpoint(checkpoint, history, s, state);
       last_checkpoint = Clock::now();
     }
     output_time += seconds_since(t_out);
@@ -398,19 +438,31 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
     l.output = output_time;
     l.other = loop - l.bonds - l.energy - l.integration - l.contact - l.platens - l.output;
   }
-  if (last_frame != static_cast<std::int64_t>(sim.state().step)) writer.write_frame(make_frame(sim));
+  if (last_frame != static_cast<std::int64_t>(sim.state().step)) write_frame();
 
-  out.points = sim.points().size();
-  out.bonds = sim.bonds().size();
+  out.points = r.model.points.size();
+  out.bonds = static_cast<std::size_t>(directed);
   out.steps = sim.state().step;
   out.time_step = sim.time_step();
   out.loop_wall_time = loop_time_before + loop;
   out.bond_updates_per_second = loop > 0 ? updates / loop : 0;
   out.setup_wall_time = r.setup_time;
-  out.peak_memory = peak_memory_bytes();
+  out.peak_memory = dist ? dist->max(peak_memory_bytes()) : peak_memory_bytes();
   out.peak_stress = r.test->state().peak_stress;
   out.peak_strain = r.test->state().peak_strain;
-  out.frames = writer.frames();
+  out.frames = writer ? writer->frames() : 0;
+  if (dist) {
+    const detail::RankBalance b = dist->balance(sim, loop, sim.state().step - first_step);
+    ParallelSummary& p = out.parallel;
+    p.ranks = b.ranks;
+    p.work_imbalance = b.work_imbalance;
+    p.time_imbalance = b.time_imbalance;
+    p.communication_share = b.communication_share;
+    p.communication_share_max = b.communication_share_max;
+    p.ghost_points = b.ghost_points;
+    p.messages_per_step = b.messages_per_step;
+    p.ghost_bytes_per_step = b.ghost_bytes_per_step;
+  }
   out.checkpoint = checkpoint;
 
   Summary s;
@@ -437,9 +489,22 @@ CompressionSummary drive(Run& r, ResultWriter& writer, History& history, std::in
     s.numbers["adr_unconverged"] = static_cast<double>(out.relaxation.unconverged);
     s.numbers["adr_break_cycles"] = static_cast<double>(out.relaxation.break_cycles);
   }
+  if (dist) {
+    const ParallelSummary& p = out.parallel;
+    s.numbers["mpi_ranks"] = p.ranks;
+    s.numbers["mpi_work_imbalance"] = p.work_imbalance;
+    s.numbers["mpi_time_imbalance"] = p.time_imbalance;
+    s.numbers["mpi_communication_share"] = p.communication_share;
+    s.numbers["mpi_communication_share_max"] = p.communication_share_max;
+    s.numbers["mpi_ghost_points"] = p.ghost_points;
+    s.numbers["mpi_messages_per_step"] = p.messages_per_step;
+    s.numbers["mpi_ghost_bytes_per_step"] = p.ghost_bytes_per_step;
+  }
   s.texts = {{"stop_reason", to_string(out.reason)}, {"run_options", encode(o)}};
-  writer.finish(history, s);
-  if (!o.keep_checkpoint) std::filesystem::remove(checkpoint);
+  if (writer) {
+    writer->finish(history, s);
+    if (!o.keep_checkpoint) std::filesystem::remove(checkpoint);
+  }
   return out;
 }
 
@@ -457,9 +522,10 @@ CompressionSummary run_compression(const std::string& sample_path, const std::st
   r.model = read_model(sample_path, {Stage::sample}, "pdsolve");
   r.opt = opt;
   build(r);
-  ResultWriter writer(output, r.model, creator);
+  std::unique_ptr<ResultWriter> writer;
+  if (r.root()) writer = std::make_unique<ResultWriter>(output, r.model, creator);
   History history;
-  return drive(r, writer, history, -1, 0.0, checkpoint_path(opt, output), progress);
+  return drive(r, writer.get(), history, -1, 0.0, checkpoint_path(opt, output), progress);
 }
 
 CompressionSummary resume_compression(const std::string& checkpoint, const std::string& output,
@@ -484,10 +550,11 @@ CompressionSummary resume_compression(const std::string& checkpoint, const std::
   check_options(r.opt);
   build(r);
   const double loop_before = restore_state(r, read_state(checkpoint), checkpoint);
-  auto writer = ResultWriter::resume(output, checkpoint, creator);
+  std::unique_ptr<ResultWriter> writer;
+  if (r.root()) writer = ResultWriter::resume(output, checkpoint, creator);
   History history = d.history;
   const std::int64_t last_frame = d.frame_steps.empty() ? -1 : d.frame_steps.back();
-  return drive(r, *writer, history, last_frame, loop_before, checkpoint_path(r.opt, output),
+  return drive(r, writer.get(), history, last_frame, loop_before, checkpoint_path(r.opt, output),
                progress);
 }
 

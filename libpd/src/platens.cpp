@@ -82,7 +82,41 @@ RigidPlatens::RigidPlatens(const Simulation& sim, const RigidPlatenOptions& opt)
     const double gap = std::min(s - opt.bottom, opt.top - s) - P.radius[i];
     candidate_[i] = gap < sim.horizon() ? 1 : 0;
   }
+  // The stiffest material of the whole model, not only of this rank's points.
+  if (Subdomain* sub = sim.subdomain()) c_max = sub->max(c_max);
   ramp_ = opt.ramp_time >= 0 ? opt.ramp_time : (c_max > 0 ? 10.0 * height_ / c_max : 0.0);
+}
+
+PlatenReading RigidPlatens::distributed_reading(Subdomain& sub) const {
+  // The owned points in contact, gathered on rank 0 and summed there in the global point
+  // order: the serial run's sum whatever the rank count.
+  const auto owned = sub.owned();
+  std::vector<std::uint32_t> touching;
+  std::vector<double> rows;
+  for (std::size_t i = 0; i < normal_.size(); ++i) {
+    if (normal_[i] == 0 || !owned[i]) continue;
+    touching.push_back(static_cast<std::uint32_t>(i));
+    rows.push_back(normal_[i]);
+    rows.push_back(candidate_[i] ? 1.0 : 0.0);
+  }
+  const GatheredRows all = sub.gather_rows(touching, rows, 2);
+  double r[4] = {0, 0, 0, 0};  // bottom, top, contacts, unexpected
+  for (std::size_t k = 0; k < all.global.size(); ++k) {
+    const double n = all.values[2 * k];
+    if (n > 0)
+      r[0] += n;
+    else
+      r[1] -= n;
+    r[2] += 1;
+    if (all.values[2 * k + 1] == 0) r[3] += 1;
+  }
+  sub.broadcast(r);
+  PlatenReading out;
+  out.bottom_force = r[0];
+  out.top_force = r[1];
+  out.contacts = static_cast<std::size_t>(r[2]);
+  out.unexpected_contacts = static_cast<std::size_t>(r[3]);
+  return out;
 }
 
 double RigidPlatens::area() const { return 0.25 * std::numbers::pi * opt_.diameter * opt_.diameter; }
@@ -159,6 +193,10 @@ void RigidPlatens::add_forces(const Simulation& sim, const ForceEvaluation& ev, 
       ft[0] = ft[1] = ft[2] = 0;
     }
     for (int c = 0; c < 3; ++c) f[3 * i + c] += (sign * fn * n_[c] + ft[c]) / P.volume[i];
+  }
+  if (Subdomain* sub = sim.subdomain()) {
+    reading_ = distributed_reading(*sub);
+    return;
   }
   // Reactions summed in point order: the same whatever the thread count.
   PlatenReading r;

@@ -22,6 +22,7 @@
 
 #include "parallel.hpp"
 #include "format_number.hpp"
+#include "simulation_detail.hpp"
 
 namespace pd {
 
@@ -49,23 +50,22 @@ struct Simulation::Records {
 namespace {
 
 using detail::num;
+using detail::ordered_sum;
 
-// Σ term(i) for i < n in a fixed order whatever the thread count: fixed chunks summed in
-// parallel, then the chunk sums in sequence.
-template <class F>
-double ordered_sum(std::size_t n, F term) {
-  constexpr std::size_t kChunk = 4096;
-  const std::size_t nchunk = (n + kChunk - 1) / kChunk;
-  std::vector<double> partial(nchunk, 0.0);
-#pragma omp parallel for schedule(static) if (n >= detail::kParallelMinPoints)
-  for (std::size_t c = 0; c < nchunk; ++c) {
-    double s = 0;
-    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) s += term(i);
-    partial[c] = s;
-  }
-  double total = 0;
-  for (double s : partial) total += s;
-  return total;
+// Σ ½ ρ V |v|² in the fixed order of ordered_sum. One function for the serial run and for
+// rank 0 of a distributed one: the same code, so the same rounding and FMA contraction.
+double kinetic_energy_sum(std::span<const double> density, std::span<const double> volume,
+                          std::span<const double> velocity) {
+  const double* v = velocity.data();
+  return ordered_sum(volume.size(), [&](std::size_t i) {
+    const double v2 = v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2];
+    return 0.5 * density[i] * volume[i] * v2;
+  });
+}
+
+// Σ V W in the fixed order of ordered_sum (as kinetic_energy_sum: one function for both).
+double volume_weighted_sum(std::span<const double> volume, std::span<const double> W) {
+  return ordered_sum(W.size(), [&](std::size_t i) { return volume[i] * W[i]; });
 }
 
 // Adds the wall time since its construction to a phase timer when it goes out of scope.
@@ -81,26 +81,20 @@ class PhaseTimer {
   std::chrono::steady_clock::time_point t0_;
 };
 
-// A material s_c of 0 means unbreakable.
-double breakable(double s_c) { return s_c > 0 ? s_c : std::numeric_limits<double>::infinity(); }
-
-std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t k = 0; k < n; ++k) {
-    h ^= p[k];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 }  // namespace
 
 Simulation::~Simulation() = default;
 
-Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondFilter& allow_bond)
-    : options_(opt), records_(std::make_unique<Records>()) {
+Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondFilter& allow_bond,
+                       std::shared_ptr<Subdomain> subdomain)
+    : options_(opt), subdomain_(std::move(subdomain)), records_(std::make_unique<Records>()) {
   model.check("pdsolve input");
   const std::size_t N = model.points.size();
+  if (subdomain_ && (subdomain_->owned().size() != N || subdomain_->global_index().size() != N))
+    throw std::invalid_argument("Simulation: the subdomain does not describe the model's points");
+  if (subdomain_ && opt.surface_correction == SurfaceCorrection::affine)
+    throw geom::InputError("pdsolve under MPI: the affine surface correction is not distributed yet; run it "
+                           "on one process or with --surface-correction none");
   const std::size_t B = model.bodies.size();
   if (N == 0) throw geom::InputError("pdsolve input: the model has no points");
   if (!(opt.safety_factor > 0 && opt.safety_factor <= 1))
@@ -136,7 +130,8 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
   // Internal point order.
   const auto& mp = model.points;
   std::vector<std::uint32_t> order(N);
-  if (opt.reorder_points) {
+  // A subdomain's points come in the global internal order already.
+  if (opt.reorder_points && !subdomain_) {
     order = morton_order(mp.x);
   } else {
     std::iota(order.begin(), order.end(), 0u);
@@ -190,42 +185,36 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
       return allow_bond(std::min(a, b), std::max(a, b));
     };
   bonds_ = build_bonds(in, bo, veto);
-
-  // Bond types (DESIGN §3.2, §3.3): one per (material, material, same body / rock–cement /
-  // other) combination, each with its critical stretch.
-  const std::size_t M = model.materials.size();
-  std::vector<int> type_of(M * M * 3, -1);
-  critical_stretch_.assign(1, std::numeric_limits<double>::infinity());
-  const double inf = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < N; ++i) {
-    for (std::uint64_t k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) {
-      const std::size_t j = bonds_.neighbor[k];
-      const int bi = P.body[i], bj = P.body[j];
-      const std::size_t mi = static_cast<std::size_t>(std::min(P.material[i], P.material[j]));
-      const std::size_t mj = static_cast<std::size_t>(std::max(P.material[i], P.material[j]));
-      const BodyKind ki = body_kind_[bi], kj = body_kind_[bj];
-      const bool rock_cement = bi != bj && ((ki == BodyKind::rock && kj == BodyKind::cement) ||
-                                            (ki == BodyKind::cement && kj == BodyKind::rock));
-      const int cls = bi == bj ? 0 : (rock_cement ? 1 : 2);
-      int& t = type_of[(mi * M + mj) * 3 + cls];
-      if (t < 0) {
-        double s_c = inf;
-        if (opt.damage) {
-          const double si = breakable(model.materials[mi].critical_stretch);
-          const double sj = breakable(model.materials[mj].critical_stretch);
-          s_c = (cls == 1 && opt.interface_critical_stretch >= 0)
-                    ? breakable(opt.interface_critical_stretch)
-                    : std::min(si, sj);
-        }
-        if (critical_stretch_.size() > 255)
-          throw geom::InputError("pdsolve input: more than 255 kinds of bonds (material pairs); "
-                                 "merge materials");
-        t = static_cast<int>(critical_stretch_.size());
-        critical_stretch_.push_back(s_c);
-      }
-      bonds_.type[k] = static_cast<std::uint8_t>(t);
+  if (subdomain_) {
+    // Ghost rows are dropped: the owners compute the ghosts' state (subdomain.hpp).
+    const auto owned = subdomain_->owned();
+    Bonds kept;
+    kept.offset.assign(N + 1, 0);
+    kept.intact_count.assign(N, 0);
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::uint64_t len = owned[i] ? bonds_.offset[i + 1] - bonds_.offset[i] : 0;
+      kept.offset[i + 1] = kept.offset[i] + len;
+      kept.intact_count[i] = static_cast<std::uint32_t>(len);
     }
+    kept.neighbor.resize(kept.offset[N]);
+    kept.xi_len.resize(kept.offset[N]);
+    kept.weight.resize(kept.offset[N]);
+    kept.type.assign(kept.offset[N], 1);
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!owned[i]) continue;
+      const auto from = static_cast<std::ptrdiff_t>(bonds_.offset[i]);
+      const auto to = static_cast<std::ptrdiff_t>(kept.offset[i]);
+      const auto len = static_cast<std::ptrdiff_t>(kept.offset[i + 1] - kept.offset[i]);
+      std::copy_n(bonds_.neighbor.begin() + from, len, kept.neighbor.begin() + to);
+      std::copy_n(bonds_.xi_len.begin() + from, len, kept.xi_len.begin() + to);
+      std::copy_n(bonds_.weight.begin() + from, len, kept.weight.begin() + to);
+    }
+    bonds_ = std::move(kept);
   }
+
+  // Bond types (DESIGN §3.2, §3.3) and their critical stretches.
+  critical_stretch_ = detail::assign_bond_types(bonds_, P.body, P.material, body_kind_, model.materials, opt);
+  const double inf = std::numeric_limits<double>::infinity();
   min_critical_stretch_ = inf;
   for (std::size_t t = 1; t < critical_stretch_.size(); ++t)
     min_critical_stretch_ = std::min(min_critical_stretch_, critical_stretch_[t]);
@@ -238,6 +227,8 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
       m += lps::weighted_volume_term(bonds_.weight[k], bonds_.xi_len[k]);
     P.weighted_volume[i] = m;
   }
+  // A ghost's m needs its whole family: its owner's.
+  if (subdomain_) subdomain_->update_ghosts(P.weighted_volume.data(), sizeof(double), sizeof(double));
   stable_bulk_modulus_ = P.bulk_modulus;
   if (opt.surface_correction == SurfaceCorrection::affine) {
     AffineLps a = affine_lps_setup(P.x, bonds_, P.weighted_volume);
@@ -256,7 +247,7 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
       lo = std::min(lo, P.x[3 * i + c]);
       hi = std::max(hi, P.x[3 * i + c]);
     }
-    centre_[c] = 0.5 * (lo + hi);
+    centre_[c] = subdomain_ ? subdomain_->centre()[c] : 0.5 * (lo + hi);
   }
   records_->visit(options_, [&](auto& rec, auto& coef) {
     rec.resize(N);
@@ -276,21 +267,7 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
   f_external_.assign(3 * N, 0.0);
   theta_.assign(N, 0.0);
 
-  std::uint64_t h = 1469598103934665603ULL;
-  const std::uint64_t n64 = N;
-  h = fnv1a(h, &n64, sizeof n64);
-  h = fnv1a(h, P.input_index.data(), N * sizeof(std::uint32_t));
-  h = fnv1a(h, bonds_.offset.data(), bonds_.offset.size() * sizeof(std::uint64_t));
-  h = fnv1a(h, bonds_.neighbor.data(), bonds_.neighbor.size() * sizeof(std::uint32_t));
-  h = fnv1a(h, bonds_.type.data(), bonds_.type.size());
-  h = fnv1a(h, bonds_.xi_len.data(), bonds_.xi_len.size() * sizeof(float));
-  h = fnv1a(h, bonds_.weight.data(), bonds_.weight.size() * sizeof(float));
-  // The options that change the model but not the bonds.
-  const int model_options[4] = {static_cast<int>(opt.precision), static_cast<int>(opt.surface_correction),
-                                opt.damage ? 1 : 0, opt.vectorize ? 1 : 0};
-  h = fnv1a(h, model_options, sizeof model_options);
-  h = fnv1a(h, critical_stretch_.data(), critical_stretch_.size() * sizeof(double));
-  topology_hash_ = h;
+  topology_hash_ = detail::topology_hash(P.input_index, bonds_, opt, critical_stretch_);
 }
 
 void Simulation::add_external_force(std::shared_ptr<ExternalForce> force) {
@@ -335,6 +312,8 @@ void Simulation::finalize_time_step() {
   for (const auto& f : forces_) f->add_stiffness(*this, kappa);
   stable_dt_ = pd::stable_time_step(bonds_, points_.density, stable_bulk_modulus_, horizon_,
                                     options_.influence, kappa);
+  // A ghost's estimate (no bonds) is above its owner's: the global minimum is the serial one.
+  if (subdomain_) stable_dt_ = subdomain_->min(stable_dt_);
   kappa_external_ = std::move(kappa);
   dt_ = options_.time_step > 0 ? options_.time_step : options_.safety_factor * stable_dt_;
   if (!(dt_ > 0) || !std::isfinite(dt_))
@@ -412,6 +391,8 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
         }, vec);
       }
     }
+    // Ghosts' coefficients come from their owners (their rows are empty here).
+    if (subdomain_) subdomain_->update_ghosts(coef.data(), sizeof(coef[0]), sizeof(coef[0]));
     PhaseTimer timer(times_.bond_pass2);
     detail::force_pass(rec.data(), coef.data(), bonds_, f_internal_, vec);
   });
@@ -424,13 +405,19 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
   forces_current_ = true;
 }
 
-void Simulation::compute_forces() {
-  evaluate(state_.time, 0.0, true, true);
+void Simulation::update_acceleration() {
   const std::size_t N = points_.size();
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i)
     for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
       state_.a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+  // A ghost then integrates exactly as its owner does.
+  if (subdomain_) subdomain_->update_ghosts(state_.a.data(), 3 * sizeof(double), 3 * sizeof(double));
+}
+
+void Simulation::compute_forces() {
+  evaluate(state_.time, 0.0, true, true);
+  update_acceleration();
 }
 
 void Simulation::step() {
@@ -460,12 +447,18 @@ void Simulation::step() {
   timer.reset();
   evaluate(state_.time, dt, true, false);
   timer.emplace(times_.integration);
+  if (subdomain_) {
+    update_acceleration();
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
-  for (std::size_t i = 0; i < N; ++i)
-    for (std::size_t k = 3 * i; k < 3 * i + 3; ++k) {
-      a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
-      v[k] += 0.5 * dt * a[k];
-    }
+    for (std::size_t k = 0; k < 3 * N; ++k) v[k] += 0.5 * dt * a[k];
+  } else {
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+    for (std::size_t i = 0; i < N; ++i)
+      for (std::size_t k = 3 * i; k < 3 * i + 3; ++k) {
+        a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+        v[k] += 0.5 * dt * a[k];
+      }
+  }
   for (const auto& m : motions_) {
     const auto vel = m->velocity(state_.time);
     for (std::uint32_t i : m->points())
@@ -477,15 +470,14 @@ std::size_t Simulation::break_bonds(double time) {
   finalize_time_step();
   const std::size_t before = broken_bonds();
   evaluate(time, 0.0, true, true);
-  const std::size_t N = points_.size();
-#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
-  for (std::size_t i = 0; i < N; ++i)
-    for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
-      state_.a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+  update_acceleration();
   return broken_bonds() - before;
 }
 
 RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
+  if (subdomain_)
+    throw geom::InputError("pdsolve under MPI: dynamic relaxation (--integrator adr) is not distributed yet; "
+                           "run it on one process");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     throw geom::InputError("relaxation: tolerance " + num(o.tolerance) + " must be positive (default 1e-4)");
   if (!(o.safety_factor > 0 && o.safety_factor <= 1))
@@ -582,13 +574,23 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
   return res;
 }
 
+void Simulation::gather_constants() const {
+  if (constants_gathered_) return;  // the same on every rank: each joins the gathers once
+  gathered_density_ = subdomain_->gather_owned(points_.density, 1);
+  gathered_volume_ = subdomain_->gather_owned(points_.volume, 1);
+  constants_gathered_ = true;
+}
+
 double Simulation::kinetic_energy() const {
   const auto& P = points_;
-  const double* v = state_.v.data();
-  return ordered_sum(P.size(), [&](std::size_t i) {
-    const double v2 = v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2];
-    return 0.5 * P.density[i] * P.volume[i] * v2;
-  });
+  if (!subdomain_) return kinetic_energy_sum(P.density, P.volume, state_.v);
+  // The serial sum on rank 0, by the same function over the gathered arrays.
+  Subdomain& sub = *subdomain_;
+  gather_constants();
+  const std::vector<double> v = sub.gather_owned(state_.v, 3);
+  double total = sub.rank() == 0 ? kinetic_energy_sum(gathered_density_, gathered_volume_, v) : 0.0;
+  sub.broadcast({&total, 1});
+  return total;
 }
 
 std::vector<double> Simulation::strain_energy_density() {
@@ -617,14 +619,27 @@ std::vector<double> Simulation::strain_energy_density() {
 
 double Simulation::elastic_energy() {
   const std::vector<double> W = strain_energy_density();
-  return ordered_sum(W.size(), [&](std::size_t i) { return points_.volume[i] * W[i]; });
+  if (!subdomain_) return volume_weighted_sum(points_.volume, W);
+  Subdomain& sub = *subdomain_;
+  gather_constants();
+  const std::vector<double> W_all = sub.gather_owned(W, 1);
+  double total = sub.rank() == 0 ? volume_weighted_sum(gathered_volume_, W_all) : 0.0;
+  sub.broadcast({&total, 1});
+  return total;
 }
 
 std::vector<double> Simulation::damage() const {
   return point_damage(bonds_, options_.influence, horizon_);
 }
 
-std::size_t Simulation::broken_bonds() const { return broken_bond_count(bonds_); }
+std::size_t Simulation::broken_bonds() const {
+  if (!subdomain_) return broken_bond_count(bonds_);
+  // Directed bonds of the owned rows (ghost rows are empty), summed over the ranks.
+  std::uint64_t directed = 0;
+  for (std::size_t i = 0; i < bonds_.points(); ++i)
+    directed += bonds_.offset[i + 1] - bonds_.offset[i] - bonds_.intact_count[i];
+  return static_cast<std::size_t>(subdomain_->sum(directed) / 2);
+}
 
 void Simulation::set_displacement(std::span<const double> u) {
   if (u.size() != state_.u.size())

@@ -6,8 +6,11 @@
 #include "cli.hpp"
 #include "geom/error.hpp"
 #include "pd/compression_run.hpp"
+#include "pd/mpi_session.hpp"
 
 int main(int argc, char** argv) {
+  // Under mpirun every rank runs the same run on its share of the sample (docs/mpi.md).
+  pd::MpiSession mpi(argc, argv);
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
   std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
@@ -106,7 +109,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-bond-filter", no_filter,
                "allow bonds whose segment crosses void (skips the Embree segment test)");
   cli::add_common(app, common);
-  return cli::run(app, common, argc, argv, [&] {
+  const int status = cli::run(app, common, argc, argv, [&] {
+    // Only rank 0 reports.
+    const bool quiet = common.quiet || mpi.rank() != 0;
     if (input.empty() && restart.empty())
       throw geom::InputError("give a sample.h5, or --restart CHECKPOINT");
     opt.integrator = integrator == "adr" ? pd::Integrator::adr : pd::Integrator::verlet;
@@ -122,7 +127,7 @@ int main(int argc, char** argv) {
         correction == "affine" ? pd::SurfaceCorrection::affine : pd::SurfaceCorrection::none;
     opt.solver.precision =
         precision == "double" ? pd::Precision::double_precision : pd::Precision::single_precision;
-    cli::Progress bar("pdsolve", "strain %", 100.0, common.quiet);
+    cli::Progress bar("pdsolve", "strain %", 100.0, quiet);
     auto progress = [&](const pd::CompressionProgress& p) {
       char extra[160];
       std::snprintf(extra, sizeof extra, "step %llu, stress %.2f MPa (peak %.2f), %zu broken bonds",
@@ -152,7 +157,15 @@ int main(int argc, char** argv) {
                   s.time_step, s.peak_stress / 1e6, s.peak_strain, pd::to_string(s.reason),
                   s.loop_wall_time, s.bond_updates_per_second / 1e6, s.peak_memory / 1e6);
     bar.finish(line);
-    if (!common.quiet) {
+    if (!quiet && s.parallel.ranks > 1)
+      std::fprintf(stderr,
+                   "pdsolve: MPI %d ranks: work (points x bonds) imbalance %.3f, loop compute-time imbalance %.3f, "
+                   "communication %.1f %% of the loop (max rank %.1f %%), %.0f ghosts, %.1f messages and %.0f kB "
+                   "of ghost updates per step\n",
+                   s.parallel.ranks, s.parallel.work_imbalance, s.parallel.time_imbalance,
+                   100.0 * s.parallel.communication_share, 100.0 * s.parallel.communication_share_max,
+                   s.parallel.ghost_points, s.parallel.messages_per_step, s.parallel.ghost_bytes_per_step / 1e3);
+    if (!quiet) {
       const pd::LoopTimes& t = s.loop_times;
       const double total = t.bonds + t.contact + t.platens + t.integration + t.energy + t.output + t.other;
       auto pc = [&](double v) { return total > 0 ? 100.0 * v / total : 0.0; };
@@ -172,4 +185,6 @@ int main(int argc, char** argv) {
                      static_cast<unsigned long long>(s.relaxation.break_cycles));
     }
   });
+  mpi.finish(status);
+  return status;
 }

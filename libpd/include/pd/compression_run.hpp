@@ -66,6 +66,18 @@ struct LoopTimes {
   double other = 0;        ///< the rest: measurements, stopping rules, progress
 };
 
+/// How a run under MPI shared its work (docs/mpi.md); ranks = 1 otherwise.
+struct ParallelSummary {
+  int ranks = 1;                     ///< MPI ranks
+  double work_imbalance = 1;         ///< max/mean over ranks of owned points × (1 + bonds)
+  double time_imbalance = 1;         ///< max/mean over ranks of the loop's compute time
+  double communication_share = 0;    ///< mean over ranks of communication / loop wall time
+  double communication_share_max = 0;  ///< the largest rank's share
+  double ghost_points = 0;           ///< ghosts over all ranks
+  double messages_per_step = 0;      ///< ghost-update messages per step, all ranks
+  double ghost_bytes_per_step = 0;   ///< ghost-update bytes per step, all ranks
+};
+
 /// What a finished run did.
 struct CompressionSummary {
   std::size_t points = 0;
@@ -83,9 +95,13 @@ struct CompressionSummary {
   StopReason reason = StopReason::max_strain;
   std::size_t frames = 0;
   std::string checkpoint;            ///< where checkpoints went
+  ParallelSummary parallel;          ///< MPI ranks, load balance and communication
 };
 
 /// Runs a uniaxial compression test of a sample and writes its result file.
+/// Under MPI (MpiSession started, docs/mpi.md) every rank calls it alike: the sample is split
+/// over the ranks by recursive coordinate bisection and rank 0 writes the file, the same as
+/// the single-process run's (rigid platens without contact; other runs need one rank).
 /// Loads with the sample's platens: rigid planes (RigidPlatens) or PD platen bodies
 /// (BodyPlatens, which carry the contact); the contact acts between all bodies either way.
 /// @param[in] sample_path  sample.h5 (stage sample, with platens)

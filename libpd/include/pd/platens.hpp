@@ -7,6 +7,7 @@
 
 #include "pd/external_force.hpp"
 #include "pd/model.hpp"
+#include "pd/subdomain.hpp"
 
 namespace pd {
 
@@ -84,6 +85,9 @@ class RigidPlatens final : public LoadingBoundary {
   const RigidPlatenOptions& options() const { return opt_; }
 
  private:
+  // The reading of a distributed run: owned contacts summed on rank 0 in global order.
+  PlatenReading distributed_reading(Subdomain& sub) const;
+
   RigidPlatenOptions opt_;
   std::array<double, 3> n_{};   // unit axis
   double height_ = 0;           // H₀

@@ -14,6 +14,7 @@
 #include "pd/influence.hpp"
 #include "pd/model.hpp"
 #include "pd/prescribed_motion.hpp"
+#include "pd/subdomain.hpp"
 
 namespace pd {
 
@@ -111,9 +112,16 @@ class Simulation {
   /// @param[in] options     solver options
   /// @param[in] allow_bond  optional veto on candidate bonds between model points i < j
   ///                        (thread-safe), e.g. a "segment stays in the solid" query
+  /// @param[in] subdomain   this rank's share of a distributed run (docs/mpi.md), or empty:
+  ///                        `model` then holds the owned points and their ghosts in ascending
+  ///                        global internal order (kept: no reordering), ghost rows stay
+  ///                        empty, ghosts take m, the force coefficients and a from their
+  ///                        owners, and the sums (energies, broken bonds, Δt) span all ranks
   /// @throws geom::InputError for an inconsistent model or bad parameters (NaN, E ≤ 0,
-  ///         ν ∉ (−1, 0.5), ρ ≤ 0, s_c < 0, a horizon not above the point spacing, …)
-  Simulation(const Model& model, const SolverOptions& options = {}, const BondFilter& allow_bond = {});
+  ///         ν ∉ (−1, 0.5), ρ ≤ 0, s_c < 0, a horizon not above the point spacing, …), or
+  ///         the affine surface correction in a subdomain (not distributed yet)
+  Simulation(const Model& model, const SolverOptions& options = {}, const BondFilter& allow_bond = {},
+             std::shared_ptr<Subdomain> subdomain = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -194,6 +202,9 @@ class Simulation {
   /// A per-point array (internal order, `components` values per point) in input order.
   std::vector<double> to_input_order(std::span<const double> internal, int components) const;
 
+  /// This rank's share of a distributed run; null for a single process.
+  Subdomain* subdomain() const { return subdomain_.get(); }
+
   /// Wall time of each phase so far (steps, force evaluations, energies).
   const PhaseTimes& phase_times() const { return times_; }
 
@@ -210,8 +221,13 @@ class Simulation {
   void pack_displacements();
   // u and the half-step v of the prescribed points for the step from t0 to t1 (and records).
   void impose_motion(double t0, double t1, double dt);
+  // a = (f_internal + f_external)/ρ at every point (ghosts: their owners' a).
+  void update_acceleration();
+  // Distributed run: gathers ρ and V on rank 0 once (collective).
+  void gather_constants() const;
 
   SolverOptions options_;
+  std::shared_ptr<Subdomain> subdomain_;
   double horizon_ = 0;
   SolverPoints points_;
   std::vector<BodyKind> body_kind_;
@@ -230,6 +246,9 @@ class Simulation {
   std::vector<double> affine_p_inv_;           // #N×21
   std::vector<double> strain_;                 // #N×6 reference strain of each point
   std::vector<double> kappa_external_;  // #N external stiffness densities of the stable step
+  // Rank 0 of a distributed run: ρ and V of all points in global order (for the energies).
+  mutable std::vector<double> gathered_density_, gathered_volume_;
+  mutable bool constants_gathered_ = false;
   double stable_dt_ = 0;
   double dt_ = 0;
   bool dt_fixed_ = false;

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# pdsolve under MPI (docs/mpi.md): a small cement cylinder with damage between rigid platens,
+# run on 1, 2 and 3 ranks (oversubscribed), must give the serial run's /history and /frames
+# bit for bit; a checkpoint written on 2 ranks restarts on 3 ranks (and on one process) to
+# the same result; a run that is not distributed yet is refused on several ranks. Skips when
+# pdsolve was built without MPI or mpirun is missing.
+set -u
+bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
+bin="$bindir/pdsolve"
+source "${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}/tests/support/cli_common.sh"
+run() { "$@" >log.txt 2>&1 || { fail "$* exited $?: $(tail -3 log.txt)"; return 1; }; }
+
+if ! command -v mpirun >/dev/null || ! command -v h5diff >/dev/null; then
+  echo "SKIP: mpirun or h5diff not installed"
+  exit 0
+fi
+if ! ldd "$bin" | grep -q libmpi; then
+  echo "SKIP: pdsolve was built without MPI"
+  exit 0
+fi
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+mpi() { local np="$1"; shift; mpirun --oversubscribe -np "$np" "$@"; }
+
+# The cylinder of tests/cli/pdsolve.sh: 10 × 20 mm, lattice 1.25 mm, horizon 3.75 mm, loaded
+# fast enough that bonds break within the run.
+run "$bindir/rockgen" --cylinder 0.01:0.02 -o cyl.stl
+run "$bindir/mesh2points" cyl.stl --method lattice --spacing 0.00125 --material cement \
+  --horizon 0.00375 -o cyl.h5 -q
+run "$bindir/cement" cyl.h5 --platens rigid -o sample.h5 -q
+solve=("$bin" sample.h5 --no-contact --strain-rate 20 --max-strain 0.004 --history-every 20
+       --output-every 200 --threads 1 -q)
+run "${solve[@]}" -o serial.h5
+
+same() {  # same A B WHAT: /history columns and /frames of A and B identical
+  local c
+  for c in $(h5ls "$1/history" | awk '{print $1}'); do
+    h5diff "$1" "$2" "/history/$c" "/history/$c" >/dev/null || fail "$3: /history/$c differs"
+  done
+  h5diff "$1" "$2" /frames /frames >/dev/null || fail "$3: /frames differ"
+  h5diff "$1" "$2" /points /points >/dev/null || fail "$3: /points differ"
+}
+
+broken="$(h5dump -d /history/broken_bonds serial.h5 | grep -o '[0-9.e+]*' | tail -1)"
+awk -v b="$broken" 'BEGIN { exit !(b + 0 > 0) }' || fail "the serial run broke no bond (b = $broken): damage untested"
+
+for np in 1 2 3; do
+  run mpi "$np" "${solve[@]}" -o "np$np.h5"
+  same serial.h5 "np$np.h5" "$np ranks"
+done
+h5dump -a /history/mpi_ranks np3.h5 2>/dev/null | grep -q "3" || fail "np3.h5 lacks /history@mpi_ranks = 3"
+h5dump -a /history/mpi_communication_share np2.h5 >/dev/null 2>&1 || fail "np2.h5 lacks /history@mpi_communication_share"
+
+# Restart across rank counts: a checkpoint of a 2-rank run, continued on 3 ranks and on one
+# process.
+run mpi 2 "${solve[@]}" -o ck_run.h5 --checkpoint-every 400 --keep-checkpoint --checkpoint ck2.h5
+[ -f ck2.h5 ] || fail "the 2-rank run kept no checkpoint ck2.h5"
+run mpi 3 "$bin" --restart ck2.h5 -o restart3.h5 --threads 1 -q
+same serial.h5 restart3.h5 "2-rank checkpoint restarted on 3 ranks"
+run "$bin" --restart ck2.h5 -o restart1.h5 --threads 1 -q
+same serial.h5 restart1.h5 "2-rank checkpoint restarted on one process"
+
+# Contact is not distributed yet: refused on several ranks, with the reason.
+mpi 2 "$bin" sample.h5 --max-strain 0.001 -q -o contact.h5 >out.txt 2>err.txt
+[ $? -ne 0 ] || fail "a 2-rank run with contact did not fail"
+grep -q "not distributed yet" err.txt || fail "the 2-rank contact run does not say why: $(head -3 err.txt)"
+[ ! -e contact.h5 ] || fail "the refused run left contact.h5"
+
+[ "$failures" -eq 0 ] && echo "pdsolve MPI: all checks passed"
+exit "$failures"
