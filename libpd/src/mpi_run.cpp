@@ -255,36 +255,35 @@ class MpiSubdomain final : public Subdomain {
   GatheredRows gather_rows(std::span<const std::uint32_t> points, std::span<const double> rows,
                            int components) override {
     CommTimer t(comm_time_);
-    int n = static_cast<int>(points.size());
+    // One message per rank: rows of (global index, values), the index exact in a double.
+    const auto c = static_cast<std::size_t>(components);
+    std::vector<double> mine(points.size() * (c + 1));
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      mine[k * (c + 1)] = static_cast<double>(global_[points[k]]);
+      for (std::size_t q = 0; q < c; ++q) mine[k * (c + 1) + 1 + q] = rows[k * c + q];
+    }
+    int n = static_cast<int>(mine.size());
     std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_), 0);
     MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::vector<std::uint32_t> g(points.size());
-    for (std::size_t k = 0; k < points.size(); ++k) g[k] = global_[points[k]];
     int total = 0;
     if (rank_ == 0)
       for (int r = 0; r < size_; ++r) {
         displs[static_cast<std::size_t>(r)] = total;
         total += counts[static_cast<std::size_t>(r)];
       }
-    std::vector<std::uint32_t> all_g(static_cast<std::size_t>(total));
-    MPI_Gatherv(g.data(), n, MPI_UINT32_T, all_g.data(), counts.data(), displs.data(), MPI_UINT32_T, 0,
-                MPI_COMM_WORLD);
-    std::vector<double> all_v(static_cast<std::size_t>(total) * static_cast<std::size_t>(components));
-    for (auto& c : counts) c *= components;
-    for (auto& d : displs) d *= components;
-    MPI_Gatherv(rows.data(), n * components, MPI_DOUBLE, all_v.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                0, MPI_COMM_WORLD);
+    std::vector<double> all(static_cast<std::size_t>(total));
+    MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
     GatheredRows out;
     if (rank_ != 0) return out;
-    std::vector<std::size_t> perm(all_g.size());
+    const std::size_t R = all.size() / (c + 1);
+    std::vector<std::size_t> perm(R);
     std::iota(perm.begin(), perm.end(), std::size_t{0});
-    std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return all_g[a] < all_g[b]; });
-    const auto c = static_cast<std::size_t>(components);
-    out.global.resize(perm.size());
-    out.values.resize(perm.size() * c);
-    for (std::size_t k = 0; k < perm.size(); ++k) {
-      out.global[k] = all_g[perm[k]];
-      for (std::size_t q = 0; q < c; ++q) out.values[k * c + q] = all_v[perm[k] * c + q];
+    std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return all[a * (c + 1)] < all[b * (c + 1)]; });
+    out.global.resize(R);
+    out.values.resize(R * c);
+    for (std::size_t k = 0; k < R; ++k) {
+      out.global[k] = static_cast<std::uint32_t>(all[perm[k] * (c + 1)]);
+      for (std::size_t q = 0; q < c; ++q) out.values[k * c + q] = all[perm[k] * (c + 1) + 1 + q];
     }
     return out;
   }

@@ -43,16 +43,16 @@ same() {  # same A B WHAT: /history columns and /frames of A and B identical
 broken="$(h5dump -d /history/broken_bonds serial.h5 | grep -o '[0-9.e+]*' | tail -1)"
 awk -v b="$broken" 'BEGIN { exit !(b + 0 > 0) }' || fail "the serial run broke no bond (b = $broken): damage untested"
 
-for np in 1 2 3; do
-  run mpi "$np" "${solve[@]}" -o "np$np.h5"
-  same serial.h5 "np$np.h5" "$np ranks"
-done
+# The 2-rank run also keeps a checkpoint (writing one does not change the run).
+run mpi 1 "${solve[@]}" -o np1.h5
+run mpi 2 "${solve[@]}" -o np2.h5 --checkpoint-every 400 --keep-checkpoint --checkpoint ck2.h5
+run mpi 3 "${solve[@]}" -o np3.h5
+for np in 1 2 3; do same serial.h5 "np$np.h5" "$np ranks"; done
 h5dump -a /history/mpi_ranks np3.h5 2>/dev/null | grep -q "3" || fail "np3.h5 lacks /history@mpi_ranks = 3"
 h5dump -a /history/mpi_communication_share np2.h5 >/dev/null 2>&1 || fail "np2.h5 lacks /history@mpi_communication_share"
 
-# Restart across rank counts: a checkpoint of a 2-rank run, continued on 3 ranks and on one
+# Restart across rank counts: the 2-rank run's checkpoint, continued on 3 ranks and on one
 # process.
-run mpi 2 "${solve[@]}" -o ck_run.h5 --checkpoint-every 400 --keep-checkpoint --checkpoint ck2.h5
 [ -f ck2.h5 ] || fail "the 2-rank run kept no checkpoint ck2.h5"
 run mpi 3 "$bin" --restart ck2.h5 -o restart3.h5 --threads 1 -q
 same serial.h5 restart3.h5 "2-rank checkpoint restarted on 3 ranks"
