@@ -275,10 +275,25 @@ class MpiSubdomain final : public Subdomain {
     MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
     GatheredRows out;
     if (rank_ != 0) return out;
+    // Each rank's block is ascending (its points are): merge the blocks pairwise, O(R log P).
     const std::size_t R = all.size() / (c + 1);
-    std::vector<std::size_t> perm(R);
+    std::vector<std::size_t> perm(R), bounds;
     std::iota(perm.begin(), perm.end(), std::size_t{0});
-    std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return all[a * (c + 1)] < all[b * (c + 1)]; });
+    for (int r = 0; r < size_; ++r) bounds.push_back(static_cast<std::size_t>(displs[static_cast<std::size_t>(r)]) / (c + 1));
+    bounds.push_back(R);
+    auto before = [&](std::size_t a, std::size_t b) { return all[a * (c + 1)] < all[b * (c + 1)]; };
+    while (bounds.size() > 2) {  // bounds: the block starts, then R
+      std::vector<std::size_t> next;
+      for (std::size_t k = 0; k + 1 < bounds.size(); k += 2) {
+        next.push_back(bounds[k]);
+        if (k + 2 < bounds.size())
+          std::inplace_merge(perm.begin() + static_cast<std::ptrdiff_t>(bounds[k]),
+                             perm.begin() + static_cast<std::ptrdiff_t>(bounds[k + 1]),
+                             perm.begin() + static_cast<std::ptrdiff_t>(bounds[k + 2]), before);
+      }
+      next.push_back(R);
+      bounds.swap(next);
+    }
     out.global.resize(R);
     out.values.resize(R * c);
     for (std::size_t k = 0; k < R; ++k) {
