@@ -111,7 +111,8 @@ class Grid {
     for (std::size_t i = 0; i < N; ++i) items_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  // Calls f(j) for every point j ≠ i with |x_j − x_i| ≤ radius until f returns false.
+  // Calls f(j, |x_j − x_i|²) for every point j ≠ i with |x_j − x_i| ≤ radius until f returns
+  // false.
   template <class F>
   void for_each_near(std::size_t i, F f) const {
     const double* p = &x_[3 * i];
@@ -125,7 +126,8 @@ class Grid {
             const std::uint32_t j = items_[k];
             if (j == i) continue;
             const double d0 = x_[3 * j] - p[0], d1 = x_[3 * j + 1] - p[1], d2 = x_[3 * j + 2] - p[2];
-            if (d0 * d0 + d1 * d1 + d2 * d2 <= r_ * r_ && !f(j)) return;
+            const double dist2 = d0 * d0 + d1 * d1 + d2 * d2;
+            if (dist2 <= r_ * r_ && !f(j, dist2)) return;
           }
         }
   }
@@ -368,13 +370,39 @@ class MpiRun final : public DistributedRun {
     const double radius = (solver.partial_volumes ? delta + 0.5 * h_max : delta) * (1 + 1e-9);
     const Grid grid(xg, radius);
 
-    // Weights: points × bonds, i.e. 1 + the neighbours within the search radius (an estimate
-    // of the bond count before the bonds exist).
+    // Weights: points × bonds, i.e. 1 + the bonds the point will have by the rules of
+    // build_bonds (same body or a bondable pair, within the cutoff), before the Embree filter.
+    std::vector<int> body(N);
+    std::vector<double> spacing(N);
+    for (std::size_t g = 0; g < N; ++g) {
+      body[g] = model.points.body[order_[g]];
+      spacing[g] = std::cbrt(model.points.volume[order_[g]]);
+    }
+    std::vector<std::uint64_t> bondable;
+    if (model.sample) {
+      const auto& bp = model.sample->bondable_pairs;
+      for (std::size_t p = 0; p + 1 < bp.size(); p += 2) {
+        const auto a = static_cast<std::uint64_t>(std::min(bp[p], bp[p + 1]));
+        const auto b = static_cast<std::uint64_t>(std::max(bp[p], bp[p + 1]));
+        bondable.push_back(a << 32 | b);
+      }
+    }
+    std::sort(bondable.begin(), bondable.end());
     std::vector<double> w(N);
 #pragma omp parallel for schedule(dynamic, 1024)
     for (std::size_t g = 0; g < N; ++g) {
       std::size_t n = 0;
-      grid.for_each_near(g, [&](std::uint32_t) { return ++n, true; });
+      grid.for_each_near(g, [&](std::uint32_t j, double d2) {
+        const double cut = solver.partial_volumes ? delta + 0.25 * (spacing[g] + spacing[j]) : delta;
+        if (d2 > cut * cut) return true;
+        if (body[j] != body[g]) {
+          const auto a = static_cast<std::uint64_t>(std::min(body[g], body[j]));
+          const auto b = static_cast<std::uint64_t>(std::max(body[g], body[j]));
+          if (!std::binary_search(bondable.begin(), bondable.end(), a << 32 | b)) return true;
+        }
+        ++n;
+        return true;
+      });
       w[g] = 1.0 + static_cast<double>(n);
     }
     owner_.assign(N, 0);
@@ -390,7 +418,7 @@ class MpiRun final : public DistributedRun {
         local[g] = 1;
         continue;
       }
-      grid.for_each_near(g, [&](std::uint32_t j) {
+      grid.for_each_near(g, [&](std::uint32_t j, double) {
         if (owner_[j] == s.rank_) local[g] = 1;
         return local[g] == 0;
       });
