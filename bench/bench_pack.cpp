@@ -80,9 +80,6 @@ void BM_PackPdSmall(benchmark::State& state) {
   o.pd_modulus_scale = 1e-3;
   o.contact_stiffness = 550e6 * 1e-3;
   o.max_time = 3;
-  // A frictionless mould: with the wall's stick springs acting (docs/pack.md §7.1) the pd
-  // model's rest check (instantaneous net forces) does not settle within 3 s on this case.
-  o.mould_friction = 0;
   pd::PackReport r;
   for (auto _ : state) benchmark::DoNotOptimize(pd::pack(p, o, &r));
   counters(state, r);
