@@ -132,15 +132,20 @@ std::vector<std::uint32_t> near_other_bodies(const ContactPoints& p, std::size_t
   }
   for (std::size_t b = 0; b < B; ++b)
     for (int q = 0; q < 3; ++q) centre[3 * b + q] /= count[b] ? static_cast<double>(count[b]) : 1.0;
-  for (std::size_t i = 0; i < N; ++i) rho[p.body[i]] = std::max(rho[p.body[i]], dist2(&p.y[3 * i], &centre[3 * p.body[i]]));
+  for (std::size_t i = 0; i < N; ++i) {
+    const int b = p.body[i];
+    rho[b] = std::max(rho[b], dist2(&p.y[3 * i], &centre[3 * b]));
+  }
   for (double& r : rho) r = std::sqrt(r);
-  // Neighbouring bodies (CSR): bounding spheres within reach of each other.
+  // Neighbouring bodies: bounding spheres within reach of each other.
   std::vector<std::vector<std::uint32_t>> nbr(B);
   for (std::size_t a = 0; a < B; ++a)
     for (std::size_t b = a + 1; b < B; ++b) {
       if (!count[a] || !count[b]) continue;
       const double r = rho[a] + rho[b] + reach;
-      if (dist2(&centre[3 * a], &centre[3 * b]) < r * r) nbr[a].push_back(static_cast<std::uint32_t>(b)), nbr[b].push_back(static_cast<std::uint32_t>(a));
+      if (!(dist2(&centre[3 * a], &centre[3 * b]) < r * r)) continue;
+      nbr[a].push_back(static_cast<std::uint32_t>(b));
+      nbr[b].push_back(static_cast<std::uint32_t>(a));
     }
   std::vector<std::uint8_t> keep(N, 0);
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
