@@ -85,6 +85,25 @@ class CommTimer {
   Clock::time_point t0_;
 };
 
+// The layout of an MPI_Gatherv to rank 0: every rank's count, the displacements and their
+// total (both zero on the other ranks).
+struct GatherLayout {
+  std::vector<int> counts, displs;
+  std::size_t total = 0;
+};
+GatherLayout gather_layout(int mine, int ranks, bool root) {
+  GatherLayout g;
+  g.counts.assign(static_cast<std::size_t>(ranks), 0);
+  g.displs.assign(static_cast<std::size_t>(ranks), 0);
+  MPI_Gather(&mine, 1, MPI_INT, g.counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (root)
+    for (std::size_t r = 0; r < g.counts.size(); ++r) {
+      g.displs[r] = static_cast<int>(g.total);
+      g.total += static_cast<std::size_t>(g.counts[r]);
+    }
+  return g;
+}
+
 // Cell list over points for fixed-radius queries (cell edge = radius).
 class Grid {
  public:
@@ -264,17 +283,11 @@ class MpiSubdomain final : public Subdomain {
       mine[k * (c + 1)] = static_cast<double>(global_[points[k]]);
       for (std::size_t q = 0; q < c; ++q) mine[k * (c + 1) + 1 + q] = rows[k * c + q];
     }
-    int n = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_), 0);
-    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    int total = 0;
-    if (rank_ == 0)
-      for (int r = 0; r < size_; ++r) {
-        displs[static_cast<std::size_t>(r)] = total;
-        total += counts[static_cast<std::size_t>(r)];
-      }
-    std::vector<double> all(static_cast<std::size_t>(total));
-    MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    const int n = static_cast<int>(mine.size());
+    const GatherLayout g = gather_layout(n, size_, rank_ == 0);
+    const std::vector<int>& displs = g.displs;
+    std::vector<double> all(g.total);
+    MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), g.counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
     GatheredRows out;
     if (rank_ != 0) return out;
     // Each rank's block is ascending (its points are): merge the blocks pairwise, O(R log P).
@@ -550,19 +563,11 @@ class MpiRun final : public DistributedRun {
     const std::vector<std::uint64_t>& off = global_offsets(sim);
     {
       CommTimer t(sub_->comm_time_);
-      const auto R = static_cast<std::size_t>(sub_->size_);
-      int mine = static_cast<int>(loc.intact.size());
-      std::vector<int> counts(R), displs(R, 0);
-      MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-      std::size_t total = 0;
-      if (root())
-        for (std::size_t r = 0; r < R; ++r) {
-          displs[r] = static_cast<int>(total);
-          total += static_cast<std::size_t>(counts[r]);
-        }
-      std::vector<std::uint8_t> recv(total);
-      MPI_Gatherv(loc.intact.data(), mine, MPI_UINT8_T, recv.data(), counts.data(), displs.data(), MPI_UINT8_T, 0,
-                  MPI_COMM_WORLD);
+      const int mine = static_cast<int>(loc.intact.size());
+      const GatherLayout g = gather_layout(mine, sub_->size_, root());
+      std::vector<std::uint8_t> recv(g.total);
+      MPI_Gatherv(loc.intact.data(), mine, MPI_UINT8_T, recv.data(), g.counts.data(), g.displs.data(), MPI_UINT8_T,
+                  0, MPI_COMM_WORLD);
       if (root()) {
         s.intact.resize(off.back());
         std::size_t p = 0;
@@ -720,22 +725,15 @@ class MpiRun final : public DistributedRun {
     Bonds all;
     {
       CommTimer t(sub_->comm_time_);
-      const auto R = static_cast<std::size_t>(sub_->size_);
-      int mine = static_cast<int>(nb.size());
-      std::vector<int> counts(R), displs(R, 0);
-      MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-      std::size_t total = 0;
-      if (root())
-        for (std::size_t r = 0; r < R; ++r) {
-          displs[r] = static_cast<int>(total);
-          total += static_cast<std::size_t>(counts[r]);
-        }
-      std::vector<std::uint32_t> rnb(total);
-      std::vector<float> rxl(total), rwt(total);
-      MPI_Gatherv(nb.data(), mine, MPI_UINT32_T, rnb.data(), counts.data(), displs.data(), MPI_UINT32_T, 0,
-                  MPI_COMM_WORLD);
-      MPI_Gatherv(xl.data(), mine, MPI_FLOAT, rxl.data(), counts.data(), displs.data(), MPI_FLOAT, 0, MPI_COMM_WORLD);
-      MPI_Gatherv(wt.data(), mine, MPI_FLOAT, rwt.data(), counts.data(), displs.data(), MPI_FLOAT, 0, MPI_COMM_WORLD);
+      const int mine = static_cast<int>(nb.size());
+      const GatherLayout g = gather_layout(mine, sub_->size_, root());
+      const int* counts = g.counts.data();
+      const int* displs = g.displs.data();
+      std::vector<std::uint32_t> rnb(g.total);
+      std::vector<float> rxl(g.total), rwt(g.total);
+      MPI_Gatherv(nb.data(), mine, MPI_UINT32_T, rnb.data(), counts, displs, MPI_UINT32_T, 0, MPI_COMM_WORLD);
+      MPI_Gatherv(xl.data(), mine, MPI_FLOAT, rxl.data(), counts, displs, MPI_FLOAT, 0, MPI_COMM_WORLD);
+      MPI_Gatherv(wt.data(), mine, MPI_FLOAT, rwt.data(), counts, displs, MPI_FLOAT, 0, MPI_COMM_WORLD);
       if (root()) {
         all.offset = off;
         all.intact_count.resize(order_.size());
