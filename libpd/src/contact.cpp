@@ -46,20 +46,35 @@ double median(std::vector<double> v) {
 /// results come out ascending, whatever the thread count.
 class CellGrid {
  public:
-  CellGrid(std::span<const double> y, double cell) : cell_(cell) {
-    const std::size_t n = y.size() / 3;
+  /// @param[in] y       #N×3 positions [m]
+  /// @param[in] subset  the points to bin (ascending), or null: all of them
+  /// @param[in] cell    cell edge [m]
+  CellGrid(std::span<const double> y, const std::vector<std::uint32_t>* subset, double cell) : cell_(cell) {
+    const std::size_t n = subset ? subset->size() : y.size() / 3;
+    auto point = [&](std::size_t u) { return subset ? (*subset)[u] : static_cast<std::uint32_t>(u); };
     for (int c = 0; c < 3; ++c) {
       lo_[c] = std::numeric_limits<double>::infinity();
       double hi = -lo_[c];
-      for (std::size_t i = 0; i < n; ++i) {
-        lo_[c] = std::min(lo_[c], y[3 * i + c]);
-        hi = std::max(hi, y[3 * i + c]);
+      for (std::size_t u = 0; u < n; ++u) {
+        lo_[c] = std::min(lo_[c], y[3 * point(u) + c]);
+        hi = std::max(hi, y[3 * point(u) + c]);
       }
       dim_[c] = n ? static_cast<std::int64_t>(std::floor((hi - lo_[c]) / cell_)) + 1 : 1;
     }
     entries_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) entries_[i] = {key(&y[3 * i]), static_cast<std::uint32_t>(i)};
+    for (std::size_t u = 0; u < n; ++u) entries_[u] = {key(&y[3 * point(u)]), point(u)};
     std::sort(entries_.begin(), entries_.end());
+    // A table of where each cell starts, when the box holds not many more cells than points
+    // (a sparse box keeps the binary search).
+    const double cells = static_cast<double>(dim_[0]) * static_cast<double>(dim_[1]) * static_cast<double>(dim_[2]);
+    if (cells <= 8.0 * static_cast<double>(n) + 4096) {
+      start_.assign(static_cast<std::size_t>(cells) + 1, 0);
+      std::size_t e = 0;
+      for (std::size_t k = 0; k < start_.size(); ++k) {
+        while (e < n && entries_[e].key < k) ++e;
+        start_[k] = static_cast<std::uint32_t>(e);
+      }
+    }
   }
 
   /// Calls visit(j) for every point in the 27 cells around q (a superset of the points within
@@ -74,6 +89,10 @@ class CellGrid {
           const std::int64_t x = c[0] + dx, yy = c[1] + dy, z = c[2] + dz;
           if (x < 0 || yy < 0 || z < 0 || x >= dim_[0] || yy >= dim_[1] || z >= dim_[2]) continue;
           const std::uint64_t k = static_cast<std::uint64_t>(x + dim_[0] * (yy + dim_[1] * z));
+          if (!start_.empty()) {
+            for (std::uint32_t e = start_[k]; e < start_[k + 1]; ++e) visit(entries_[e].point);
+            continue;
+          }
           auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{k, 0});
           for (; it != entries_.end() && it->key == k; ++it) visit(it->point);
         }
@@ -95,7 +114,54 @@ class CellGrid {
   double lo_[3];
   std::int64_t dim_[3];
   std::vector<Entry> entries_;
+  std::vector<std::uint32_t> start_;  // #cells+1 first entry of each cell, or empty
 };
+
+// The points that may have a point of another body within `reach`: those within reach of the
+// bounding sphere of some other body's points (centre: the mean of the body's points, radius:
+// the farthest of them), of a body whose sphere comes within reach of their own body's. The
+// others' candidate lists are empty: leaving them out of the search changes no list. Ascending.
+std::vector<std::uint32_t> near_other_bodies(const ContactPoints& p, std::size_t B, double reach) {
+  const std::size_t N = p.size();
+  std::vector<double> centre(3 * B, 0.0), rho(B, 0.0);
+  std::vector<std::size_t> count(B, 0);
+  for (std::size_t i = 0; i < N; ++i) {
+    const int b = p.body[i];
+    ++count[b];
+    for (int q = 0; q < 3; ++q) centre[3 * b + q] += p.y[3 * i + q];
+  }
+  for (std::size_t b = 0; b < B; ++b)
+    for (int q = 0; q < 3; ++q) centre[3 * b + q] /= count[b] ? static_cast<double>(count[b]) : 1.0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const int b = p.body[i];
+    rho[b] = std::max(rho[b], dist2(&p.y[3 * i], &centre[3 * b]));
+  }
+  for (double& r : rho) r = std::sqrt(r);
+  // Neighbouring bodies: bounding spheres within reach of each other.
+  std::vector<std::vector<std::uint32_t>> nbr(B);
+  for (std::size_t a = 0; a < B; ++a)
+    for (std::size_t b = a + 1; b < B; ++b) {
+      if (!count[a] || !count[b]) continue;
+      const double r = rho[a] + rho[b] + reach;
+      if (!(dist2(&centre[3 * a], &centre[3 * b]) < r * r)) continue;
+      nbr[a].push_back(static_cast<std::uint32_t>(b));
+      nbr[b].push_back(static_cast<std::uint32_t>(a));
+    }
+  std::vector<std::uint8_t> keep(N, 0);
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::uint32_t b : nbr[p.body[i]]) {
+      const double r = rho[b] + reach;
+      if (dist2(&p.y[3 * i], &centre[3 * b]) < r * r) {
+        keep[i] = 1;
+        break;
+      }
+    }
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < N; ++i)
+    if (keep[i]) out.push_back(static_cast<std::uint32_t>(i));
+  return out;
+}
 
 // CSR of per-query lists built in parallel, flattened in query order.
 template <class Query>
@@ -211,17 +277,33 @@ bool TouchAwareContact::needs_search(const ContactPoints& p, const ContactFamili
   return moved;
 }
 
+void TouchAwareContact::set_skin(double skin) {
+  if (!(skin > 0) || !std::isfinite(skin)) throw InputError("contact: skin " + num(skin) + " m must be positive");
+  next_skin_ = skin;
+}
+
 void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f) {
   const std::size_t N = p.size();
+  // A new skin takes effect here: the lists of the last search were built for the old one.
+  if (next_skin_ > 0) skin_ = next_skin_, next_skin_ = 0;
   const double touch_pad = r_max_ + 2 * skin_;
   const double near_r = rc_ + 2 * skin_;
-  const CellGrid grid(p.y, std::max(near_r, r_max_ + touch_pad));
+  // Every query below reaches at most `reach`; only the points within reach of another body's
+  // bounding sphere can find anything (rigid particles falling apart: a small part of them).
+  const double reach = std::max(near_r, r_max_ + touch_pad);
+  // (The sphere test is padded by 1e-9 relative: rounding must not drop a pair at the edge.)
+  const std::vector<std::uint32_t> near_points = near_other_bodies(p, kind_.size(), reach * (1 + 1e-9));
+  std::vector<std::uint8_t> searched(N, 0);
+  for (std::uint32_t i : near_points) searched[i] = 1;
+  const CellGrid grid(p.y, &near_points, reach);
   // Touch candidates of every point: points of other bodies within r_i + r_max + 2 skin. Every
-  // point is searched (not only the surface points of now) so that a point exposed later by a
-  // broken bond is covered without a new search, and the lists are a superset of what any
+  // point near another body is searched (not only the surface points of now) so that a point
+  // exposed later by a broken bond is covered without a new search, and the lists are a
+  // superset of what any
   // later configuration within the skin needs: the forces do not depend on when the last
   // search ran (exact restarts).
   build_csr(N, [&](std::size_t i, std::vector<std::uint32_t>& out) {
+    if (!searched[i]) return;
     const double r2 = (p.radius[i] + touch_pad) * (p.radius[i] + touch_pad);
     grid.around(&p.y[3 * i], [&](std::uint32_t j) {
       if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < r2) out.push_back(j);
@@ -262,17 +344,34 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   for (std::size_t a = 0; a < active_.size(); ++a)
     fam_count_[a] = static_cast<std::uint32_t>(fam_offset_[a + 1] - fam_offset_[a]);
   y_search_.assign(p.y.begin(), p.y.end());
+  // The points the evaluations until the next search read: the points with candidates, their
+  // candidates and their families.
+  {
+    std::vector<std::uint8_t> mark(N, 0);
+    for (std::uint32_t i : active_) mark[i] = 1;
+    for (std::uint32_t j : touch_) mark[j] = 1;
+    for (std::uint32_t j : near_) mark[j] = 1;
+    for (std::uint32_t k : fam_) mark[k] = 1;
+    watched_.clear();
+    for (std::size_t i = 0; i < N; ++i)
+      if (mark[i]) watched_.push_back(static_cast<std::uint32_t>(i));
+  }
   ++stats_.searches;
   stats_.touch_candidates = touch_.size();
   stats_.neighbourhood_candidates = near_.size();
 }
 
 void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& f, const NormalFunction& normals,
-                                 double dt) {
+                                 double dt, ContactSearch when) {
   const std::size_t N = p.size();
   if (N != n_) throw InputError("contact: evaluated with " + std::to_string(N) + " points, built for " + std::to_string(n_));
   ++stats_.evaluations;
-  if (needs_search(p, f)) search(p, f);
+  const bool never_searched = y_search_.size() != p.y.size();
+  // The repulsion and the `indirect` rows read points beyond the watched ones: no skip there.
+  if (when == ContactSearch::skip && (opt_.repulsion || opt_.distribution != ContactDistribution::direct))
+    when = ContactSearch::automatic;
+  if (never_searched || when == ContactSearch::now || (when == ContactSearch::automatic && needs_search(p, f)))
+    search(p, f);
 
   // Bonds only break: re-check the cached "bonded" flags of the points that lost bonds.
 #pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
@@ -609,17 +708,26 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
         }
   }
   }  // omp parallel
-  // Springs of points that touch nothing now go (upoints ascends: merge).
+  // Springs of points that touch nothing now go (upoints ascends: merge). Only the points of
+  // the last such clean-up's contacts can hold one (slots are taken only at dt > 0), unless
+  // history() handed the springs out since: then all points are looked at.
   if (dt > 0) {
-    std::size_t u = 0;
-    for (std::size_t i = 0; i < N; ++i) {
-      while (u < U && upoints[u] < i) ++u;
-      if (u < U && upoints[u] == i) continue;
+    auto clear = [&](std::size_t i) {
       for (int s = 0; s < kSlots; ++s) {
         double* sp = &springs_[(i * kSlots + s) * 4];
         if (sp[3] >= 0) sp[0] = sp[1] = sp[2] = 0, sp[3] = -1;
       }
+    };
+    std::size_t u = 0;
+    const std::size_t M = sprung_valid_ ? sprung_.size() : N;
+    for (std::size_t m = 0; m < M; ++m) {
+      const std::size_t i = sprung_valid_ ? sprung_[m] : m;
+      while (u < U && upoints[u] < i) ++u;
+      if (u < U && upoints[u] == i) continue;
+      clear(i);
     }
+    sprung_.assign(upoints.begin(), upoints.end());
+    sprung_valid_ = true;
   }
 
   // Forces: every term once on each side, in contact order (serial: the same sums for any
@@ -631,7 +739,7 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
   loaded_.clear();
   auto add = [&](std::uint32_t k, double s, const double* G) {
     for (int q = 0; q < 3; ++q) force_[3 * k + q] += s * G[q];
-    loaded_mark_[k] = 1;
+    if (!loaded_mark_[k]) loaded_mark_[k] = 1, loaded_.push_back(k);
   };
   for (const Contact& c : contacts_) {
     if (c.normal_force == 0 && c.G[0] == 0 && c.G[1] == 0 && c.G[2] == 0) continue;
@@ -696,9 +804,7 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
   }
 
   // Loaded points ascending, body sums in that order.
-  loaded_.clear();
-  for (std::size_t k = 0; k < N; ++k)
-    if (loaded_mark_[k]) loaded_.push_back(static_cast<std::uint32_t>(k));
+  std::sort(loaded_.begin(), loaded_.end());
   std::fill(body_force_.begin(), body_force_.end(), 0.0);
   for (std::uint32_t k : loaded_)
     for (int q = 0; q < 3; ++q) body_force_[3 * p.body[k] + q] += force_[3 * k + q];

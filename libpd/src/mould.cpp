@@ -74,11 +74,18 @@ void MouldContact::evaluate_points(std::span<const double> y, std::span<const do
     throw geom::InputError("mould: evaluated with " + std::to_string(y.size() / 3) + " points, built for " +
                            std::to_string(n));
   // The points loaded last time start clear: their force goes, and their springs unless they
-  // are evaluated again below.
+  // are evaluated again below (there a spring goes where its contact has; a point in touch
+  // keeps its spring: clearing it here made the friction a one-step viscous force, k v_t Δt,
+  // that held nothing at rest).
+  std::vector<std::uint8_t> listed;
+  if (list && dt > 0) {
+    listed.assign(n, 0);
+    for (std::size_t u = 0; u < count; ++u) listed[list[u]] = 1;
+  }
   for (std::uint32_t i : loaded_) {
     force_[3 * i] = force_[3 * i + 1] = force_[3 * i + 2] = 0;
     overlap_[i] = 0;
-    if (dt > 0)
+    if (dt > 0 && list && !listed[i])
       for (int q = 0; q < 6; ++q) springs_[6 * i + q] = 0;
   }
   const double R = 0.5 * mould_.diameter;
@@ -97,7 +104,7 @@ void MouldContact::evaluate_points(std::span<const double> y, std::span<const do
       const double nw[3] = {yi[0] / rho, yi[1] / rho, 0};
       surface_contact(g_wall, nw, &v[3 * i], k_[i], m_[i], opt_, dt, t, f);
       overlap_[i] = g_wall;
-    } else if (dt > 0) {
+    } else if (dt > 0 && (t[0] != 0 || t[1] != 0 || t[2] != 0)) {
       t[0] = t[1] = t[2] = 0;
     }
     const double g_floor = mould_.floor_z + radius[i] - yi[2];
@@ -105,7 +112,7 @@ void MouldContact::evaluate_points(std::span<const double> y, std::span<const do
       const double nf[3] = {0, 0, -1};
       surface_contact(g_floor, nf, &v[3 * i], k_[i], m_[i], opt_, dt, t + 3, f);
       overlap_[i] = std::max(overlap_[i], g_floor);
-    } else if (dt > 0) {
+    } else if (dt > 0 && (t[3] != 0 || t[4] != 0 || t[5] != 0)) {
       t[3] = t[4] = t[5] = 0;
     }
   }

@@ -81,22 +81,34 @@ PackEnd run_pd(const PackStart& st, const PackOptions& opt) {
   std::vector<double> body_mass(B, 0.0);
   for (std::size_t i = 0; i < N; ++i) body_mass[P.body[i]] += P.density[i] * P.volume[i];
   const double g = st.field.magnitude;
-  auto check = [&]() {
-    RestCheck r;
-    r.kinetic_ratio = sim.kinetic_energy() / st.reference_energy;
-    // Net force per body without the drag: Σ V (f_internal + f_external − f_drag), in point order.
-    std::vector<double> F(3 * B, 0.0);
+  // Net force per body without the drag, Σ V (f_internal + f_external − f_drag) in point order,
+  // summed over the steps since the last check: as in the rigid model, the mean filters out the
+  // ringing of contacts and of the mould's stick springs on the soft surface points at rest (the
+  // instantaneous sum kept the unbalanced ratio near 0.5 on a bed that no longer moved).
+  std::vector<double> F_sum(3 * B, 0.0);
+  std::size_t summed = 0;
+  auto accumulate = [&]() {
     const auto fi = sim.internal_force_density();
     const auto fe = sim.external_force_density();
     const auto fd = drag->last();
     for (std::size_t i = 0; i < N; ++i)
       for (int d = 0; d < 3; ++d)
-        F[3 * P.body[i] + d] += P.volume[i] * (fi[3 * i + d] + fe[3 * i + d] - (fd.empty() ? 0.0 : fd[3 * i + d]));
+        F_sum[3 * P.body[i] + d] +=
+            P.volume[i] * (fi[3 * i + d] + fe[3 * i + d] - (fd.empty() ? 0.0 : fd[3 * i + d]));
+    ++summed;
+  };
+  auto check = [&]() {
+    RestCheck r;
+    r.kinetic_ratio = sim.kinetic_energy() / st.reference_energy;
+    if (summed == 0) accumulate();  // the first check: the forces of the start
     double sum = 0;
-    for (std::size_t b = 0; b < B; ++b)
-      sum += std::sqrt(F[3 * b] * F[3 * b] + F[3 * b + 1] * F[3 * b + 1] + F[3 * b + 2] * F[3 * b + 2]) /
-             (body_mass[b] * g);
+    for (std::size_t b = 0; b < B; ++b) {
+      const double* F = &F_sum[3 * b];
+      sum += std::sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) / static_cast<double>(summed) / (body_mass[b] * g);
+    }
     r.unbalanced = sum / static_cast<double>(B);
+    std::fill(F_sum.begin(), F_sum.end(), 0.0);
+    summed = 0;
     return r;
   };
 
@@ -104,7 +116,10 @@ PackEnd run_pd(const PackStart& st, const PackOptions& opt) {
   end.contact_stiffness = opt.contact_stiffness;
   PackReport& rep = end.report;
   sim.compute_forces();
-  run_to_rest(dt, opt, st.reference_energy, [&] { sim.step(); }, check, end);
+  run_to_rest(dt, opt, st.reference_energy, [&] {
+    sim.step();
+    accumulate();
+  }, check, end);
   end.searches = contact->model().stats().searches;
   for (std::size_t i = 0; i < N; ++i) rep.contact_points += P.surface[i] ? 1 : 0;
 

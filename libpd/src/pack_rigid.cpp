@@ -11,6 +11,7 @@
 #include <set>
 #include <unordered_map>
 #include <array>
+#include <iterator>
 #include <utility>
 
 #include "geom/error.hpp"
@@ -366,17 +367,21 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   std::vector<double> R(9 * B), w(3 * B), F(3 * B), T(3 * B), F_sum(3 * B, 0.0);
   std::size_t summed = 0;  // evaluations in F_sum
   double max_overlap = 0;  // largest ball overlap over the run, (R − d)/R
-  std::vector<std::uint32_t> mould_candidates;
+  std::vector<std::uint32_t> mould_candidates, watched;
   const double g = st.field.magnitude;
-  auto update_points = [&]() {
+  // Positions and velocities of the balls: all of them (all = true), or only the watched ones
+  // (the contact's and the mould's candidates of this search epoch; the others are not read).
+  auto update_points = [&](bool all) {
     for (std::size_t b = 0; b < B; ++b) {
       const auto M = rotation_matrix({rb.q[4 * b], rb.q[4 * b + 1], rb.q[4 * b + 2], rb.q[4 * b + 3]});
       std::copy(M.begin(), M.end(), &R[9 * b]);
       const auto om = rb.angular_velocity(b);
       std::copy(om.begin(), om.end(), &w[3 * b]);
     }
-#pragma omp parallel for schedule(static) if (C >= kRigidParallelMin)
-    for (std::size_t c = 0; c < C; ++c) {
+    const std::size_t count = all ? C : watched.size();
+#pragma omp parallel for schedule(static) if (count >= kRigidParallelMin)
+    for (std::size_t u = 0; u < count; ++u) {
+      const std::size_t c = all ? u : watched[u];
       const int b = cbody[c];
       double r[3], wr[3];
       mat_vec(&R[9 * b], &pb[3 * c], r);
@@ -395,16 +400,8 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   };
   // Net force and torque of every body at the current configuration; F_sum accumulates the
   // net force without the drag for the rest check.
-  auto evaluate = [&](double h) {
-    contact->evaluate(points(), fam, normals, h);
-    // Only the balls of bodies whose bounding sphere reaches the wall or the floor.
-    mould_candidates.clear();
-    const double R_m = 0.5 * st.mould.diameter;
-    for (std::size_t b = 0; b < B; ++b) {
-      const double* xb = &rb.x[3 * b];
-      if (std::sqrt(xb[0] * xb[0] + xb[1] * xb[1]) + bound[b] > R_m || xb[2] - bound[b] < st.mould.floor_z)
-        for (std::size_t c = first[b]; c < first[b + 1]; ++c) mould_candidates.push_back(static_cast<std::uint32_t>(c));
-    }
+  auto evaluate = [&](double h, ContactSearch when) {
+    contact->evaluate(points(), fam, normals, h, when);
     mould.evaluate(y, v, radius, h, mould_candidates);
     max_overlap = std::max({max_overlap, contact->stats().max_overlap_ratio, mould.max_overlap() / r_ball});
     const auto Fc = contact->force();
@@ -452,13 +449,75 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   PackEnd end;
   end.contact_stiffness = stiffness;
   PackReport& rep = end.report;
-  update_points();
-  evaluate(0.0);
+  // Search epochs. The contact's candidate lists hold while no ball has moved more than the
+  // skin since the search; a rigid body's balls have moved at most |Δx| + 2 ρ sin(θ/2) (θ its
+  // rotation since then, ρ its bounding radius), so the epoch lasts while that bound stays
+  // below the skin for every body, and in it only the watched balls are moved and read. The
+  // bound ends an epoch no later than the contact's own test would: the forces are the same.
+  // Adaptive skin (opt.skin = 0): the forces do not depend on the skin either (set_skin), only
+  // the cost does. A skin of about kSkinSteps steps of the fastest ball's motion keeps the
+  // searches that far apart while the evaluations walk the fewest candidates: during the fall
+  // that is the default h, at rest h/8 (the candidate lists of a ball shrink ~2.5×).
+  constexpr double kSkinSteps = 25;
+  const double skin_max = copt.skin, skin_min = opt.skin > 0 ? copt.skin : 0.125 * copt.skin;
+  double skin = skin_max;
+  std::vector<double> x_epoch(3 * B), q_epoch(4 * B);
+  auto epoch_over = [&] {
+    for (std::size_t b = 0; b < B; ++b) {
+      const double* x = &rb.x[3 * b];
+      const double* x0 = &x_epoch[3 * b];
+      const Quaternion dq = quaternion_multiply({rb.q[4 * b], rb.q[4 * b + 1], rb.q[4 * b + 2], rb.q[4 * b + 3]},
+                                                quaternion_conjugate({q_epoch[4 * b], q_epoch[4 * b + 1],
+                                                                      q_epoch[4 * b + 2], q_epoch[4 * b + 3]}));
+      const double dx = std::sqrt((x[0] - x0[0]) * (x[0] - x0[0]) + (x[1] - x0[1]) * (x[1] - x0[1]) +
+                                  (x[2] - x0[2]) * (x[2] - x0[2]));
+      const double half_sin = std::sqrt(dq[1] * dq[1] + dq[2] * dq[2] + dq[3] * dq[3]);  // |sin(θ/2)|
+      // (1e-9 relative: rounding of the bound must not let a ball past the skin.)
+      if ((dx + 2 * bound[b] * half_sin) * (1 + 1e-9) >= skin) return true;
+    }
+    return false;
+  };
+  // A new epoch: all balls moved, a new skin, the contact searches, the mould's candidates are
+  // the balls within one skin of the wall or the floor, and the watched balls are theirs and the
+  // contact's.
+  auto start_epoch = [&](double h) {
+    update_points(true);
+    if (skin_max > skin_min) {
+      double v_max = 0;
+      for (std::size_t b = 0; b < B; ++b) {
+        const double* vb = &rb.v[3 * b];
+        const double* wb = &w[3 * b];
+        v_max = std::max(v_max, std::sqrt(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]) +
+                                    std::sqrt(wb[0] * wb[0] + wb[1] * wb[1] + wb[2] * wb[2]) * bound[b]);
+      }
+      skin = std::clamp(kSkinSteps * v_max * dt, skin_min, skin_max);
+      contact->set_skin(skin);
+    }
+    mould_candidates.clear();
+    const double R_m = 0.5 * st.mould.diameter, reach = skin * (1 + 1e-9);
+    for (std::size_t c = 0; c < C; ++c) {
+      const double* yc = &y[3 * c];
+      const double rho = std::sqrt(yc[0] * yc[0] + yc[1] * yc[1]);
+      if (rho + radius[c] - R_m > -reach || st.mould.floor_z + radius[c] - yc[2] > -reach)
+        mould_candidates.push_back(static_cast<std::uint32_t>(c));
+    }
+    std::copy(rb.x.begin(), rb.x.end(), x_epoch.begin());
+    std::copy(rb.q.begin(), rb.q.end(), q_epoch.begin());
+    evaluate(h, ContactSearch::now);
+    const auto cw = contact->watched_points();
+    watched.clear();
+    std::set_union(cw.begin(), cw.end(), mould_candidates.begin(), mould_candidates.end(), std::back_inserter(watched));
+  };
+  start_epoch(0.0);
   auto step = [&] {
     rb.kick(F, T, 0.5 * dt);
     rb.drift(dt);
-    update_points();
-    evaluate(dt);
+    if (epoch_over()) {
+      start_epoch(dt);
+    } else {
+      update_points(false);
+      evaluate(dt, ContactSearch::skip);
+    }
     rb.kick(F, T, 0.5 * dt);
   };
   run_to_rest(dt, opt, st.reference_energy, step, check, end);

@@ -137,6 +137,27 @@ TEST(Pack, SameBitsOnOneAndTwoThreads) {
   EXPECT_EQ(one.packing->rotation, two.packing->rotation);
 }
 
+TEST(Pack, SameBitsForAnySkin) {
+  // The contact's candidate lists are supersets filtered exactly, so the skin (and with it when
+  // the searches run, which balls are culled from them and which are watched between them)
+  // changes the cost only: a skin of 1/4 of the default (2 mm) and 1.25× it give the same bits.
+  // 16 rocks over 0.25 s: falling, landing, friction in the first layer.
+  const pd::Model particles = pack_test::rockgen_particles();
+  pd::PackOptions o = short_drop();
+  o.count = 16;
+  o.max_time = 0.25;
+  o.skin = 0.5e-3;
+  pd::PackReport r_small, r_large;
+  const pd::Model small = pd::pack(particles, o, &r_small);
+  o.skin = 2.5e-3;
+  const pd::Model large = pd::pack(particles, o, &r_large);
+  EXPECT_GT(r_small.contact_searches, 2 * r_large.contact_searches);
+  ASSERT_EQ(small.points.x.size(), large.points.x.size());
+  EXPECT_EQ(0, std::memcmp(small.points.x.data(), large.points.x.data(), small.points.x.size() * sizeof(double)));
+  EXPECT_EQ(small.packing->contact_force, large.packing->contact_force);
+  EXPECT_EQ(small.packing->history, large.packing->history);
+}
+
 TEST(Pack, NamedErrorsForBadInput) {
   const pd::Model particles = first_rocks(2);
   auto message = [&](const pd::Model& m, const pd::PackOptions& o) -> std::string {

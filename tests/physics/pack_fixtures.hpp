@@ -53,9 +53,14 @@ inline std::filesystem::path cache_dir() {
   return dir;
 }
 
+/// Bumped when `pack` changes its answer, so that a build tree's older packings are not read
+/// back (2: the mould's friction acts, docs/pack.md §7).
+inline constexpr int kCacheVersion = 2;
+
 /// Reads `name`.h5 from the cache, or makes it with `make` (under the lock) and writes it.
 template <class Make>
-pd::Model cached(const std::string& name, Make make) {
+pd::Model cached(const std::string& name_unversioned, Make make) {
+  const std::string name = name_unversioned + "_v" + std::to_string(kCacheVersion);
   const auto file = cache_dir() / (name + ".h5");
   if (std::filesystem::exists(file)) return pd::read_model(file.string());
   FileLock lock(cache_dir() / (name + ".lock"));
@@ -100,15 +105,16 @@ inline pd::Model rockgen_particles() {
   });
 }
 
-/// The paper's packing (70 particles in a 50 mm mould under gravity, rigid model, seed 1) of a
-/// particle set at friction μ, cached as `<set>_mu<μ>`.
-inline pd::Model paper_packing(const std::string& set, double mu) {
+/// The paper's packing (70 particles in a 50 mm mould under gravity, rigid model) of a
+/// particle set at friction μ (particles and mould) and a seed, cached as `<set>_mu<μ>_s<seed>`.
+inline pd::Model paper_packing(const std::string& set, double mu, std::uint64_t seed = 1) {
   char name[64];
-  std::snprintf(name, sizeof name, "%s_mu%.2f", set.c_str(), mu);
+  std::snprintf(name, sizeof name, "%s_mu%.2f_s%llu", set.c_str(), mu, static_cast<unsigned long long>(seed));
   return cached(name, [&] {
     const pd::Model particles = set == "nist" ? nist_particles() : rockgen_particles();
     pd::PackOptions o;
     o.friction = mu;
+    o.seed = seed;
     return pd::pack(particles, o);
   });
 }

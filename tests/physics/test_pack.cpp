@@ -4,14 +4,17 @@
 // rocks; penetrations small and every particle inside the mould. One packing per (set, μ),
 // cached (pack_fixtures.hpp) and shared by the assertions.
 //
-// A 70-particle packing costs 3–5 min of CPU on a loaded 2-core machine (docs/pack.md §7),
-// over the test suite's budget, so the PackPaper tests run only with PDCGM_PACK_PAPER=1
-// (and skip otherwise, saying so); PackSmall runs always: 24 rockgen rocks to rest, the same
-// penetration and mould bounds.
+// A 70-particle packing costs ~30 s of CPU at the 2 mm balls (docs/pack.md §7), and a sound
+// comparison needs three seeds per friction: the PackPaper tests (9 packings, ~5 min of CPU)
+// run only with PDCGM_PACK_PAPER=1 (and skip otherwise, saying so), over the suite's budget;
+// PackSmall runs always: 24 rockgen rocks to rest, the same penetration and mould bounds.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
+#include <iterator>
 #include <numbers>
 
 #include "pack_fixtures.hpp"
@@ -33,25 +36,58 @@ double mean_size(const pd::Model& m) {
 // The band of the issue around the paper's 0.52: ±0.05 holds what differs from the paper and
 // is not a defect: other particle shapes (ours: NIST limestone or rockgen; the paper's: its
 // own scans), the central region's few particles (about 8 particles' worth of volume in a
-// 15 mm core: one particle more or less moves the fraction by ~0.03), and the contact model.
+// 15–20 mm core: one particle more or less moves the fraction by ~0.03), and the contact model.
 constexpr double kBandLow = 0.48, kBandHigh = 0.58;
 
+// One packing per seed is not a measurement: the central fraction of one seed scatters by
+// ±0.03 (docs/pack.md §7), as much as the paper's difference between μ 0.4 and 0.5. The tests
+// take the mean over three seeds.
+constexpr std::uint64_t kSeeds[] = {1, 2, 3};
+
+// Rock volume over the mould's volume up to the top of the bed (highest surface vertex): the
+// whole bed, wall layer included (the same wall for both frictions), 70 particles' worth of
+// volume instead of the central region's ~8.
+double bed_fraction(const pd::Model& p) {
+  double V = 0, top = p.packing->mould_floor_z;
+  for (double v : p.points.volume) V += v;
+  for (const auto& s : p.bodies.surface)
+    for (std::size_t k = 2; k < s.V.size(); k += 3) top = std::max(top, s.V[k]);
+  const double R = 0.5 * p.packing->mould_diameter;
+  return V / (std::numbers::pi * R * R * (top - p.packing->mould_floor_z));
+}
+
+struct Fractions {
+  double central = 0, bed = 0;
+};
+
+Fractions mean_fractions(const std::string& set, double mu) {
+  Fractions m;
+  for (std::uint64_t seed : kSeeds) {
+    const pd::Model p = pack_test::paper_packing(set, mu, seed);
+    EXPECT_EQ(p.bodies.size(), 70u);
+    std::printf("%s, mu %.2f, seed %llu: central %.4f, bed %.4f, coordination %.2f\n", set.c_str(), mu,
+                static_cast<unsigned long long>(seed), p.packing->rock_fraction, bed_fraction(p),
+                p.packing->coordination_number);
+    m.central += p.packing->rock_fraction / std::size(kSeeds);
+    m.bed += bed_fraction(p) / std::size(kSeeds);
+  }
+  return m;
+}
+
 void expect_paper_band(const std::string& set) {
-  const pd::Model p = pack_test::paper_packing(set, 0.5);
-  ASSERT_TRUE(p.packing.has_value());
-  EXPECT_EQ(p.bodies.size(), 70u);
-  const double phi = p.packing->rock_fraction;
-  std::printf("%s, mu 0.5: rock fraction %.4f, coordination %.2f\n", set.c_str(), phi, p.packing->coordination_number);
-  EXPECT_GE(phi, kBandLow);
-  EXPECT_LE(phi, kBandHigh);
+  const Fractions f = mean_fractions(set, 0.5);
+  std::printf("%s, mu 0.5: mean central rock fraction %.4f\n", set.c_str(), f.central);
+  EXPECT_GE(f.central, kBandLow);
+  EXPECT_LE(f.central, kBandHigh);
 }
 
 void expect_denser_at_lower_friction(const std::string& set) {
-  const double phi5 = pack_test::paper_packing(set, 0.5).packing->rock_fraction;
-  const double phi4 = pack_test::paper_packing(set, 0.4).packing->rock_fraction;
-  std::printf("%s: rock fraction %.4f at mu 0.4, %.4f at mu 0.5\n", set.c_str(), phi4, phi5);
-  // The paper's difference is 0.03; a strict ">" on one seed each is what the issue asks.
-  EXPECT_GT(phi4, phi5);
+  const Fractions f5 = mean_fractions(set, 0.5), f4 = mean_fractions(set, 0.4);
+  std::printf("%s: mean bed fraction %.4f at mu 0.4, %.4f at mu 0.5 (central %.4f, %.4f)\n", set.c_str(), f4.bed,
+              f5.bed, f4.central, f5.central);
+  // The paper: 0.55 against 0.52. Compared on the whole bed, whose seed-to-seed scatter
+  // (±0.01–0.02) is below the difference; the central region's is not (docs/pack.md §7).
+  EXPECT_GT(f4.bed, f5.bed);
 }
 
 void expect_small_overlaps(const pd::Model& p, const std::string& set) {
@@ -132,7 +168,7 @@ TEST(PackPaper, RockgenFractionInPaperBand) {
 }
 
 // The issue asks for μ 0.4 denser than μ 0.5 on one set; rockgen is that set only when the
-// NIST data is absent (a fourth 70-particle packing is too dear).
+// NIST data is absent (three more packings).
 TEST(PackPaper, RockgenDenserAtLowerFriction) {
   REQUIRE_PAPER();
   if (!test::nist_dir().empty()) GTEST_SKIP() << "checked on the NIST particles";

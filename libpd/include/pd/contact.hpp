@@ -131,6 +131,20 @@ struct DirectContact {
   double normal_force = 0;    ///< N ≥ 0 of this contact's terms (elastic + damping) [N]
 };
 
+/// When TouchAwareContact::evaluate runs the candidate search.
+enum class ContactSearch {
+  /// When some point has moved more than the skin since the last search (every point's
+  /// position is read to find out).
+  automatic,
+  /// Now: the caller knows (or fears) that some point has moved more than the skin.
+  now,
+  /// Not: the caller guarantees that no point has moved more than the skin since the last
+  /// search (a rigid body's bound on its points' motion, say). Only the positions and
+  /// velocities of watched_points() are read then. With the repulsion on or the `indirect`
+  /// distribution (which read other points too) it is `automatic`.
+  skip,
+};
+
 /// What the last evaluation did (for readings, benchmarks and tests).
 struct ContactStats {
   std::uint64_t evaluations = 0;     ///< calls of evaluate()
@@ -171,7 +185,15 @@ class TouchAwareContact {
   /// @param[in] normals  current outward normals of the direct contact points
   /// @param[in] dt       time since the last evaluation [s]; 0 re-evaluates the same
   ///                     configuration without touching the friction history
-  void evaluate(const ContactPoints& p, const ContactFamilies& f, const NormalFunction& normals, double dt);
+  /// @param[in] when     whether to search for candidates first (the first evaluation always
+  ///                     does); the forces do not depend on it
+  void evaluate(const ContactPoints& p, const ContactFamilies& f, const NormalFunction& normals, double dt,
+                ContactSearch when = ContactSearch::automatic);
+
+  /// The points whose positions and velocities the evaluations read until the next search
+  /// (ascending): the points with touch candidates, their candidates and families. With
+  /// ContactSearch::skip the other points may be stale.
+  std::span<const std::uint32_t> watched_points() const { return watched_; }
 
   /// #N×3 contact force on each point [N] at the last evaluation (zero where none).
   std::span<const double> force() const { return force_; }
@@ -205,12 +227,22 @@ class TouchAwareContact {
 
   /// The friction springs: per point kSlots slots of (t_x, t_y, t_z [N], partner body or −1),
   /// #N × kSlots × 4, fixed size. A slot belongs to the contact of the point with one body.
-  std::span<double> history() { return springs_; }
+  std::span<double> history() {
+    sprung_valid_ = false;  // the caller may set springs anywhere
+    return springs_;
+  }
   static constexpr int kSlots = 2;
 
   const ContactStats& stats() const { return stats_; }
   double contact_radius() const { return rc_; }
   double skin() const { return skin_; }
+  /// Sets the Verlet skin from the next candidate search on (the lists of the last one keep
+  /// theirs). The forces do not depend on the skin (every list is a superset of what the
+  /// evaluations until the next search need, filtered exactly): a caller may trade the
+  /// searches (a larger skin: fewer) against the candidates each evaluation walks (smaller).
+  /// @param[in] skin  [m], > 0
+  /// @throws geom::InputError for a skin ≤ 0 or not finite
+  void set_skin(double skin);
   /// c = 18 s/(π δ⁴) [N/m⁵]
   double c() const { return c_; }
 
@@ -241,6 +273,7 @@ class TouchAwareContact {
 
   ContactOptions opt_;
   double horizon_ = 0, rc_ = 0, skin_ = 0, c_ = 0, r_max_ = 0;
+  double next_skin_ = 0;  // set_skin's, applied at the next search; 0: none
   std::vector<BodyKind> kind_;
   std::vector<std::uint64_t> bondable_;  // sorted keys a·B + b, a < b
   std::size_t n_ = 0;
@@ -259,6 +292,7 @@ class TouchAwareContact {
   std::vector<std::uint32_t> fam_;              // same-body bonded points within 2 r_c + 2 skin
   std::vector<std::uint32_t> fam_count_;        // #active valid entries (bonds break)
   std::size_t capable_count_ = 0;               // capable points at the search (for re-search)
+  std::vector<std::uint32_t> watched_;          // points the evaluations read (ascending)
 
   // Per evaluation.
   std::vector<Contact> contacts_;
@@ -274,6 +308,8 @@ class TouchAwareContact {
   std::vector<std::uint32_t> loaded_;
   std::vector<std::uint8_t> loaded_mark_;
   std::vector<double> springs_;
+  std::vector<std::uint32_t> sprung_;  // points that may hold a spring (ascending) …
+  bool sprung_valid_ = false;          // … when true; otherwise any point may
   std::vector<double> factor_;  // #N λ_i of the stiffness cap; empty: none
   ContactStats stats_;
 };

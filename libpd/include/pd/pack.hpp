@@ -66,9 +66,9 @@ struct PackOptions {
   /// exceed the touch distance 2r'), pd model the contact's default (1.5 × the median point
   /// spacing, at least 2.5 r_max).
   double contact_radius = 0;
-  /// Verlet skin of the contact search [m]; 0: rigid model the ball spacing h
-  /// (particles move together, so a larger skin saves searches), pd model the contact's own
-  /// default (half the median point radius).
+  /// Verlet skin of the contact search [m]; 0: rigid model adaptive, 25 steps of the fastest
+  /// ball's motion between h/8 and h (h the ball spacing; the forces do not depend on it,
+  /// docs/pack.md §4), pd model the contact's own default (half the median point radius).
   double skin = 0;
   /// Mass-proportional drag γ [1/s]: f = −γ m v on every particle (and −γ L on its spin).
   /// It bounds the falling speed (terminal speed g/γ ≈ 0.5 m/s at 20/s), so impacts do not
