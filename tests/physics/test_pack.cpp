@@ -6,8 +6,8 @@
 //
 // A 70-particle packing costs ~30 s of CPU at the 2 mm balls (docs/pack.md §7), and a sound
 // comparison needs three seeds per friction: the PackPaper tests (9 packings, ~5 min of CPU)
-// run only with PDCGM_PACK_PAPER=1 (and skip otherwise, saying so), over the suite's budget;
-// PackSmall runs always: 24 rockgen rocks to rest, the same penetration and mould bounds.
+// run by default (PDCGM_PACK_PAPER=0 skips them, saying so, for a quick local run);
+// PackSmall: 24 rockgen rocks to rest, the same penetration and mould bounds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -119,10 +119,10 @@ void expect_small_overlaps(const pd::Model& p, const std::string& set) {
 
 bool paper_enabled() {
   const char* e = std::getenv("PDCGM_PACK_PAPER");
-  return e && std::string(e) == "1";
+  return !(e && std::string(e) == "0");
 }
 #define REQUIRE_PAPER()                                                                     \
-  if (!paper_enabled()) GTEST_SKIP() << "70-particle packing: set PDCGM_PACK_PAPER=1 to run it"
+  if (!paper_enabled()) GTEST_SKIP() << "70-particle packing: skipped by PDCGM_PACK_PAPER=0"
 
 }  // namespace
 
