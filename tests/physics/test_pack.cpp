@@ -87,6 +87,8 @@ void expect_denser_at_lower_friction(const std::string& set) {
               f5.bed, f4.central, f5.central);
   // The paper: 0.55 against 0.52. Compared on the whole bed, whose seed-to-seed scatter
   // (±0.01–0.02) is below the difference; the central region's is not (docs/pack.md §7).
+  // Measured 2026-12-12, seeds 1–3: NIST bed 0.345 vs 0.324 (central 0.518 vs 0.529, not
+  // ordered); rockgen bed 0.385 vs 0.361 (central 0.546 vs 0.517).
   EXPECT_GT(f4.bed, f5.bed);
 }
 
@@ -167,11 +169,10 @@ TEST(PackPaper, RockgenFractionInPaperBand) {
   expect_paper_band("rockgen");
 }
 
-// The issue asks for μ 0.4 denser than μ 0.5 on one set; rockgen is that set only when the
-// NIST data is absent (three more packings).
+// The issue asks for the ordering on the NIST shapes and, separately, on rockgen shapes (three
+// more packings; μ 0.5's are the band test's).
 TEST(PackPaper, RockgenDenserAtLowerFriction) {
   REQUIRE_PAPER();
-  if (!test::nist_dir().empty()) GTEST_SKIP() << "checked on the NIST particles";
   expect_denser_at_lower_friction("rockgen");
 }
 
