@@ -89,6 +89,25 @@ geom::PointSample points_for(const geom::Mesh& m, ParticleOptions po, int* refin
   }
 }
 
+// Removes the points whose top (z + radius) lies above ztop; returns how many.
+std::size_t clip_above(geom::PointSample& s, double ztop) {
+  geom::PointSample kept;
+  kept.volume_correction = s.volume_correction;
+  kept.uncorrected_volume_error = s.uncorrected_volume_error;
+  kept.moved_inside = s.moved_inside;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.x[3 * i + 2] + s.radius[i] > ztop) continue;
+    kept.x.insert(kept.x.end(), &s.x[3 * i], &s.x[3 * i] + 3);
+    kept.volume.push_back(s.volume[i]);
+    kept.radius.push_back(s.radius[i]);
+    kept.surface.push_back(s.surface[i]);
+    kept.normal.insert(kept.normal.end(), &s.normal[3 * i], &s.normal[3 * i] + 3);
+  }
+  const std::size_t removed = s.size() - kept.size();
+  s = std::move(kept);
+  return removed;
+}
+
 }  // namespace
 
 Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSummary* summary) {
@@ -256,6 +275,32 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   }
   for (auto& e : error)
     if (e) std::rethrow_exception(e);
+  // The lattice's top layer: the sample's H is rarely a whole number of spacings, so the
+  // coarse bodies end at z0 + ⌊H/h⌋·h, and only a body discretised at a finer spacing has
+  // points above. A few such points of a fragment held the top platen off the sample (a
+  // quickstart clogs sample carried no load until 1.6 % strain): they are removed, and a
+  // piece left without points is dropped like a sliver.
+  const double grid_top = cyl.z0 + std::floor(cyl.height / opt.spacing + 1e-9) * opt.spacing + 1e-9 * opt.spacing;
+  if (opt.truncate && opt.rock_method == "lattice") {
+    std::vector<RockBody> left;
+    std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
+    for (auto& r : rocks) {
+      if (!r.whole) {
+        ++pieces_before[r.source];
+        sum.points_above_top += clip_above(r.points, grid_top);
+        if (r.points.size() == 0) {
+          --sum.rock_pieces;
+          continue;
+        }
+        ++pieces_left[r.source];
+      }
+      left.push_back(std::move(r));
+    }
+    for (std::size_t b = 0; b < B; ++b)
+      if (pieces_before[b] > 0 && pieces_left[b] == 0) --sum.rocks_cut, ++sum.rocks_dropped;
+    rocks = std::move(left);
+    if (rocks.empty()) throw InputError("no rock lies in the sample cylinder: check the packing's coordinates");
+  }
   sum.seconds_truncate = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
 
@@ -291,6 +336,8 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   for (auto& e : error)
     if (e) std::rethrow_exception(e);
   for (int r : refined) sum.cement_bodies_refined += r;
+  if (opt.truncate && opt.cement_method == "lattice")
+    for (auto& cp : cement_points) sum.points_above_top += clip_above(cp, grid_top);
   if (opt.min_point_distance > 0) {
     // Thinning at the interface: cement points closer than d to a rock point are removed and
     // their volume is shared by the body's other points (mass kept). A body keeps at least

@@ -12,22 +12,9 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-check_report() {  # check_report DIR
-  local rep="$1/smoke/quickstart/report"
-  [ -f "$rep/summary.csv" ] || { fail "no $rep/summary.csv"; return; }
-  for png in stress_strain ucs_vs_cement modulus_vs_cement; do
-    [ -s "$rep/$png.png" ] || fail "no $png.png in the report"
-  done
-  # One row per sample: three schemes and the cylinder.
-  local rows
-  rows="$(($(wc -l < "$rep/summary.csv") - 1))"
-  [ "$rows" -eq 4 ] || fail "summary.csv has $rows rows, expected 4"
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
-    { u = $col["ucs_pa"]; e = $col["youngs_modulus_pa"];
-      if (!(u + 0 > 0) || !(e + 0 > 0) || u ~ /nan|inf/ || e ~ /nan|inf/) {
-        print "FAIL: " $1 ": UCS " u ", E " e; bad = 1 } }
-    END { exit bad }' "$rep/summary.csv" || failures=$((failures + 1))
-}
+# shellcheck source=report_checks.bash
+source "$(dirname "${BASH_SOURCE[0]}")/report_checks.bash"
+check_report() { check_summary "$1/smoke/quickstart/report"; }
 
 make -C "$root/pipelines" smoke OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 > "$work/local.log" 2>&1 ||
   fail "make smoke exited $?: $(tail -5 "$work/local.log")"

@@ -296,6 +296,34 @@ TEST(CementSample, SameSeedSameSampleAnyThreads) {
   EXPECT_NE(a.sample->center, c.sample->center);
 }
 
+// Lattice samples end at the grid's top layer, z0 + ⌊H/h⌋·h, when H is not a whole number of
+// spacings (here 41 mm = 8.2 h): points of bodies at a finer spacing above it are removed, so
+// the top platen rests on the layer every coarse body reaches. (One clog fragment's point
+// above it held the platen 1.65 mm off a quickstart sample, which then carried no load.)
+TEST(CementSample, FinerPointsEndAtTheGridTop) {
+  auto o = options("clogs", 0.265);
+  o.height = 0.041;
+  o.cement_method = o.rock_method = "lattice";
+  pd::CementSummary s;
+  const pd::Model m = pd::cement_sample(packing(), o, &s);
+  ASSERT_TRUE(m.sample);
+  const double z0 = s.sample_z0, top = z0 + 8 * kSpacing;
+  EXPECT_GT(s.cement_bodies_refined, 0);
+  EXPECT_GT(s.points_above_top, 0u) << "the fixture no longer has finer points in the top 1 mm: pick another seed";
+  double zmax = -INFINITY, zmin = INFINITY;
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    if (m.bodies.kind[m.points.body[i]] == 2) continue;
+    zmax = std::max(zmax, m.points.x[3 * i + 2] + m.points.radius[i]);
+    zmin = std::min(zmin, m.points.x[3 * i + 2] - m.points.radius[i]);
+  }
+  // Layer faces are sums of spacings: exact to rounding (1e-9 h).
+  EXPECT_NEAR(zmax, top, 1e-9 * kSpacing);
+  EXPECT_NEAR(m.sample->platen_top, top, 1e-9 * kSpacing);
+  EXPECT_NEAR(zmin, z0, 1e-9 * kSpacing);
+  EXPECT_NEAR(m.sample->platen_bottom, z0, 1e-9 * kSpacing);
+  EXPECT_NO_THROW(m.check("sample"));
+}
+
 // --no-truncate on a small packing (12 rocks): every rock kept whole with its points as
 // they were, the sample is the mould over the rocks' height, and the cement is clipped to it.
 TEST(CementSample, NoTruncateKeepsEveryRock) {

@@ -65,6 +65,9 @@ struct CementSummary {
   /// Points then removed for lying closer than min_point_distance × spacing to a point of
   /// another body: of touching rocks, touching cement bodies (thin_close_points.hpp).
   std::size_t points_thinned = 0;
+  /// Lattice points of finer-spaced bodies above the top layer of the sample's grid,
+  /// z0 + ⌊H/h⌋·h, removed so that the platen seats on the sample (cement_sample, step 1).
+  std::size_t points_above_top = 0;
   double cement_volume_dropped = 0;  ///< [m³]
   /// Cement points found inside a rock (SurfaceQuery::inside); must be 0.
   std::size_t cement_points_in_rock = 0;
@@ -85,7 +88,9 @@ struct CementSummary {
 ///    inside part (exact intersection; cut faces on the cylinder) and are re-discretised as
 ///    mesh2points does (surface_points); rocks outside are dropped.
 ///    A body too small or thin for `spacing` (Mesh_3 makes no tetrahedron) is discretised at
-///    half the spacing, and so on, at most five times.
+///    half the spacing, and so on, at most five times. Lattice samples end at the grid's top
+///    layer, z0 + ⌊H/h⌋·h: finer-spaced points above it are removed (a piece left without
+///    points is dropped), since a few of them would seat the top platen off the sample.
 /// 2. cement (geom::cement_geometry) for the scheme; each cement solid becomes a body of
 ///    kind cement, discretised at `spacing` (tet as mesh2points, or lattice).
 ///    With min_point_distance > 0, cement points too close to rock points are removed.

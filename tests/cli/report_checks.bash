@@ -1,0 +1,23 @@
+# Checks shared by the pipeline tests (sourced; defines check_summary, uses fail()).
+
+# check_summary REPORT_DIR [CGM_UCS_MIN_PA]: summary.csv with one row per sample (three
+# schemes and the cylinder), the report's PNGs, finite positive UCS and E; with
+# CGM_UCS_MIN_PA, every cemented sample's UCS at least that (a sample whose platen does not
+# reach its skeleton shows as a UCS of kPa).
+check_summary() {
+  local rep="$1" ucs_min="${2:-0}"
+  [ -f "$rep/summary.csv" ] || { fail "no $rep/summary.csv"; return; }
+  for png in stress_strain ucs_vs_cement modulus_vs_cement; do
+    [ -s "$rep/$png.png" ] || fail "no $png.png in the report"
+  done
+  local rows
+  rows="$(($(wc -l < "$rep/summary.csv") - 1))"
+  [ "$rows" -eq 4 ] || fail "summary.csv has $rows rows, expected 4"
+  awk -F, -v ucs_min="$ucs_min" 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+    { u = $col["ucs_pa"]; e = $col["youngs_modulus_pa"];
+      if (!(u + 0 > 0) || !(e + 0 > 0) || u ~ /nan|inf/ || e ~ /nan|inf/) {
+        print "FAIL: " $1 ": UCS " u ", E " e; bad = 1 }
+      else if ($col["scheme"] != "none" && u + 0 < ucs_min + 0) {
+        print "FAIL: " $1 ": UCS " u " Pa below " ucs_min " Pa: does the platen reach the skeleton?"; bad = 1 } }
+    END { exit bad }' "$rep/summary.csv" || failures=$((failures + 1))
+}
