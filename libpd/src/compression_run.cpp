@@ -444,6 +444,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   out.bonds = static_cast<std::size_t>(directed);
   out.steps = sim.state().step;
   out.time_step = sim.time_step();
+  out.stable_time_step = sim.stable_time_step();
+  out.stable_time_step_bonds = sim.bonds_only_time_step();
   out.loop_wall_time = loop_time_before + loop;
   out.bond_updates_per_second = loop > 0 ? updates / loop : 0;
   out.setup_wall_time = r.setup_time;
@@ -470,6 +472,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
                {"bonds", static_cast<double>(out.bonds)},
                {"steps", static_cast<double>(out.steps)},
                {"time_step", out.time_step},
+               {"stable_time_step", out.stable_time_step},
+               {"stable_time_step_bonds", out.stable_time_step_bonds},
                {"loop_wall_time", out.loop_wall_time},
                {"bond_updates_per_second", out.bond_updates_per_second},
                {"setup_wall_time", out.setup_wall_time},

@@ -312,8 +312,13 @@ void Simulation::finalize_time_step() {
   for (const auto& f : forces_) f->add_stiffness(*this, kappa);
   stable_dt_ = pd::stable_time_step(bonds_, points_.density, stable_bulk_modulus_, horizon_,
                                     options_.influence, kappa);
+  stable_dt_bonds_ = pd::stable_time_step(bonds_, points_.density, stable_bulk_modulus_, horizon_,
+                                          options_.influence, {});
   // A ghost's estimate (no bonds) is above its owner's: the global minimum is the serial one.
-  if (subdomain_) stable_dt_ = subdomain_->min(stable_dt_);
+  if (subdomain_) {
+    stable_dt_ = subdomain_->min(stable_dt_);
+    stable_dt_bonds_ = subdomain_->min(stable_dt_bonds_);
+  }
   kappa_external_ = std::move(kappa);
   dt_ = options_.time_step > 0 ? options_.time_step : options_.safety_factor * stable_dt_;
   if (!(dt_ > 0) || !std::isfinite(dt_))
@@ -330,6 +335,11 @@ double Simulation::time_step() {
 double Simulation::stable_time_step() {
   finalize_time_step();
   return stable_dt_;
+}
+
+double Simulation::bonds_only_time_step() {
+  finalize_time_step();
+  return stable_dt_bonds_;
 }
 
 bool Simulation::uses_affine_fit(std::size_t i) const {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -62,6 +63,8 @@ TEST(RigidPlatens, PenaltyForceStickSlipFrictionAndTimeStep) {
   sim.add_external_force(p);
   // The lone point has no bonds: its stable step comes from the penalty alone.
   EXPECT_NEAR(sim.stable_time_step(), std::sqrt(2 * 2300 / (k / V)), 1e-12 * sim.stable_time_step());
+  // Without bonds the bonds' own estimate is unbounded: the platen sets the step.
+  EXPECT_EQ(sim.bonds_only_time_step(), std::numeric_limits<double>::infinity());
   const double overlap = 1e-6;
   sim.set_displacement(std::vector<double>{0, 0, -overlap});
   sim.compute_forces();

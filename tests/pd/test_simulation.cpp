@@ -26,6 +26,8 @@ TEST(StableTimeStep, MatchesTheFormulaForOneBond) {
   const double cb = 18 * K / (std::numbers::pi * std::pow(1.5, 4));
   EXPECT_NEAR(sim.stable_time_step(), std::sqrt(2 * 2300 / cb), 1e-12 * std::sqrt(2 * 2300 / cb));
   EXPECT_DOUBLE_EQ(sim.time_step(), 0.7 * sim.stable_time_step());
+  // No external force: the bonds alone set the step.
+  EXPECT_EQ(sim.bonds_only_time_step(), sim.stable_time_step());
 }
 
 // A uniform body force through the external-force hook accelerates the centre of mass by

@@ -157,6 +157,11 @@ int main(int argc, char** argv) {
                   s.time_step, s.peak_stress / 1e6, s.peak_strain, pd::to_string(s.reason),
                   s.loop_wall_time, s.bond_updates_per_second / 1e6, s.peak_memory / 1e6);
     bar.finish(line);
+    if (!quiet && s.stable_time_step > 0 && s.stable_time_step_bonds > 1.05 * s.stable_time_step)
+      std::fprintf(stderr,
+                   "pdsolve: the step is set by contact and platen stiffness: stable estimate %.3g s, %.1fx below "
+                   "the bonds' own %.3g s (docs/profile.md: what the contact cap trades for it)\n",
+                   s.stable_time_step, s.stable_time_step_bonds / s.stable_time_step, s.stable_time_step_bonds);
     if (!quiet && s.parallel.ranks > 1)
       std::fprintf(stderr,
                    "pdsolve: MPI %d ranks: work (points x bonds) imbalance %.3f, loop compute-time imbalance %.3f, "

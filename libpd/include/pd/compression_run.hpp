@@ -84,6 +84,10 @@ struct CompressionSummary {
   std::size_t bonds = 0;             ///< directed bonds (each pair twice) at the start
   std::uint64_t steps = 0;           ///< steps (adr: relaxation iterations)
   double time_step = 0;              ///< Δt [s] (adr: the explicit step it would have had)
+  double stable_time_step = 0;       ///< the stable-step estimate Δt was taken from [s]
+  /// The estimate from the bonds alone [s]: above stable_time_step where contact or the
+  /// platens' stiffness sets Δt.
+  double stable_time_step_bonds = 0;
   RelaxationTotals relaxation;       ///< adr: load steps, relaxations, unconverged ones (this session)
   double loop_wall_time = 0;         ///< wall time of the stepping loop [s] (this session)
   double bond_updates_per_second = 0;  ///< Σ intact directed bonds per step / loop wall time

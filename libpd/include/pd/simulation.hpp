@@ -162,6 +162,9 @@ class Simulation {
   double time_step();
   /// The stable-step estimate before the safety factor [s] (with external stiffness).
   double stable_time_step();
+  /// The same estimate from the bonds alone [s], without the external forces' stiffness.
+  /// Set against stable_time_step(), it says whether contact or the platens set Δt.
+  double bonds_only_time_step();
 
   double horizon() const { return horizon_; }
   const SolverOptions& options() const { return options_; }
@@ -250,6 +253,7 @@ class Simulation {
   mutable std::vector<double> gathered_density_, gathered_volume_;
   mutable bool constants_gathered_ = false;
   double stable_dt_ = 0;
+  double stable_dt_bonds_ = 0;  // bonds alone (bonds_only_time_step)
   double dt_ = 0;
   bool dt_fixed_ = false;
   bool forces_current_ = false;
