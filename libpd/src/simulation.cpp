@@ -310,10 +310,10 @@ void Simulation::finalize_time_step() {
   const std::size_t N = points_.size();
   std::vector<double> kappa(N, 0.0);
   for (const auto& f : forces_) f->add_stiffness(*this, kappa);
-  stable_dt_ = pd::stable_time_step(bonds_, points_.density, stable_bulk_modulus_, horizon_,
-                                    options_.influence, kappa);
-  stable_dt_bonds_ = pd::stable_time_step(bonds_, points_.density, stable_bulk_modulus_, horizon_,
-                                          options_.influence, {});
+  const std::vector<double> k_bonds =
+      pd::bond_stiffness_density(bonds_, stable_bulk_modulus_, horizon_, options_.influence);
+  stable_dt_ = pd::stable_time_step(points_.density, k_bonds, kappa);
+  stable_dt_bonds_ = pd::stable_time_step(points_.density, k_bonds);
   // A ghost's estimate (no bonds) is above its owner's: the global minimum is the serial one.
   if (subdomain_) {
     stable_dt_ = subdomain_->min(stable_dt_);

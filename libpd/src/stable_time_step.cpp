@@ -32,12 +32,16 @@ std::vector<double> bond_stiffness_density(const Bonds& bonds, std::span<const d
 double stable_time_step(const Bonds& bonds, std::span<const double> density,
                         std::span<const double> bulk_modulus, double horizon, Influence omega,
                         std::span<const double> extra_stiffness) {
-  const std::size_t N = bonds.points();
-  const std::vector<double> k = bond_stiffness_density(bonds, bulk_modulus, horizon, omega);
+  return stable_time_step(density, bond_stiffness_density(bonds, bulk_modulus, horizon, omega), extra_stiffness);
+}
+
+double stable_time_step(std::span<const double> density, std::span<const double> bond_stiffness,
+                        std::span<const double> extra_stiffness) {
+  const std::size_t N = bond_stiffness.size();
   std::vector<double> dt(N, std::numeric_limits<double>::infinity());
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i) {
-    double kappa = k[i];
+    double kappa = bond_stiffness[i];
     if (!extra_stiffness.empty()) kappa += extra_stiffness[i];
     if (kappa > 0) dt[i] = std::sqrt(2.0 * density[i] / kappa);
   }

@@ -37,4 +37,13 @@ double stable_time_step(const Bonds& bonds, std::span<const double> density,
                         std::span<const double> bulk_modulus, double horizon, Influence influence,
                         std::span<const double> extra_stiffness = {});
 
+/// The same minimum from bond stiffness densities already computed (bond_stiffness_density),
+/// Δt = min_i sqrt(2ρ_i / (k_i + κ_i)): for callers that want it with and without κ.
+/// @param[in] density          #N ρ_i [kg/m³]
+/// @param[in] bond_stiffness   #N k_i [N/m⁴]
+/// @param[in] extra_stiffness  #N or empty: κ_i [N/m⁴]
+/// @return Δt [s]; +∞ when nothing limits it
+double stable_time_step(std::span<const double> density, std::span<const double> bond_stiffness,
+                        std::span<const double> extra_stiffness = {});
+
 }  // namespace pd
