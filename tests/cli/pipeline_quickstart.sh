@@ -5,15 +5,8 @@
 # Asserts the report and, for every cemented sample, a UCS of at least 0.5 MPa: the
 # quickstart's samples give 1.7–7 MPa, the paper's CGMs ≈ 1–20 MPa, and a sample without a
 # load path gives kPa.
-set -u
-root="${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}"
-bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-# shellcheck source=report_checks.bash
-source "$(dirname "${BASH_SOURCE[0]}")/report_checks.bash"
+# shellcheck source=pipeline_common.bash
+source "$(dirname "${BASH_SOURCE[0]}")/pipeline_common.bash"
 
 make -C "$root/pipelines" quickstart OUT="$work" BIN="$bindir" THREADS=1 -j 2 > "$work/make.log" 2>&1 ||
   fail "make quickstart exited $?: $(tail -5 "$work/make.log")"

@@ -4,16 +4,8 @@
 # positive UCS and Young's modulus for every sample, one row per sample, and the PNGs.
 # With SLURM_CONF set (a running Slurm, scripts/slurm-local.sh), the same sweep goes through
 # sbatch job arrays into a second folder and must give the same summary.csv.
-set -u
-root="${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}"
-bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# shellcheck source=report_checks.bash
-source "$(dirname "${BASH_SOURCE[0]}")/report_checks.bash"
+# shellcheck source=pipeline_common.bash
+source "$(dirname "${BASH_SOURCE[0]}")/pipeline_common.bash"
 check_report() { check_summary "$1/smoke/quickstart/report"; }
 
 make -C "$root/pipelines" smoke OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 > "$work/local.log" 2>&1 ||

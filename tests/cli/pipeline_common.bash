@@ -1,4 +1,13 @@
-# Checks shared by the pipeline tests (sourced; defines check_summary, uses fail()).
+# What the pipeline tests share (sourced): the source tree and tools (root, bindir), a
+# scratch folder removed on exit (work), the failure count (failures, fail) and the report
+# check (check_summary).
+set -u
+root="${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}"
+bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 # check_summary REPORT_DIR [CGM_UCS_MIN_PA]: summary.csv with one row per sample (three
 # schemes and the cylinder), the report's PNGs, finite positive UCS and E; with
