@@ -89,6 +89,15 @@ geom::PointSample points_for(const geom::Mesh& m, ParticleOptions po, int* refin
   }
 }
 
+// Appends point i of `from` to `to` (position, volume, radius, surface flag, normal).
+void append_point(geom::PointSample& to, const geom::PointSample& from, std::size_t i) {
+  to.x.insert(to.x.end(), &from.x[3 * i], &from.x[3 * i] + 3);
+  to.volume.push_back(from.volume[i]);
+  to.radius.push_back(from.radius[i]);
+  to.surface.push_back(from.surface[i]);
+  to.normal.insert(to.normal.end(), &from.normal[3 * i], &from.normal[3 * i] + 3);
+}
+
 // Removes the points whose top (z + radius) lies above ztop; returns how many.
 std::size_t clip_above(geom::PointSample& s, double ztop) {
   geom::PointSample kept;
@@ -97,11 +106,7 @@ std::size_t clip_above(geom::PointSample& s, double ztop) {
   kept.moved_inside = s.moved_inside;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s.x[3 * i + 2] + s.radius[i] > ztop) continue;
-    kept.x.insert(kept.x.end(), &s.x[3 * i], &s.x[3 * i] + 3);
-    kept.volume.push_back(s.volume[i]);
-    kept.radius.push_back(s.radius[i]);
-    kept.surface.push_back(s.surface[i]);
-    kept.normal.insert(kept.normal.end(), &s.normal[3 * i], &s.normal[3 * i] + 3);
+    append_point(kept, s, i);
   }
   const std::size_t removed = s.size() - kept.size();
   s = std::move(kept);
@@ -381,11 +386,7 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
           ++sum.cement_points_thinned;
           continue;
         }
-        kept.x.insert(kept.x.end(), &cp.x[3 * i], &cp.x[3 * i] + 3);
-        kept.volume.push_back(cp.volume[i]);
-        kept.radius.push_back(cp.radius[i]);
-        kept.surface.push_back(cp.surface[i]);
-        kept.normal.insert(kept.normal.end(), &cp.normal[3 * i], &cp.normal[3 * i] + 3);
+        append_point(kept, cp, i);
         left += cp.volume[i];
       }
       if (kept.size() == 0) {  // a sliver wholly within d of the rocks: dropped below
