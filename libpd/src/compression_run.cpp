@@ -67,6 +67,7 @@ std::string encode(const CompressionOptions& o) {
       << "\ncontact_distribution=" << static_cast<int>(o.contact.distribution)
       << "\ncontact_direction=" << static_cast<int>(o.contact.direction)
       << "\ncontact_stiffness_cap=" << num(o.contact.stiffness_cap)
+      << "\ncontact_step_bound=" << static_cast<int>(o.contact.step_bound)
       << "\nintegrator=" << static_cast<int>(o.integrator)
       << "\nadr_strain_increment=" << num(o.relaxation.strain_increment)
       << "\nadr_tolerance=" << num(o.relaxation.tolerance)
@@ -132,6 +133,10 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
                             : ContactDirection::surface_normal;
   // Added later: a checkpoint without it ran uncapped.
   o.contact.stiffness_cap = kv.count("contact_stiffness_cap") ? d("contact_stiffness_cap") : 0.0;
+  // Added later: a checkpoint without it ran with the estimate.
+  o.contact.step_bound = kv.count("contact_step_bound")
+                             ? static_cast<ContactStepBound>(std::stoi(get("contact_step_bound")))
+                             : ContactStepBound::estimate;
   if (kv.count("integrator")) {
     o.integrator = static_cast<Integrator>(std::stoi(get("integrator")));
     o.relaxation.strain_increment = d("adr_strain_increment");
@@ -305,6 +310,8 @@ CheckpointState to_state(const Run& r, double loop_time) {
   st.f8["a"] = s.state.a;
   st.f8["time"] = {s.state.time};
   st.f8["time_step"] = {s.time_step};
+  st.f8["time_base"] = {s.time_base};
+  st.u8["step_base"] = {s.step_base};
   for (std::size_t k = 0; k < s.force_history.size(); ++k)
     st.f8["force_history_" + std::to_string(k)] = s.force_history[k];
   const UniaxialState& u = r.test->state();
@@ -336,6 +343,9 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
   s.state.time = f8("time").at(0);
   s.state.step = u8("step");
   s.time_step = f8("time_step").at(0);
+  // Added later: a checkpoint without them kept its first Δt.
+  if (st.f8.count("time_base")) s.time_base = f8("time_base").at(0);
+  if (st.u8.count("step_base")) s.step_base = u8("step_base");
   s.topology_hash = u8("topology_hash");
   const std::uint64_t nf = u8("force_histories");
   for (std::uint64_t k = 0; k < nf; ++k) s.force_history.push_back(f8("force_history_" + std::to_string(k)));
@@ -444,6 +454,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   out.bonds = static_cast<std::size_t>(directed);
   out.steps = sim.state().step;
   out.time_step = sim.time_step();
+  out.initial_time_step = sim.initial_time_step();
+  out.time_step_changes = sim.time_step_changes();
   out.stable_time_step = sim.stable_time_step();
   out.stable_time_step_bonds = sim.bonds_only_time_step();
   out.loop_wall_time = loop_time_before + loop;
@@ -474,6 +486,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
                {"time_step", out.time_step},
                {"stable_time_step", out.stable_time_step},
                {"stable_time_step_bonds", out.stable_time_step_bonds},
+               {"initial_time_step", out.initial_time_step},
+               {"time_step_changes", static_cast<double>(out.time_step_changes)},
                {"loop_wall_time", out.loop_wall_time},
                {"bond_updates_per_second", out.bond_updates_per_second},
                {"setup_wall_time", out.setup_wall_time},

@@ -202,6 +202,9 @@ TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, 
                      " must be ≥ 0 (a multiple of the PD bond stiffness; 0 = no cap)");
   if (opt.stiffness_cap > 0 && opt.distribution != ContactDistribution::direct)
     throw InputError("contact: the stiffness cap needs the direct distribution");
+  if (opt.step_bound == ContactStepBound::measured && opt.distribution != ContactDistribution::direct)
+    throw InputError("contact: the measured time-step bound needs the direct distribution (the indirect one "
+                     "spreads a contact over many points; use the estimate)");
   if (!finite_nonneg(opt.skin)) throw InputError("contact: skin " + num(opt.skin) + " m must be ≥ 0 (0 = automatic)");
   if (!(horizon > 0) || !std::isfinite(horizon))
     throw InputError("contact: horizon " + num(horizon) + " m must be positive");
@@ -637,6 +640,7 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
       const double half_c_ij = factor_.empty() ? half_c : half_c * std::min(factor_[i], factor_[c.partner]);
       const double Fn = half_c_ij * delta * S_tot;  // Σ_kj F_kj
       const double kn = half_c_ij * S_tot * c.R / (c.d * c.d);  // dFn/d(overlap)
+      c.kn = kn;
       // Relative velocity of A w.r.t. B and effective mass of the contact mode, both with the
       // terms' weights w_k = V_k S_ik/S, w_j = V_j Q_ij/S: v̄ = Σ w_k v_k − Σ w_j v_j,
       // 1/m* = Σ w_k²/m_k + Σ w_j²/m_j.
@@ -811,7 +815,8 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
 
   direct_.resize(contacts_.size());
   for (std::size_t k = 0; k < contacts_.size(); ++k)
-    direct_[k] = {contacts_[k].point, contacts_[k].partner, contacts_[k].body, contacts_[k].normal_force};
+    direct_[k] = {contacts_[k].point, contacts_[k].partner, contacts_[k].body, contacts_[k].normal_force,
+                  contacts_[k].kn};
   stats_.direct_contacts = contacts_.size();
   stats_.contact_points = U;
   stats_.pair_terms = pair_terms;
@@ -824,10 +829,24 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
 
 void TouchAwareContact::add_stiffness(const ContactPoints& p, const ContactFamilies& f,
                                       std::span<const double> reference_normal, std::span<double> kappa) const {
+  if (opt_.step_bound == ContactStepBound::measured) return;
   if (factor_.empty()) return estimate_stiffness(p, f, reference_normal, kappa);
   std::vector<double> k(p.size(), 0.0);
   estimate_stiffness(p, f, reference_normal, k);
   for (std::size_t i = 0; i < k.size(); ++i) kappa[i] += factor_[i] * k[i];
+}
+
+void TouchAwareContact::add_engaged_stiffness(std::span<const double> volume, std::span<double> kappa,
+                                              std::vector<std::uint32_t>& points) const {
+  auto add = [&](std::uint32_t k, double kn) {
+    if (kappa[k] == 0) points.push_back(k);
+    kappa[k] += kn / volume[k];
+  };
+  for (const Contact& c : contacts_) {
+    if (!(c.kn > 0)) continue;
+    add(c.point, c.kn);
+    add(c.partner, c.kn);
+  }
 }
 
 void TouchAwareContact::cap_stiffness(const ContactPoints& p, const ContactFamilies& f,

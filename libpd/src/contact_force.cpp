@@ -84,4 +84,13 @@ void ContactForce::add_stiffness(const Simulation& sim, std::span<double> kappa)
   model_.add_stiffness(reference_points(sim), families(sim), sim.points().normal, kappa);
 }
 
+bool ContactForce::bounds_step_when_engaged() const {
+  return model_.options().step_bound == ContactStepBound::measured;
+}
+
+void ContactForce::add_engaged_stiffness(const Simulation& sim, std::span<double> kappa,
+                                         std::vector<std::uint32_t>& points) const {
+  model_.add_engaged_stiffness(sim.points().volume, kappa, points);
+}
+
 }  // namespace pd

@@ -319,17 +319,54 @@ void Simulation::finalize_time_step() {
     stable_dt_ = subdomain_->min(stable_dt_);
     stable_dt_bonds_ = subdomain_->min(stable_dt_bonds_);
   }
+  dt_adaptive_ = false;
+  if (options_.time_step == 0)
+    for (const auto& f : forces_) dt_adaptive_ = dt_adaptive_ || f->bounds_step_when_engaged();
+  if (dt_adaptive_) {
+    if (subdomain_)
+      throw geom::InputError("pdsolve under MPI: the measured contact step bound is not distributed "
+                             "(contact is not); run on one process");
+    k_static_.resize(N);
+    for (std::size_t i = 0; i < N; ++i) k_static_[i] = k_bonds[i] + kappa[i];
+    kappa_engaged_.assign(N, 0.0);
+  }
   kappa_external_ = std::move(kappa);
   dt_ = options_.time_step > 0 ? options_.time_step : options_.safety_factor * stable_dt_;
   if (!(dt_ > 0) || !std::isfinite(dt_))
     throw geom::InputError("solver: no finite stable time step (no point has bonds or "
                            "external stiffness); give the time step explicitly");
+  dt_initial_ = dt_;
   dt_fixed_ = true;
+}
+
+void Simulation::adapt_time_step() {
+  if (!dt_adaptive_) return;
+  engaged_points_.clear();
+  for (const auto& f : forces_)
+    if (f->bounds_step_when_engaged()) f->add_engaged_stiffness(*this, kappa_engaged_, engaged_points_);
+  // min is exact in any order; the engaged κ goes back to zero for the next step.
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::uint32_t i : engaged_points_) {
+    const double k = k_static_[i] + kappa_engaged_[i];
+    if (k > 0) limit = std::min(limit, std::sqrt(2.0 * points_.density[i] / k));
+    kappa_engaged_[i] = 0;
+  }
+  const double dt = options_.safety_factor * limit;
+  if (!(dt < dt_)) return;
+  time_base_ = state_.time;
+  step_base_ = state_.step;
+  dt_ = dt;
+  ++dt_changes_;
 }
 
 double Simulation::time_step() {
   finalize_time_step();
   return dt_;
+}
+
+double Simulation::initial_time_step() {
+  finalize_time_step();
+  return dt_initial_;
 }
 
 double Simulation::stable_time_step() {
@@ -433,6 +470,7 @@ void Simulation::compute_forces() {
 void Simulation::step() {
   finalize_time_step();
   if (!forces_current_) compute_forces();
+  adapt_time_step();
   const double dt = dt_;
   const std::size_t N = points_.size();
   double* u = state_.u.data();
@@ -450,10 +488,12 @@ void Simulation::step() {
         rec[i].u[k - 3 * i] = static_cast<Real>(u[k]);
       }
   });
+  const double t0 = state_.time;
   state_.step += 1;
-  // t from the step count, not accumulated, so that a restart reproduces it exactly.
-  state_.time = static_cast<double>(state_.step) * dt;
-  if (!motions_.empty()) impose_motion(static_cast<double>(state_.step - 1) * dt, state_.time, dt);
+  // t from the step count since Δt last changed, not accumulated (no drift of t over a
+  // run; a restart reproduces it exactly).
+  state_.time = time_base_ + static_cast<double>(state_.step - step_base_) * dt;
+  if (!motions_.empty()) impose_motion(t0, state_.time, dt);
   timer.reset();
   evaluate(state_.time, dt, true, false);
   timer.emplace(times_.integration);
@@ -494,6 +534,9 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
     throw geom::InputError("relaxation: safety factor " + num(o.safety_factor) + " must be in (0, 1] (default 0.7)");
   if (!std::isfinite(time)) throw geom::InputError("relaxation: the loading time must be finite");
   finalize_time_step();
+  if (dt_adaptive_)
+    throw geom::InputError("relaxation: the measured contact step bound leaves the contact out of the "
+                           "fictitious density; use the estimate with dynamic relaxation");
   const std::size_t N = points_.size();
   const SolverPoints& P = points_;
   double* u = state_.u.data();
@@ -684,6 +727,8 @@ SolverSnapshot Simulation::snapshot() const {
   SolverSnapshot s;
   s.state = state_;
   s.time_step = dt_;
+  s.time_base = time_base_;
+  s.step_base = step_base_;
   s.topology_hash = topology_hash_;
   s.intact.resize(bonds_.size());
   // Rows hold intact (ascending j) then broken (ascending j); merge back to ascending j.
@@ -713,7 +758,13 @@ void Simulation::restore(const SolverSnapshot& s) {
   if (s.state.u.size() != 3 * N || s.state.v.size() != 3 * N || s.state.a.size() != 3 * N)
     throw geom::InputError("restart: the checkpoint holds " + std::to_string(s.state.u.size() / 3) +
                            " points, the model " + std::to_string(N));
-  if (std::memcmp(&s.time_step, &dt_, sizeof dt_) != 0)
+  if (dt_adaptive_) {
+    // The checkpoint's Δt was lowered from this run's first one by the contacts of its past.
+    if (!(s.time_step > 0 && s.time_step <= dt_initial_) || s.step_base > s.state.step)
+      throw geom::InputError("restart: the checkpoint's time step " + num(s.time_step) + " s is not in (0, " +
+                             num(dt_initial_) + "] s, this run's first step (same options and external forces "
+                             "needed)");
+  } else if (std::memcmp(&s.time_step, &dt_, sizeof dt_) != 0 || s.step_base != 0 || s.time_base != 0)
     throw geom::InputError("restart: the checkpoint's time step " + num(s.time_step) +
                            " s differs from this run's " + num(dt_) +
                            " s (same options and external forces needed)");
@@ -741,6 +792,9 @@ void Simulation::restore(const SolverSnapshot& s) {
     if (!broken.empty()) detail::break_bonds_in_row(bonds_, i, broken);
   }
   state_ = s.state;
+  dt_ = s.time_step;
+  time_base_ = s.time_base;
+  step_base_ = s.step_base;
   for (std::size_t f = 0; f < forces_.size(); ++f) {
     const std::span<double> h = forces_[f]->history();
     std::copy(s.force_history[f].begin(), s.force_history[f].end(), h.begin());

@@ -110,6 +110,52 @@ TEST(Contact, DampingOpposesTheNormalApproach) {
   EXPECT_EQ(c.force()[3], 0.0);
 }
 
+TEST(Contact, EngagedStiffnessIsTheTangentOfTheNormalForce) {
+  TwoPoints t;
+  const double R = kH, d = 0.999 * kH;
+  t.y[3] = d;
+  pd::ContactOptions o = frictionless();
+  o.step_bound = pd::ContactStepBound::measured;
+  pd::TouchAwareContact c(o, 3 * kH, t.bodies(), t.points());
+  // The measured bound leaves the static estimate out.
+  std::vector<double> estimate(2, 0.0);
+  c.add_stiffness(t.points(), t.families(), {}, estimate);
+  EXPECT_EQ(estimate[0], 0.0);
+  c.evaluate(t.points(), t.families(), kFacing, 1e-9);
+  // Each direction: k_n = ½ c S R/d², S = V²/d.
+  const double kn = 0.5 * c.c() * (kV * kV / d) * R / (d * d);
+  ASSERT_EQ(c.contacts().size(), 2u);
+  for (const pd::DirectContact& dc : c.contacts()) EXPECT_NEAR(dc.stiffness, kn, 1e-12 * kn);
+  // The pair's force along x, F(d) = c V² (R − d)/d², falls with d at c V² (2R − d)/d³; the
+  // two springs give 2 k_n = c V² R/d³: the same to O((R − d)/d) = 0.1 %.
+  auto force_on_1 = [&](double dd) {
+    t.y[3] = dd;
+    c.evaluate(t.points(), t.families(), kFacing, 0.0);
+    return c.force()[3];
+  };
+  const double e = 1e-4 * (R - d);
+  const double tangent = (force_on_1(d - e) - force_on_1(d + e)) / (2 * e);
+  EXPECT_NEAR(tangent, 2 * kn, 2e-3 * 2 * kn);
+  force_on_1(d);
+  // Both points are i of one contact and j* of the other: κ = 2 k_n/V each. For the pair
+  // (masses m joined by 2 k_n) sqrt(2ρ/κ) = sqrt(m/k_n) is the exact critical step 2/ω,
+  // ω² = 2 (2 k_n)/m.
+  std::vector<double> kappa(2, 0.0);
+  std::vector<std::uint32_t> engaged;
+  c.add_engaged_stiffness(t.volume, kappa, engaged);
+  ASSERT_EQ(engaged.size(), 2u);
+  EXPECT_NEAR(kappa[0], 2 * kn / kV, 1e-12 * kn / kV);
+  EXPECT_EQ(kappa[0], kappa[1]);
+  const double m = 2300 * kV, omega = std::sqrt(2 * (2 * kn) / m);
+  EXPECT_NEAR(std::sqrt(2 * 2300 / kappa[0]), 2 / omega, 1e-12 / omega);
+  // Apart: nothing engaged.
+  force_on_1(1.01 * kH);
+  engaged.clear();
+  std::fill(kappa.begin(), kappa.end(), 0.0);
+  c.add_engaged_stiffness(t.volume, kappa, engaged);
+  EXPECT_TRUE(engaged.empty());
+}
+
 TEST(Contact, StickSlipFrictionAndItsHistory) {
   TwoPoints t;
   const double d = 0.999 * kH, vt = 1.0, dt = 1e-9, mu = 0.5;
@@ -213,6 +259,10 @@ TEST(Contact, RejectsBadParameters) {
   bad([](pd::ContactOptions& o) { o.damping_ratio = 1.0; });
   bad([](pd::ContactOptions& o) { o.contact_radius = 0.9 * kH; });  // below the touch distance h
   bad([](pd::ContactOptions& o) { o.skin = -1; });
+  bad([](pd::ContactOptions& o) {
+    o.step_bound = pd::ContactStepBound::measured;
+    o.distribution = pd::ContactDistribution::indirect;
+  });
   t.radius[1] = 0;
   EXPECT_THROW(pd::TouchAwareContact(pd::ContactOptions{}, 3 * kH, t.bodies(), t.points()), geom::InputError);
 }

@@ -82,11 +82,43 @@ TEST(ContactRun, FramesHoldTheContactForceOfBodyPlatens) {
   EXPECT_GT(upper_abs, 1.5 * force_top.back());
 }
 
-TEST(ContactRun, RestartWithBodyPlatensIsBitIdentical) {
+TEST(ContactRun, MeasuredStepBoundFollowsTheEngagedContacts) {
+  test::ScopedThreads one(1);
+  const auto dir = test::scratch_dir("contact_run_measured");
+  const std::string sample = stacked_sample(dir);
+  pd::CompressionOptions o = fast_run();
+  const pd::CompressionSummary est = pd::run_compression(sample, (dir / "estimate.h5").string(), o, "test");
+  o.contact.step_bound = pd::ContactStepBound::measured;
+  const pd::CompressionSummary mea = pd::run_compression(sample, (dir / "measured.h5").string(), o, "test");
+  // The estimate fixes Δt below the bonds' step, for every surface point pressed flat.
+  EXPECT_EQ(est.time_step_changes, 0u);
+  EXPECT_EQ(est.initial_time_step, est.time_step);
+  EXPECT_LT(est.stable_time_step, est.stable_time_step_bonds);
+  // Measured: Δt starts at the bonds' step (nothing touches at the start) and is lowered as
+  // the blocks and platens press together, but stays above the estimate's.
+  EXPECT_EQ(mea.stable_time_step, mea.stable_time_step_bonds);
+  EXPECT_DOUBLE_EQ(mea.initial_time_step, o.solver.safety_factor * mea.stable_time_step_bonds);
+  EXPECT_GT(mea.time_step_changes, 0u);
+  EXPECT_LT(mea.time_step, mea.initial_time_step);
+  EXPECT_GT(mea.time_step, 1.3 * est.time_step);
+  EXPECT_LT(mea.steps, est.steps);
+  // The same response: a smaller Δt changes the explicit solution by O(Δt²) only.
+  const pd::ResultData a = pd::read_result((dir / "estimate.h5").string());
+  const pd::ResultData b = pd::read_result((dir / "measured.h5").string());
+  const double sa = a.history.at("stress").back(), sb = b.history.at("stress").back();
+  ASSERT_GT(sa, 0.0);
+  EXPECT_NEAR(sb, sa, 0.01 * sa);
+  EXPECT_NEAR(b.history.at("strain").back(), a.history.at("strain").back(), 1e-3 * o.max_strain);
+}
+
+class ContactRunRestart : public ::testing::TestWithParam<pd::ContactStepBound> {};
+
+TEST_P(ContactRunRestart, WithBodyPlatensIsBitIdentical) {
   test::ScopedThreads one(1);
   const auto dir = test::scratch_dir("contact_run_restart");
   const std::string sample = stacked_sample(dir);
   pd::CompressionOptions o = fast_run();
+  o.contact.step_bound = GetParam();
   o.checkpoint = (dir / "ck.h5").string();
   o.checkpoint_every = 200;
   o.keep_checkpoint = true;
@@ -108,5 +140,13 @@ TEST(ContactRun, RestartWithBodyPlatensIsBitIdentical) {
   EXPECT_TRUE(same(fa.contact_force, fb.contact_force));
   EXPECT_TRUE(same(a.history.at("stress"), b.history.at("stress")));
 }
+
+// The measured bound lowers Δt between the checkpoints: the checkpoint holds Δt and the step
+// and time it last changed at.
+INSTANTIATE_TEST_SUITE_P(StepBound, ContactRunRestart,
+                         ::testing::Values(pd::ContactStepBound::estimate, pd::ContactStepBound::measured),
+                         [](const auto& info) {
+                           return info.param == pd::ContactStepBound::estimate ? "Estimate" : "Measured";
+                         });
 
 }  // namespace

@@ -26,7 +26,7 @@ struct BlockOnPlaten {
   std::shared_ptr<test::MassDamping> damping;
   int block = -1, platen = -1;
 
-  explicit BlockOnPlaten(double mu) {
+  explicit BlockOnPlaten(double mu, pd::ContactStepBound bound = pd::ContactStepBound::estimate) {
     test::ModelBuilder mb;
     pd::Material plate = pd::default_material("platen");
     plate.horizon = 3 * kH;
@@ -38,6 +38,7 @@ struct BlockOnPlaten {
     sim = std::make_unique<pd::Simulation>(mb.m, so);
     pd::ContactOptions co;
     co.friction = mu;
+    co.step_bound = bound;
     contact = std::make_shared<pd::ContactForce>(*sim, co);
     gravity = std::make_shared<test::Gravity>(std::array<double, 3>{0, 0, 0}, std::vector<int>{block});
     damping = std::make_shared<test::MassDamping>(0.0, std::vector<int>{block});
@@ -98,8 +99,9 @@ struct Slide {
   double acceleration = 0;  // [m/s²]
   double distance = 0;      // [m]
 };
-Slide slide(double theta_deg, double g, int steps) {
-  BlockOnPlaten b(0.5);
+Slide slide(double theta_deg, double g, int steps,
+            pd::ContactStepBound bound = pd::ContactStepBound::estimate) {
+  BlockOnPlaten b(0.5, bound);
   const double th = theta_deg * std::numbers::pi / 180;
   b.gravity->set({0, 0, -g * std::cos(th)});
   b.damping->set(kRelax);
@@ -132,6 +134,26 @@ TEST(ContactFriction, BlockSlidesOnlyBeyondTheFrictionAngle) {
   EXPECT_GT(s.distance, 0.0);
   RecordProperty("acceleration_ratio_35deg", std::to_string(s.acceleration / expected));
   RecordProperty("creep_20deg_over_h", std::to_string(stick.distance / kH));
+}
+
+// The same two checks with Δt from the contacts engaged at each step (ContactStepBound::
+// measured) instead of the static estimate: the larger step keeps the statics and the
+// Coulomb slide, to the same tolerances.
+TEST(ContactFriction, MeasuredStepBoundKeepsRestAndSlide) {
+  test::ScopedThreads one(1);
+  const double g = 9.81, mu = 0.5;
+  BlockOnPlaten est(mu), b(mu, pd::ContactStepBound::measured);
+  b.gravity->set({0, 0, -g});
+  b.damping->set(kRelax);
+  b.run(4000);
+  EXPECT_GT(b.sim->time_step_changes(), 0u);
+  EXPECT_GT(b.sim->time_step(), 1.3 * est.sim->time_step());
+  EXPECT_NEAR(b.block_force()[2] / b.weight(g), 1.0, 0.01);
+  EXPECT_EQ(b.contact->model().stats().direct_contacts, 72u);
+  const double th = 35 * std::numbers::pi / 180;
+  const Slide s = slide(35, g, 4000, pd::ContactStepBound::measured);
+  EXPECT_NEAR(s.acceleration / (g * (std::sin(th) - mu * std::cos(th))), 1.0, 0.05);
+  RecordProperty("step_over_estimate", std::to_string(b.sim->time_step() / est.sim->time_step()));
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
   std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
-              contact_direction = "centre-line", integrator = "verlet";
+              contact_direction = "centre-line", integrator = "verlet", step_bound = "estimate";
   pd::CompressionOptions opt;
   bool no_damage = false, no_partial = false, no_filter = false, no_contact = false, keep_overlap = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
@@ -70,6 +70,12 @@ int main(int argc, char** argv) {
                  "cap each contact's stiffness at this multiple of the points' PD bond stiffness, so that "
                  "stiff contacts of a small horizon do not cut the time step (0 = no cap; docs/profile.md)")
       ->capture_default_str();
+  app.add_option("--contact-step-bound", step_bound,
+                 "what bounds the time step for the contact: estimate (fixed, every surface point pressed flat) "
+                 "or measured (the contacts engaged at each step; the step starts at the bonds' and is lowered "
+                 "as contacts form; docs/profile.md)")
+      ->check(CLI::IsMember({"estimate", "measured"}))
+      ->capture_default_str();
   app.add_flag("--no-contact", no_contact,
                "no contact between bodies nor repulsion across broken bonds (rigid platens only)");
   app.add_option("--ramp-time", opt.ramp_time,
@@ -120,6 +126,8 @@ int main(int argc, char** argv) {
     opt.bond_filter = !no_filter;
     opt.use_contact = !no_contact;
     opt.contact.touch_free_reference = !keep_overlap;
+    opt.contact.step_bound =
+        step_bound == "measured" ? pd::ContactStepBound::measured : pd::ContactStepBound::estimate;
     opt.contact.direction =
         contact_direction == "centre-line" ? pd::ContactDirection::centre_line : pd::ContactDirection::surface_normal;
     opt.solver.influence = influence == "unit" ? pd::Influence::unit : pd::Influence::inverse_length;
@@ -157,6 +165,11 @@ int main(int argc, char** argv) {
                   s.time_step, s.peak_stress / 1e6, s.peak_strain, pd::to_string(s.reason),
                   s.loop_wall_time, s.bond_updates_per_second / 1e6, s.peak_memory / 1e6);
     bar.finish(line);
+    if (!quiet && s.time_step_changes > 0)
+      std::fprintf(stderr,
+                   "pdsolve: the engaged contacts lowered the step %llu times, from %.3g s to %.3g s (%.2fx)\n",
+                   static_cast<unsigned long long>(s.time_step_changes), s.initial_time_step, s.time_step,
+                   s.initial_time_step / s.time_step);
     if (!quiet && s.stable_time_step > 0 && s.stable_time_step_bonds > 1.05 * s.stable_time_step)
       std::fprintf(stderr,
                    "pdsolve: the step is set by contact and platen stiffness: stable estimate %.3g s, %.1fx below "

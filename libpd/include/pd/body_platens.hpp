@@ -50,6 +50,11 @@ class BodyPlatens final : public LoadingBoundary {
 
   void add_forces(const Simulation& sim, const ForceEvaluation& ev, std::span<double> f) override;
   void add_stiffness(const Simulation& sim, std::span<double> kappa) const override;
+  bool bounds_step_when_engaged() const override { return contact_->bounds_step_when_engaged(); }
+  void add_engaged_stiffness(const Simulation& sim, std::span<double> kappa,
+                             std::vector<std::uint32_t>& points) const override {
+    contact_->add_engaged_stiffness(sim, kappa, points);
+  }
   std::span<double> history() override { return contact_->history(); }
 
   PlatenReading reading() const override { return reading_; }

@@ -83,7 +83,12 @@ struct CompressionSummary {
   std::size_t points = 0;
   std::size_t bonds = 0;             ///< directed bonds (each pair twice) at the start
   std::uint64_t steps = 0;           ///< steps (adr: relaxation iterations)
-  double time_step = 0;              ///< Δt [s] (adr: the explicit step it would have had)
+  /// Δt [s] of the last step (adr: the explicit step it would have had)
+  double time_step = 0;
+  /// Δt of the first step [s]; above time_step where the measured contact bound lowered it
+  double initial_time_step = 0;
+  /// times the measured contact bound lowered Δt (this session; ContactStepBound::measured)
+  std::uint64_t time_step_changes = 0;
   double stable_time_step = 0;       ///< the stable-step estimate Δt was taken from [s]
   /// The estimate from the bonds alone [s]: above stable_time_step where contact or the
   /// platens' stiffness sets Δt.

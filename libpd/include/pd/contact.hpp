@@ -42,6 +42,20 @@ enum class ContactDirection {
   surface_normal,
 };
 
+/// What bounds the time step for the contact's stiffness (DESIGN §3.5).
+enum class ContactStepBound {
+  /// A static bound before the first step (TouchAwareContact::add_stiffness): every surface
+  /// point pressed against a flat body of its own point density, as the direct point of its
+  /// own contact and the j* of two more. Δt stays fixed; on a small horizon it is 2–4× below
+  /// the bonds' own step and 2–3× below the step that is actually stable (docs/profile.md).
+  estimate,
+  /// The springs in touch now (TouchAwareContact::add_engaged_stiffness): the simulation
+  /// lowers Δt whenever the contacts engaged at a step need it (never raises it), so Δt starts
+  /// at the bonds' step and follows the contacts as they form (docs/profile.md). `direct`
+  /// distribution only.
+  measured,
+};
+
 /// Parameters of the contact model. Defaults: the paper's Table 3, except r_c (see below).
 struct ContactOptions {
   double stiffness = 550e6;      ///< s [N/m]: c = 18 s/(π δ⁴) (paper eq. 12)
@@ -73,6 +87,7 @@ struct ContactOptions {
   /// the stable step shrinks with them. Then the step stays ≥ 1/√(1 + cap) of the PD one.
   /// 0: no cap (the paper's s everywhere). `direct` distribution only.
   double stiffness_cap = 0;
+  ContactStepBound step_bound = ContactStepBound::estimate;
 };
 
 /// The points as the contact model sees them (structure of arrays, N points, one order).
@@ -129,6 +144,8 @@ struct DirectContact {
   std::uint32_t partner = 0;  ///< j*, the nearest touching point of B
   int body = 0;               ///< B
   double normal_force = 0;    ///< N ≥ 0 of this contact's terms (elastic + damping) [N]
+  /// k_n = ½ c S R/d² [N/m], the normal stiffness dN/d(overlap), also the stick spring's
+  double stiffness = 0;
 };
 
 /// When TouchAwareContact::evaluate runs the candidate search.
@@ -206,13 +223,27 @@ class TouchAwareContact {
 
   /// Adds to kappa an estimate of the stiffness density [N/m⁴] the contact can give each point
   /// (for the stable time step, DESIGN §3.5), assuming every surface point near it is pressed
-  /// against a flat body of the same point density (docs/contact.md).
+  /// against a flat body of the same point density (docs/contact.md). With
+  /// ContactStepBound::measured it adds nothing: add_engaged_stiffness bounds the step then.
   /// @param[in]     p      points at the reference configuration (x, radius, body, surface)
   /// @param[in]     f      families
   /// @param[in]     reference_normal  #N×3 outward normals of the surface points, or empty
   /// @param[in,out] kappa  #N
   void add_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
                      std::span<double> kappa) const;
+
+  /// Adds to kappa the stiffness densities [N/m⁴] of the contacts of the last evaluation,
+  /// κ_k = Σ_c k_n,c / V_k over the contacts c in which k is the point i or its j*. The
+  /// normal spring and the stick spring of a contact together act as k_n·I between i and j*,
+  /// so the Gershgorin row of k is 2 Σ k_n, and Δt = sqrt(2ρ/(k_bonds + κ)) holds it exactly
+  /// as it holds the bonds (stable_time_step.hpp). `direct` distribution.
+  /// @param[in]     volume  #N V [m³]
+  /// @param[in,out] kappa   #N; the points added to for the first time (κ was 0) are appended
+  ///                        to `points`
+  /// @param[in,out] points  the points with a non-zero κ (unordered, each once if kappa was
+  ///                        zero on entry)
+  void add_engaged_stiffness(std::span<const double> volume, std::span<double> kappa,
+                             std::vector<std::uint32_t>& points) const;
 
   /// Applies ContactOptions::stiffness_cap: λ_i = min(1, cap · k_i / κ_i), κ_i the estimate
   /// of add_stiffness and k_i the point's bond stiffness density; a contact (i, j*) then uses
@@ -234,6 +265,7 @@ class TouchAwareContact {
   static constexpr int kSlots = 2;
 
   const ContactStats& stats() const { return stats_; }
+  const ContactOptions& options() const { return opt_; }
   double contact_radius() const { return rc_; }
   double skin() const { return skin_; }
   /// Sets the Verlet skin from the next candidate search on (the lists of the last one keep
@@ -261,6 +293,7 @@ class TouchAwareContact {
     std::uint32_t l_count = 0;
     double G[3] = {0, 0, 0};    // force on A per unit S: f_k = V_k S_ik G, f_j = −V_j Q_ij G
     double normal_force = 0;    // N ≥ 0 [N]
+    double kn = 0;              // dN/d(overlap) [N/m]
     double n[3] = {0, 0, 0};    // unit normal, outward of A at i
   };
   void search(const ContactPoints& p, const ContactFamilies& f);

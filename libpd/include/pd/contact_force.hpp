@@ -28,6 +28,11 @@ class ContactForce final : public ExternalForce {
   void add_forces(const Simulation& sim, const ForceEvaluation& ev, std::span<double> f) override;
   /// The contact's stiffness estimate for every point (TouchAwareContact::add_stiffness).
   void add_stiffness(const Simulation& sim, std::span<double> kappa) const override;
+  /// ContactOptions::step_bound is `measured`.
+  bool bounds_step_when_engaged() const override;
+  /// The engaged contacts' stiffness (TouchAwareContact::add_engaged_stiffness).
+  void add_engaged_stiffness(const Simulation& sim, std::span<double> kappa,
+                             std::vector<std::uint32_t>& points) const override;
   /// The friction springs (TouchAwareContact::history): #N × 2 × 4 doubles.
   std::span<double> history() override { return model_.history(); }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// @file external_force.hpp
 /// The hook through which contact, platens and body forces add to the PD force once per step.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -36,6 +37,20 @@ class ExternalForce {
   /// @param[in]     sim    the simulation
   /// @param[in,out] kappa  #N stiffness densities [N/m⁴]
   virtual void add_stiffness(const Simulation& sim, std::span<double> kappa) const {}
+
+  /// Whether add_engaged_stiffness, not add_stiffness, bounds the time step of this force's
+  /// stiffness: the simulation then lowers Δt whenever the springs engaged at a step need it
+  /// (ContactStepBound::measured).
+  virtual bool bounds_step_when_engaged() const { return false; }
+
+  /// Adds to kappa the stiffness densities [N/m⁴] of the force's springs engaged at its last
+  /// evaluation (Gershgorin row halves, as add_stiffness). Called after every evaluation when
+  /// bounds_step_when_engaged().
+  /// @param[in]     sim     the simulation
+  /// @param[in,out] kappa   #N, zero where `points` does not name a point
+  /// @param[in,out] points  a point whose κ was zero and becomes non-zero is appended
+  virtual void add_engaged_stiffness(const Simulation& sim, std::span<double> kappa,
+                                     std::vector<std::uint32_t>& points) const {}
 
   /// The force's evolving state (e.g. friction springs), so that a checkpoint can save and
   /// restore it exactly; empty when the force has none. Its size is fixed at construction.

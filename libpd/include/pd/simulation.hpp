@@ -72,7 +72,8 @@ struct SolverPoints {
 /// external forces' histories it determines the rest of the run (SolverSnapshot).
 struct SolverState {
   std::uint64_t step = 0;     ///< steps taken
-  double time = 0;            ///< t = step · Δt [s]
+  /// t = time_base + (step − step_base) · Δt [s]: the step count times Δt while Δt is fixed
+  double time = 0;
   std::vector<double> u;      ///< #N×3 displacement [m]
   std::vector<double> v;      ///< #N×3 velocity [m/s]
   std::vector<double> a;      ///< #N×3 acceleration at u [m/s²]
@@ -87,7 +88,11 @@ struct SolverSnapshot {
   /// point i in internal order, neighbours ascending): the order build_bonds produced.
   std::vector<std::uint8_t> intact;
   std::vector<std::vector<double>> force_history;  ///< ExternalForce::history() of each force
-  double time_step = 0;                            ///< Δt [s]
+  double time_step = 0;                            ///< Δt [s] of the next step
+  /// Where Δt last changed (a contact's measured bound): t and the step count then; 0, 0
+  /// while Δt has kept its first value.
+  double time_base = 0;
+  std::uint64_t step_base = 0;
   /// of the point order, the reference bonds (with |ξ|, weights, types and their s_c) and the
   /// model options (precision, surface correction, damage, vectorisation)
   std::uint64_t topology_hash = 0;
@@ -158,8 +163,16 @@ class Simulation {
   /// at `time`, and re-evaluates the forces. @return bonds broken (pairs)
   std::size_t break_bonds(double time);
 
-  /// Δt [s]; fixed by the first step (or time_step()) from the options and external forces.
+  /// Δt [s] of the next step; set by the first step (or time_step()) from the options and
+  /// external forces. It stays fixed, unless a force bounds the step by its engaged springs
+  /// (ExternalForce::bounds_step_when_engaged, ContactStepBound::measured): then every step
+  /// lowers it as far as the springs engaged at the last evaluation need, and never raises it.
   double time_step();
+  /// Δt of the first step [s] (time_step() while it has not changed).
+  double initial_time_step();
+  /// How often Δt has been lowered so far (this process; a restore keeps the checkpoint's Δt
+  /// without counting).
+  std::uint64_t time_step_changes() const { return dt_changes_; }
   /// The stable-step estimate before the safety factor [s] (with external stiffness).
   double stable_time_step();
   /// The same estimate from the bonds alone [s], without the external forces' stiffness.
@@ -219,6 +232,9 @@ class Simulation {
  private:
   struct Records;
   void finalize_time_step();
+  // Lowers Δt to safety × min over the engaged points of sqrt(2ρ/(k + κ_engaged)), where
+  // forces bound the step by their engaged springs; t then counts from the current step.
+  void adapt_time_step();
   // Bond breaking, f_internal_ and f_external_ at the current u (records packed if `pack`).
   void evaluate(double time, double dt, bool allow_breaking, bool pack);
   void pack_displacements();
@@ -255,7 +271,15 @@ class Simulation {
   double stable_dt_ = 0;
   double stable_dt_bonds_ = 0;  // bonds alone (bonds_only_time_step)
   double dt_ = 0;
+  double dt_initial_ = 0;
   bool dt_fixed_ = false;
+  // Engaged-spring bound (adapt_time_step): k_static_ = bonds' + add_stiffness's κ per point.
+  bool dt_adaptive_ = false;
+  std::vector<double> k_static_, kappa_engaged_;
+  std::vector<std::uint32_t> engaged_points_;
+  double time_base_ = 0;
+  std::uint64_t step_base_ = 0;
+  std::uint64_t dt_changes_ = 0;
   bool forces_current_ = false;
   PhaseTimes times_;
 };
