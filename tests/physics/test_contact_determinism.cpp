@@ -29,9 +29,11 @@ pd::Model impact_model() {
 struct ImpactRun {
   std::unique_ptr<pd::Simulation> sim;
   std::shared_ptr<pd::ContactForce> contact;
-  explicit ImpactRun(const pd::Model& m) {
+  explicit ImpactRun(const pd::Model& m, pd::ContactStepBound bound = pd::ContactStepBound::estimate) {
     sim = std::make_unique<pd::Simulation>(m);
-    contact = std::make_shared<pd::ContactForce>(*sim);
+    pd::ContactOptions co;
+    co.step_bound = bound;
+    contact = std::make_shared<pd::ContactForce>(*sim, co);
     sim->add_external_force(contact);
     std::vector<std::uint32_t> grip;
     for (std::size_t i = 0; i < sim->points().size(); ++i)
@@ -63,11 +65,13 @@ constexpr int kSteps = 160;
 struct Exercised {
   std::size_t max_contacts = 0, max_repulsion = 0;
   std::uint64_t total_terms = 0;
+  std::uint64_t step_changes = 0;
 };
 
-pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* e) {
+pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* e,
+                                    pd::ContactStepBound bound = pd::ContactStepBound::estimate) {
   test::ScopedThreads scope(threads);
-  ImpactRun r(m);
+  ImpactRun r(m, bound);
   for (int s = 0; s < kSteps; ++s) {
     r.sim->step();
     const pd::ContactStats& st = r.contact->model().stats();
@@ -75,6 +79,7 @@ pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* 
     e->max_repulsion = std::max(e->max_repulsion, st.repulsion_pairs);
   }
   e->total_terms = r.contact->model().stats().total_pair_terms;
+  e->step_changes = r.sim->time_step_changes();
   return r.sim->snapshot();
 }
 
@@ -91,6 +96,22 @@ TEST(ContactDeterminism, OneAndTwoThreadsGiveIdenticalBits) {
   ASSERT_TRUE(springs);
   expect_same(one, two);
   EXPECT_EQ(s1.total_terms, s2.total_terms);
+}
+
+// The measured step bound lowers Δt as the block lands (contacts form at 2 m/s within a few
+// steps): the same bits, the same Δt and t, on 1 and 2 threads.
+TEST(ContactDeterminism, MeasuredStepBoundOnOneAndTwoThreads) {
+  const pd::Model m = impact_model();
+  Exercised s1, s2;
+  const auto bound = pd::ContactStepBound::measured;
+  const pd::SolverSnapshot one = run_with_threads(m, 1, &s1, bound);
+  const pd::SolverSnapshot two = run_with_threads(m, 2, &s2, bound);
+  ASSERT_GT(s1.max_contacts, 100u);
+  ASSERT_GT(s1.step_changes, 0u);
+  EXPECT_EQ(s1.step_changes, s2.step_changes);
+  expect_same(one, two);
+  EXPECT_EQ(one.time_step, two.time_step);
+  EXPECT_EQ(one.state.time, two.state.time);
 }
 
 TEST(ContactDeterminism, RestartIsBitIdentical) {

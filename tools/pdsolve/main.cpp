@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
   std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
-              contact_direction = "centre-line", integrator = "verlet", step_bound = "estimate";
+              contact_direction = "centre-line", integrator = "verlet", step_bound = "measured";
   pd::CompressionOptions opt;
   bool no_damage = false, no_partial = false, no_filter = false, no_contact = false, keep_overlap = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
@@ -71,9 +71,9 @@ int main(int argc, char** argv) {
                  "stiff contacts of a small horizon do not cut the time step (0 = no cap; docs/profile.md)")
       ->capture_default_str();
   app.add_option("--contact-step-bound", step_bound,
-                 "what bounds the time step for the contact: estimate (fixed, every surface point pressed flat) "
-                 "or measured (the contacts engaged at each step; the step starts at the bonds' and is lowered "
-                 "as contacts form; docs/profile.md)")
+                 "what bounds the time step for the contact: measured (the contacts engaged at each step; the "
+                 "step starts at the bonds' and is lowered as contacts form) or estimate (fixed, every surface "
+                 "point pressed flat; 1.4-2x smaller). adr always uses the estimate (docs/profile.md)")
       ->check(CLI::IsMember({"estimate", "measured"}))
       ->capture_default_str();
   app.add_flag("--no-contact", no_contact,
@@ -126,8 +126,11 @@ int main(int argc, char** argv) {
     opt.bond_filter = !no_filter;
     opt.use_contact = !no_contact;
     opt.contact.touch_free_reference = !keep_overlap;
-    opt.contact.step_bound =
-        step_bound == "measured" ? pd::ContactStepBound::measured : pd::ContactStepBound::estimate;
+    // ADR's fictitious density takes the static bound: measured only where asked for (it then
+    // says why it cannot).
+    const bool measured =
+        step_bound == "measured" && (opt.integrator != pd::Integrator::adr || app.count("--contact-step-bound"));
+    opt.contact.step_bound = measured ? pd::ContactStepBound::measured : pd::ContactStepBound::estimate;
     opt.contact.direction =
         contact_direction == "centre-line" ? pd::ContactDirection::centre_line : pd::ContactDirection::surface_normal;
     opt.solver.influence = influence == "unit" ? pd::Influence::unit : pd::Influence::inverse_length;
