@@ -60,11 +60,14 @@ Points to_points(const geom::PointSample& s) {
   return p;
 }
 
-// Points of one input body (a copy, body index 0).
-Points points_of(const Points& all, int body) {
+// Points of one input body (a copy, body index 0) whose extent along z, [z − r, z + r], lies
+// in [zmin, zmax].
+Points points_of(const Points& all, int body, double zmin = -INFINITY, double zmax = INFINITY) {
   Points p;
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (all.body[i] != body) continue;
+    const double z = all.x[3 * i + 2], r = all.radius[i];
+    if (z - r < zmin || z + r > zmax) continue;
     p.x.insert(p.x.end(), &all.x[3 * i], &all.x[3 * i] + 3);
     p.volume.push_back(all.volume[i]);
     p.radius.push_back(all.radius[i]);
@@ -441,10 +444,23 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
     }
   };
   double rock_total = 0;
+  // A whole rock's lattice is its own: its points may reach past the sample grid's end
+  // layers, where the platens would seat on them alone (step 1).
+  const bool clip_whole = opt.truncate && (opt.rock_method == "lattice" || opt.cement_method == "lattice");
+  const double z_bottom = cyl.z0 - 1e-9 * opt.spacing;
   for (const auto& r : rocks) {
     rock_total += geom::enclosed_volume(r.surface);
     if (r.whole) {
-      const Points p = points_of(in.points, r.source);
+      Points p = points_of(in.points, r.source);
+      if (clip_whole) {
+        // A rock left without points would leave its hole in the cement: kept as it is (one
+        // thinner than a spacing has no lattice points anyway).
+        Points clipped = points_of(in.points, r.source, z_bottom, grid_top);
+        if (clipped.size() > 0) {
+          sum.whole_rock_points_clipped += p.size() - clipped.size();
+          p = std::move(clipped);
+        }
+      }
       sum.rock_points += p.size();
       add_body(int(BodyKind::rock), in.bodies.material[r.source], r.name, r.surface,
                in.bodies.volume_correction[r.source], p, r.source);

@@ -324,6 +324,31 @@ TEST(CementSample, FinerPointsEndAtTheGridTop) {
   EXPECT_NO_THROW(m.check("sample"));
 }
 
+// Rocks kept whole have their own lattice (the packing's): at some heights their points reach
+// past the grid's top layer or below z0, and the platens would seat on one rock alone. They
+// are clipped too: every body then ends on the grid's end layers.
+TEST(CementSample, WholeRocksEndAtTheGridLayersToo) {
+  std::size_t clipped = 0;
+  for (const double height : {0.0412, 0.0418}) {
+    auto o = options("bonds", 0.1);
+    o.height = height;
+    o.cement_method = o.rock_method = "lattice";
+    pd::CementSummary s;
+    const pd::Model m = pd::cement_sample(packing(), o, &s);
+    ASSERT_TRUE(m.sample);
+    clipped += s.whole_rock_points_clipped;
+    const double z0 = s.sample_z0, top = z0 + std::floor(height / kSpacing + 1e-9) * kSpacing;
+    for (std::size_t i = 0; i < m.points.size(); ++i) {
+      if (m.bodies.kind[m.points.body[i]] == 2) continue;
+      ASSERT_LE(m.points.x[3 * i + 2] + m.points.radius[i], top + 1e-9 * kSpacing) << "H " << height;
+      ASSERT_GE(m.points.x[3 * i + 2] - m.points.radius[i], z0 - 1e-9 * kSpacing) << "H " << height;
+    }
+    EXPECT_NEAR(m.sample->platen_top, top, 1e-9 * kSpacing);
+    EXPECT_NEAR(m.sample->platen_bottom, z0, 1e-9 * kSpacing);
+  }
+  EXPECT_GT(clipped, 0u) << "no whole rock reached past the end layers at these heights: pick others";
+}
+
 // --no-truncate on a small packing (12 rocks): every rock kept whole with its points as
 // they were, the sample is the mould over the rocks' height, and the cement is clipped to it.
 TEST(CementSample, NoTruncateKeepsEveryRock) {

@@ -137,10 +137,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "cement: %zu bonds (%d kept), bond factor %.4g, %zu clogs, clog factor %.4g; %d cement bodies "
                  "(%d at a finer spacing), %zu cement points (%zu thinned), %zu in a rock; %zu points thinned between "
-                 "touching bodies, %zu above the grid's top layer\n",
+                 "touching bodies, %zu above the grid's top layer, %zu of whole rocks beyond its end layers\n",
                  g.bond_kept.size(), kept, g.bond_scale, g.clog_centre.size() / 3, g.clog_scale, s.cement_bodies,
                  s.cement_bodies_refined, s.cement_points, s.cement_points_thinned, s.cement_points_in_rock,
-                 s.points_thinned, s.points_above_top);
+                 s.points_thinned, s.points_above_top, s.whole_rock_points_clipped);
     std::fprintf(stderr,
                  "cement: fractions: cement %.4f (target %.4f, lattice check %.4f), rock %.4f, void %.4f; "
                  "%.1f s truncation, %.1f s cement (%.1f s Booleans), %.1f s points\n",

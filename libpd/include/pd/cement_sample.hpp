@@ -68,6 +68,10 @@ struct CementSummary {
   /// Lattice points of finer-spaced bodies above the top layer of the sample's grid,
   /// z0 + ⌊H/h⌋·h, removed so that the platen seats on the sample (cement_sample, step 1).
   std::size_t points_above_top = 0;
+  /// Points of rocks kept whole (their own lattice, from the packing) that reach above that
+  /// layer or below the sample's bottom z0, removed for the same reason (a whole rock 0.09 mm
+  /// above the others held the top platen of a 210k-point sample: 60 points carried it).
+  std::size_t whole_rock_points_clipped = 0;
   double cement_volume_dropped = 0;  ///< [m³]
   /// Cement points found inside a rock (SurfaceQuery::inside); must be 0.
   std::size_t cement_points_in_rock = 0;
