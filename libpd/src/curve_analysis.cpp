@@ -68,16 +68,19 @@ CurveAnalysis analyse_curve(const std::vector<double>& strain, const std::vector
   a.final_ratio = stress[R - 1] / a.ucs;
   a.post_peak_drop = a.final_ratio <= opt.clear_drop;
 
-  // Young's modulus: least-squares line through the pre-peak rows with
+  // Young's modulus: least-squares line through the rows of the curve's first passage through
   // window_low·σ_c ≤ σ ≤ window_high·σ_c (DESIGN §3.6, the paper's "slope at 50 % of σ_c").
+  // Rows after the curve first rose above the window are left out: a pre-peak load drop that
+  // falls back into it is on a damaged branch (a slow-rate CGM sample dropped from 1.01 to
+  // 1.0 MPa at 0.03 % strain, and its later rows halved the slope: 1.82 instead of 3.50 GPa).
   // The slack keeps a point meant to lie on an edge (e.g. 0.4·σ_c computed another way).
   a.window_low_stress = opt.window_low * a.ucs;
   a.window_high_stress = opt.window_high * a.ucs;
   const double slack = 1e-12 * a.ucs;
   const double lo = a.window_low_stress - slack, hi = a.window_high_stress + slack;
   std::vector<std::size_t> rows;
-  for (std::size_t k = 0; k <= a.peak_index; ++k)
-    if (stress[k] >= lo && stress[k] <= hi) rows.push_back(k);
+  for (std::size_t k = 0; k <= a.peak_index && stress[k] <= hi; ++k)
+    if (stress[k] >= lo) rows.push_back(k);
   const std::string window = num(opt.window_low) + "–" + num(opt.window_high) + " σ_c (" +
                              num(a.window_low_stress) + "–" + num(a.window_high_stress) + " Pa)";
   if (rows.size() < 2)

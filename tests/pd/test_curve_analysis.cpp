@@ -129,6 +129,23 @@ TEST(CurveAnalysis, WindowEdgesAreIncludedAndNeighboursOutsideAreNot) {
   EXPECT_TRUE(a.post_peak_drop);  // the last row, 0.6 σ_c, is below 0.9 σ_c
 }
 
+// A pre-peak load drop back into the window (micro-cracking before the peak, as slow-rate
+// CGM runs show): the rows after the curve first rose above the window are on a damaged
+// branch and would flatten the slope; the first passage alone gives the elastic slope.
+TEST(CurveAnalysis, ModulusFromTheFirstPassageThroughTheWindow) {
+  const double E0 = 10e9;
+  std::vector<double> eps, sig;
+  for (int k = 0; k <= 8; ++k) eps.push_back(1e-5 * k), sig.push_back(E0 * 1e-5 * k);  // up to 0.8 MPa
+  // drop to 0.5 MPa (in the window 0.4–0.6 of σ_c = 1 MPa), then on to the peak and down
+  for (double s : {0.5e6, 0.55e6, 0.58e6, 0.8e6, 1.0e6, 0.6e6}) eps.push_back(eps.back() + 1e-5), sig.push_back(s);
+  const auto a = pd::analyse_curve(eps, sig);
+  EXPECT_DOUBLE_EQ(a.ucs, 1.0e6);
+  EXPECT_EQ(a.fit_first, 4u);  // 0.4 MPa
+  EXPECT_EQ(a.fit_last, 6u);   // 0.6 MPa; the re-entries at rows 9–11 are out
+  EXPECT_EQ(a.fit_points, 3u);
+  EXPECT_NEAR(a.youngs_modulus, E0, kRel * E0);
+}
+
 TEST(CurveAnalysis, OptionsMoveTheWindowAndTheDropThreshold) {
   const double E0 = 20e9, h = 1e-5;
   std::vector<double> eps, sig;

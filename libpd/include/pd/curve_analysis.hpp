@@ -46,9 +46,11 @@ struct CurveAnalysis {
 
 /// Analyses one stress–strain curve, compression positive.
 ///
-/// σ_c = max σ. Ē = slope of the least-squares line σ ≈ Ē ε + b through the rows up to the
-/// peak whose stress lies in [window_low·σ_c, window_high·σ_c] (both edges included, with a
-/// relative slack of 1e−12 so that a point meant to sit on an edge is not lost to rounding).
+/// σ_c = max σ. Ē = slope of the least-squares line σ ≈ Ē ε + b through the rows of the
+/// curve's first passage through [window_low·σ_c, window_high·σ_c]: the rows in it before the
+/// first row above it (both edges included, with a relative slack of 1e−12 so that a point
+/// meant to sit on an edge is not lost to rounding). A pre-peak drop back into the window is
+/// on a damaged branch and does not count.
 ///
 /// @param[in] strain  #R axial strain per output row [-] (platen approach / H₀)
 /// @param[in] stress  #R axial stress per output row [Pa]
