@@ -115,7 +115,8 @@ class ContactRunRestart : public ::testing::TestWithParam<pd::ContactStepBound> 
 
 TEST_P(ContactRunRestart, WithBodyPlatensIsBitIdentical) {
   test::ScopedThreads one(1);
-  const auto dir = test::scratch_dir("contact_run_restart");
+  // A folder of its own per bound: ctest runs the two cases side by side.
+  const auto dir = test::scratch_dir("contact_run_restart_" + std::to_string(static_cast<int>(GetParam())));
   const std::string sample = stacked_sample(dir);
   pd::CompressionOptions o = fast_run();
   o.contact.step_bound = GetParam();
