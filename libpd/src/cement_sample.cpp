@@ -61,13 +61,17 @@ Points to_points(const geom::PointSample& s) {
 }
 
 // Points of one input body (a copy, body index 0) whose extent along z, [z − r, z + r], lies
-// in [zmin, zmax].
-Points points_of(const Points& all, int body, double zmin = -INFINITY, double zmax = INFINITY) {
+// in [zmin, zmax]; `outside` (if given) counts the body's points left out.
+Points points_of(const Points& all, int body, double zmin = -INFINITY, double zmax = INFINITY,
+                 std::size_t* outside = nullptr) {
   Points p;
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (all.body[i] != body) continue;
     const double z = all.x[3 * i + 2], r = all.radius[i];
-    if (z - r < zmin || z + r > zmax) continue;
+    if (z - r < zmin || z + r > zmax) {
+      if (outside) ++*outside;
+      continue;
+    }
     p.x.insert(p.x.end(), &all.x[3 * i], &all.x[3 * i] + 3);
     p.volume.push_back(all.volume[i]);
     p.radius.push_back(all.radius[i]);
@@ -451,16 +455,13 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   for (const auto& r : rocks) {
     rock_total += geom::enclosed_volume(r.surface);
     if (r.whole) {
-      Points p = points_of(in.points, r.source);
-      if (clip_whole) {
-        // A rock left without points would leave its hole in the cement: kept as it is (one
-        // thinner than a spacing has no lattice points anyway).
-        Points clipped = points_of(in.points, r.source, z_bottom, grid_top);
-        if (clipped.size() > 0) {
-          sum.whole_rock_points_clipped += p.size() - clipped.size();
-          p = std::move(clipped);
-        }
-      }
+      // A rock left without points would leave its hole in the cement: kept as it is (one
+      // thinner than a spacing has no lattice points anyway).
+      std::size_t outside = 0;
+      Points p = clip_whole ? points_of(in.points, r.source, z_bottom, grid_top, &outside)
+                            : points_of(in.points, r.source);
+      if (p.size() == 0) p = points_of(in.points, r.source);
+      else sum.whole_rock_points_clipped += outside;
       sum.rock_points += p.size();
       add_body(int(BodyKind::rock), in.bodies.material[r.source], r.name, r.surface,
                in.bodies.volume_correction[r.source], p, r.source);
