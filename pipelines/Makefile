@@ -83,6 +83,9 @@ include $(CALIBRATION)
 STRAIN_RATE   ?= 1
 MAX_STRAIN    ?= 0.02
 RATES         ?= 4 2 1 0.5
+# More pdsolve options for the CGM samples, e.g. SOLVE_FLAGS="--mass-scaling bonds" for
+# fine, contact-dominated samples (3× fewer steps on a 210k-point sample, docs/solver.md §5).
+SOLVE_FLAGS   ?=
 MEASURED      ?= $(ROOT)/data/experiments/paper_measured.csv
 
 # --- smoke: the whole chain, half size and coarse (≤ 5 min on 2 cores) ---------------------
@@ -167,7 +170,7 @@ $(OUT)/samples/%/sample.h5: $(OUT)/packings/$$(call stem_word,$$*,3)/packing.h5
 	  $(if $(BOND_RADIUS_$(call stem_word,$*,2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$*,2))) $(T) -q
 
 $(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5
-	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
+	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
 
 # The pure-cement cylinder, lattice points (exact flat ends), loaded between rigid platens.
 $(OUT)/cylinder/cylinder.stl:

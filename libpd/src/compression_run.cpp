@@ -68,6 +68,9 @@ std::string encode(const CompressionOptions& o) {
       << "\ncontact_direction=" << static_cast<int>(o.contact.direction)
       << "\ncontact_stiffness_cap=" << num(o.contact.stiffness_cap)
       << "\ncontact_step_bound=" << static_cast<int>(o.contact.step_bound)
+      << "\nmass_scaling=" << s.mass_scaling.enabled << "\nmass_scaling_time_step=" << num(s.mass_scaling.time_step)
+      << "\nmass_scaling_max_added=" << num(s.mass_scaling.max_added_mass)
+      << "\nmass_scaling_safety=" << num(s.mass_scaling.safety_factor)
       << "\nintegrator=" << static_cast<int>(o.integrator)
       << "\nadr_strain_increment=" << num(o.relaxation.strain_increment)
       << "\nadr_tolerance=" << num(o.relaxation.tolerance)
@@ -137,6 +140,13 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
   o.contact.step_bound = kv.count("contact_step_bound")
                              ? static_cast<ContactStepBound>(std::stoi(get("contact_step_bound")))
                              : ContactStepBound::estimate;
+  // Added later: a checkpoint without them ran without mass scaling.
+  if (kv.count("mass_scaling")) {
+    s.mass_scaling.enabled = b("mass_scaling");
+    s.mass_scaling.time_step = d("mass_scaling_time_step");
+    s.mass_scaling.max_added_mass = d("mass_scaling_max_added");
+    s.mass_scaling.safety_factor = d("mass_scaling_safety");
+  }
   if (kv.count("integrator")) {
     o.integrator = static_cast<Integrator>(std::stoi(get("integrator")));
     o.relaxation.strain_increment = d("adr_strain_increment");
@@ -312,6 +322,10 @@ CheckpointState to_state(const Run& r, double loop_time) {
   st.f8["time_step"] = {s.time_step};
   st.f8["time_base"] = {s.time_base};
   st.u8["step_base"] = {s.step_base};
+  if (!s.inertia.empty()) {
+    st.f8["inertia"] = s.inertia;
+    st.f8["added_mass"] = {s.added_mass};
+  }
   for (std::size_t k = 0; k < s.force_history.size(); ++k)
     st.f8["force_history_" + std::to_string(k)] = s.force_history[k];
   const UniaxialState& u = r.test->state();
@@ -346,6 +360,10 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
   // Added later: a checkpoint without them kept its first Δt.
   if (st.f8.count("time_base")) s.time_base = f8("time_base").at(0);
   if (st.u8.count("step_base")) s.step_base = u8("step_base");
+  if (st.f8.count("inertia")) {
+    s.inertia = f8("inertia");
+    s.added_mass = f8("added_mass").at(0);
+  }
   s.topology_hash = u8("topology_hash");
   const std::uint64_t nf = u8("force_histories");
   for (std::uint64_t k = 0; k < nf; ++k) s.force_history.push_back(f8("force_history_" + std::to_string(k)));
@@ -456,6 +474,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   out.time_step = sim.time_step();
   out.initial_time_step = sim.initial_time_step();
   out.time_step_changes = sim.time_step_changes();
+  out.added_mass_fraction = sim.added_mass() / sim.model_mass();
+  out.mass_scaled_points = sim.mass_scaled_points();
   out.stable_time_step = sim.stable_time_step();
   out.stable_time_step_bonds = sim.bonds_only_time_step();
   out.loop_wall_time = loop_time_before + loop;
@@ -488,6 +508,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
                {"stable_time_step_bonds", out.stable_time_step_bonds},
                {"initial_time_step", out.initial_time_step},
                {"time_step_changes", static_cast<double>(out.time_step_changes)},
+               {"added_mass_fraction", out.added_mass_fraction},
+               {"mass_scaled_points", static_cast<double>(out.mass_scaled_points)},
                {"loop_wall_time", out.loop_wall_time},
                {"bond_updates_per_second", out.bond_updates_per_second},
                {"setup_wall_time", out.setup_wall_time},

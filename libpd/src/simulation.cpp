@@ -103,6 +103,23 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
   if (!(opt.time_step >= 0) || !std::isfinite(opt.time_step))
     throw geom::InputError("solver: time step " + num(opt.time_step) +
                            " s must be ≥ 0 and finite (0 = stable estimate)");
+  const MassScaling& ms = opt.mass_scaling;
+  if (ms.enabled) {
+    if (!(ms.time_step >= 0) || !std::isfinite(ms.time_step))
+      throw geom::InputError("solver: mass-scaling target " + num(ms.time_step) +
+                             " s must be ≥ 0 and finite (0 = safety × the bonds' stable step)");
+    if (!(ms.safety_factor > 0 && ms.safety_factor <= 1))
+      throw geom::InputError("solver: the mass-scaled points' safety factor " + num(ms.safety_factor) +
+                             " must be in (0, 1] (default 0.5)");
+    if (!(ms.max_added_mass > 0 && ms.max_added_mass <= 1))
+      throw geom::InputError("solver: the cap on the added mass " + num(ms.max_added_mass) +
+                             " must be in (0, 1] (a share of the model's mass; default 0.3)");
+    if (opt.time_step > 0)
+      throw geom::InputError("solver: mass scaling sets Δt from its target; give the target as the "
+                             "mass-scaling time step instead of an explicit time step");
+    if (subdomain)
+      throw geom::InputError("pdsolve under MPI: mass scaling is not distributed yet; run on one process");
+  }
   if (!std::isfinite(opt.interface_critical_stretch))
     throw geom::InputError("solver: interface critical stretch must be finite (< 0 = the "
                            "smaller of the two materials')");
@@ -169,6 +186,7 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
     P.bulk_modulus[k] = m.bulk_modulus();
     P.shear_modulus[k] = m.shear_modulus();
   }
+  inertia_ = P.density;
 
   // Bonds (DESIGN §3.3); the caller's veto sees model indices.
   std::vector<int> pairs;
@@ -330,8 +348,14 @@ void Simulation::finalize_time_step() {
     for (std::size_t i = 0; i < N; ++i) k_static_[i] = k_bonds[i] + kappa[i];
     kappa_engaged_.assign(N, 0.0);
   }
+  if (options_.mass_scaling.enabled) {
+    std::vector<double> k_static(N);
+    for (std::size_t i = 0; i < N; ++i) k_static[i] = k_bonds[i] + kappa[i];
+    dt_ = scale_static_masses(k_static);
+  } else {
+    dt_ = options_.time_step > 0 ? options_.time_step : options_.safety_factor * stable_dt_;
+  }
   kappa_external_ = std::move(kappa);
-  dt_ = options_.time_step > 0 ? options_.time_step : options_.safety_factor * stable_dt_;
   if (!(dt_ > 0) || !std::isfinite(dt_))
     throw geom::InputError("solver: no finite stable time step (no point has bonds or "
                            "external stiffness); give the time step explicitly");
@@ -339,19 +363,93 @@ void Simulation::finalize_time_step() {
   dt_fixed_ = true;
 }
 
-void Simulation::adapt_time_step() {
-  if (!dt_adaptive_) return;
+double Simulation::scale_static_masses(std::span<const double> k_static) {
+  const MassScaling& ms = options_.mass_scaling;
+  const double safety = options_.safety_factor;
+  const double target = ms.time_step > 0 ? ms.time_step : safety * stable_dt_bonds_;
+  if (!(target > 0) || !std::isfinite(target))
+    throw geom::InputError("mass scaling: no finite target step (no point has bonds); give the "
+                           "mass-scaling time step explicitly");
+  const SolverPoints& P = points_;
+  mass_cap_ = ms.max_added_mass * model_mass();
+  // DESIGN §3.5 solved for ρ: a point that needs it (safety · sqrt(2ρ/k) < Δt) gets
+  // s_m · sqrt(2ρ'/k) = Δt, s_m the scaled points' own safety factor.
+  const double tau2 = (target / safety) * (target / safety);
+  const double tau2_scaled = (target / scaled_safety()) * (target / scaled_safety());
+  mass_added_ = 0;
+  std::size_t scaled = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!(0.5 * k_static[i] * tau2 > inertia_[i])) continue;
+    const double need = 0.5 * k_static[i] * tau2_scaled;
+    mass_added_ += (need - inertia_[i]) * P.volume[i];
+    inertia_[i] = need;
+    ++scaled;
+  }
+  if (mass_added_ > mass_cap_)
+    throw geom::InputError("mass scaling: a step of " + num(target) + " s needs " + std::to_string(scaled) +
+                           " points " + num(100.0 * mass_added_ / model_mass()) +
+                           " % heavier in all (the cap is " + num(100.0 * ms.max_added_mass) +
+                           " %); give a smaller target or a higher cap" +
+                           (dt_adaptive_ ? std::string()
+                                         : std::string(" (a contact's static estimate takes every surface point "
+                                                       "as pressed: the measured contact step bound scales only "
+                                                       "the points in touch)")));
+  return target;
+}
+
+double Simulation::scaled_safety() const {
+  return std::min(options_.safety_factor, options_.mass_scaling.safety_factor);
+}
+
+double Simulation::model_mass() const {
+  const SolverPoints& P = points_;
+  return ordered_sum(P.size(), [&](std::size_t i) { return P.density[i] * P.volume[i]; });
+}
+
+std::size_t Simulation::mass_scaled_points() const {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < points_.size(); ++i) n += inertia_[i] > points_.density[i] ? 1 : 0;
+  return n;
+}
+
+double Simulation::engaged_step_limit(bool scale) {
   engaged_points_.clear();
   for (const auto& f : forces_)
     if (f->bounds_step_when_engaged()) f->add_engaged_stiffness(*this, kappa_engaged_, engaged_points_);
-  // min is exact in any order; the engaged κ goes back to zero for the next step.
+  const double tau = dt_ / options_.safety_factor;
+  const double tau_scaled = dt_ / scaled_safety();
+  // min is exact in any order; the engaged κ goes back to zero for the next step. The cap is
+  // spent in the order of engaged_points_, which does not depend on the thread count.
   double limit = std::numeric_limits<double>::infinity();
   for (std::uint32_t i : engaged_points_) {
     const double k = k_static_[i] + kappa_engaged_[i];
-    if (k > 0) limit = std::min(limit, std::sqrt(2.0 * points_.density[i] / k));
     kappa_engaged_[i] = 0;
+    if (!(k > 0)) continue;
+    if (scale) {
+      // ½kτ² ≤ ρ': the point steps stably at Δt. Only the points the cap keeps light bound it.
+      if (!(0.5 * k * tau * tau > inertia_[i])) continue;
+      const double need = 0.5 * k * tau_scaled * tau_scaled;
+      const double dm = (need - inertia_[i]) * points_.volume[i];
+      if (mass_added_ + dm <= mass_cap_) {
+        // The point keeps its momentum ρ'V v; a = f/ρ' follows the new inertia.
+        const double keep = inertia_[i] / need;
+        for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
+          state_.v[c] *= keep;
+          state_.a[c] *= keep;
+        }
+        inertia_[i] = need;
+        mass_added_ += dm;
+        continue;
+      }
+    }
+    limit = std::min(limit, std::sqrt(2.0 * inertia_[i] / k));
   }
-  const double dt = options_.safety_factor * limit;
+  return limit;
+}
+
+void Simulation::adapt_time_step() {
+  if (!dt_adaptive_) return;
+  const double dt = options_.safety_factor * engaged_step_limit(options_.mass_scaling.enabled);
   if (!(dt < dt_)) return;
   time_base_ = state_.time;
   step_base_ = state_.step;
@@ -457,7 +555,7 @@ void Simulation::update_acceleration() {
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i)
     for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
-      state_.a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+      state_.a[k] = (f_internal_[k] + f_external_[k]) / inertia_[i];
   // A ghost then integrates exactly as its owner does.
   if (subdomain_) subdomain_->update_ghosts(state_.a.data(), 3 * sizeof(double), 3 * sizeof(double));
 }
@@ -505,7 +603,7 @@ void Simulation::step() {
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
     for (std::size_t i = 0; i < N; ++i)
       for (std::size_t k = 3 * i; k < 3 * i + 3; ++k) {
-        a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+        a[k] = (f_internal_[k] + f_external_[k]) / inertia_[i];
         v[k] += 0.5 * dt * a[k];
       }
   }
@@ -534,6 +632,9 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
     throw geom::InputError("relaxation: safety factor " + num(o.safety_factor) + " must be in (0, 1] (default 0.7)");
   if (!std::isfinite(time)) throw geom::InputError("relaxation: the loading time must be finite");
   finalize_time_step();
+  if (options_.mass_scaling.enabled)
+    throw geom::InputError("relaxation: mass scaling is for the explicit integrator (dynamic relaxation "
+                           "has a fictitious density of its own); leave it out with adr");
   if (dt_adaptive_)
     throw geom::InputError("relaxation: the measured contact step bound leaves the contact out of the "
                            "fictitious density; use the estimate with dynamic relaxation");
@@ -623,7 +724,7 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i)
     for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
-      state_.a[k] = (f_internal_[k] + f_external_[k]) / points_.density[i];
+      state_.a[k] = (f_internal_[k] + f_external_[k]) / inertia_[i];
   return res;
 }
 
@@ -636,7 +737,7 @@ void Simulation::gather_constants() const {
 
 double Simulation::kinetic_energy() const {
   const auto& P = points_;
-  if (!subdomain_) return kinetic_energy_sum(P.density, P.volume, state_.v);
+  if (!subdomain_) return kinetic_energy_sum(inertia_, P.volume, state_.v);
   // The serial sum on rank 0, by the same function over the gathered arrays.
   Subdomain& sub = *subdomain_;
   gather_constants();
@@ -729,6 +830,10 @@ SolverSnapshot Simulation::snapshot() const {
   s.time_step = dt_;
   s.time_base = time_base_;
   s.step_base = step_base_;
+  if (options_.mass_scaling.enabled) {
+    s.inertia = inertia_;
+    s.added_mass = mass_added_;
+  }
   s.topology_hash = topology_hash_;
   s.intact.resize(bonds_.size());
   // Rows hold intact (ascending j) then broken (ascending j); merge back to ascending j.
@@ -768,6 +873,11 @@ void Simulation::restore(const SolverSnapshot& s) {
     throw geom::InputError("restart: the checkpoint's time step " + num(s.time_step) +
                            " s differs from this run's " + num(dt_) +
                            " s (same options and external forces needed)");
+  if (s.inertia.size() != (options_.mass_scaling.enabled ? N : 0))
+    throw geom::InputError(std::string("restart: the checkpoint ") +
+                           (s.inertia.empty() ? "has no mass-scaled inertia, this run scales masses"
+                                              : "has mass-scaled inertia, this run does not scale masses") +
+                           " (same options needed)");
   if (s.force_history.size() != forces_.size())
     throw geom::InputError("restart: the checkpoint has " + std::to_string(s.force_history.size()) +
                            " external-force histories, the run " + std::to_string(forces_.size()));
@@ -795,6 +905,10 @@ void Simulation::restore(const SolverSnapshot& s) {
   dt_ = s.time_step;
   time_base_ = s.time_base;
   step_base_ = s.step_base;
+  if (!s.inertia.empty()) {
+    inertia_ = s.inertia;
+    mass_added_ = s.added_mass;
+  }
   for (std::size_t f = 0; f < forces_.size(); ++f) {
     const std::span<double> h = forces_[f]->history();
     std::copy(s.force_history[f].begin(), s.force_history[f].end(), h.begin());

@@ -50,6 +50,14 @@ if command -v h5diff >/dev/null; then
     h5diff a2.h5 a3.h5 "/history/$c" "/history/$c" >/dev/null || fail "adr: /history/$c differs after restart"
   done
   h5dump -a /history/adr_load_steps a1.h5 >/dev/null 2>&1 || fail "summary attribute /history@adr_load_steps missing"
+
+  # Mass scaling: the rigid platens' penalty would cut the step below the bonds'; the points
+  # on the platen faces get heavier instead, and the summary says so.
+  "$bindir/pdsolve" sample.h5 --strain-rate 20 --max-strain 0.002 --mass-scaling 2.5e-7 --max-added-mass 1 \
+    -o m1.h5 >mlog.txt 2>&1 || fail "mass-scaled run exited $?: $(tail -3 mlog.txt)"
+  grep -q "mass scaling made [0-9]* points heavier" mlog.txt || fail "no mass-scaling line in the summary"
+  n="$(h5dump -a /history/mass_scaled_points m1.h5 | awk '/\(0\)/{print $2}')"
+  [ "${n%%.*}" -gt 0 ] 2>/dev/null || fail "/history@mass_scaled_points is '$n', expected > 0"
 fi
 
 expect 1 "run cement first" -- cyl.h5
@@ -60,6 +68,8 @@ run "$bindir/mesh2points" cyl.stl --method lattice --spacing 0.00125 --horizon 0
 run "$bindir/cement" thin.h5 --platens rigid -o thin_sample.h5 -q
 expect 1 "point spacing" -- thin_sample.h5
 expect 2 "" -- sample.h5 --influence sideways
+expect 1 "give off, bonds, or a target" -- sample.h5 --mass-scaling fast
+expect 1 "mass scaling sets" -- sample.h5 --mass-scaling bonds --time-step 1e-8
 
 [ "$failures" -eq 0 ] && echo "pdsolve CLI: all checks passed"
 exit "$failures"

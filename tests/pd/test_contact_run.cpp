@@ -111,15 +111,66 @@ TEST(ContactRun, MeasuredStepBoundFollowsTheEngagedContacts) {
   EXPECT_NEAR(b.history.at("strain").back(), a.history.at("strain").back(), 1e-3 * o.max_strain);
 }
 
-class ContactRunRestart : public ::testing::TestWithParam<pd::ContactStepBound> {};
+// Mass scaling (docs/solver.md §5) holds Δt at its target where the measured bound lowers it:
+// the points the contacts engage get heavier instead, and the answer stays. These blocks are
+// three layers thick, so nearly every point is near a contact face and the scaling is far from
+// selective (40 % of the mass added for a step 1.5× the measured run's last); the response still
+// holds.
+TEST(ContactRun, MassScalingHoldsItsStepAndTheResponse) {
+  test::ScopedThreads one(1);
+  const auto dir = test::scratch_dir("contact_run_mass_scaling");
+  const std::string sample = stacked_sample(dir);
+  pd::CompressionOptions o = fast_run();
+  o.contact.step_bound = pd::ContactStepBound::measured;
+  const pd::CompressionSummary mea = pd::run_compression(sample, (dir / "measured.h5").string(), o, "test");
+  o.solver.mass_scaling.enabled = true;
+  o.solver.mass_scaling.time_step = 1.5 * mea.time_step;
+  o.solver.mass_scaling.max_added_mass = 1;
+  const pd::CompressionSummary ms = pd::run_compression(sample, (dir / "scaled.h5").string(), o, "test");
+  ASSERT_GT(mea.time_step_changes, 0u);
+  EXPECT_EQ(ms.time_step_changes, 0u);
+  EXPECT_EQ(ms.time_step, o.solver.mass_scaling.time_step);
+  EXPECT_GT(ms.mass_scaled_points, 0u);
+  EXPECT_GT(ms.added_mass_fraction, 0.0);
+  EXPECT_LT(ms.steps, mea.steps);
+  // The stress at the end of the ramp and load (20/s) within 2 % of the unscaled run's
+  // (measured −1.4 %): the heavier points sit at the contact faces, and their contact modes
+  // stay far faster than the loading.
+  const pd::ResultData a = pd::read_result((dir / "measured.h5").string());
+  const pd::ResultData b = pd::read_result((dir / "scaled.h5").string());
+  const double sa = a.history.at("stress").back(), sb = b.history.at("stress").back();
+  ASSERT_GT(sa, 0.0);
+  EXPECT_NEAR(sb, sa, 0.02 * sa);
+  RecordProperty("stress_ratio", std::to_string(sb / sa));
+  RecordProperty("added_mass_fraction", std::to_string(ms.added_mass_fraction));
+  RecordProperty("steps_ratio", std::to_string(static_cast<double>(ms.steps) / mea.steps));
+
+  // A cap below what the contacts need: the rest is bought by lowering Δt, as without scaling.
+  o.solver.mass_scaling.max_added_mass = 0.25 * ms.added_mass_fraction;
+  const pd::CompressionSummary capped = pd::run_compression(sample, (dir / "capped.h5").string(), o, "test");
+  EXPECT_GT(capped.time_step_changes, 0u);
+  EXPECT_LE(capped.added_mass_fraction, o.solver.mass_scaling.max_added_mass);
+  EXPECT_GT(capped.added_mass_fraction, 0.0);
+}
+
+// The cases of the restart test: a step bound, with or without mass scaling.
+struct RestartCase {
+  pd::ContactStepBound bound;
+  bool mass_scaling;
+};
+
+class ContactRunRestart : public ::testing::TestWithParam<RestartCase> {};
 
 TEST_P(ContactRunRestart, WithBodyPlatensIsBitIdentical) {
   test::ScopedThreads one(1);
-  // A folder of its own per bound: ctest runs the two cases side by side.
-  const auto dir = test::scratch_dir("contact_run_restart_" + std::to_string(static_cast<int>(GetParam())));
+  // A folder of its own per case: ctest runs the cases side by side.
+  const auto dir = test::scratch_dir("contact_run_restart_" + std::to_string(static_cast<int>(GetParam().bound)) +
+                                     (GetParam().mass_scaling ? "_ms" : ""));
   const std::string sample = stacked_sample(dir);
   pd::CompressionOptions o = fast_run();
-  o.contact.step_bound = GetParam();
+  o.contact.step_bound = GetParam().bound;
+  o.solver.mass_scaling.enabled = GetParam().mass_scaling;
+  o.solver.mass_scaling.max_added_mass = 0.2;
   o.checkpoint = (dir / "ck.h5").string();
   o.checkpoint_every = 200;
   o.keep_checkpoint = true;
@@ -143,11 +194,16 @@ TEST_P(ContactRunRestart, WithBodyPlatensIsBitIdentical) {
 }
 
 // The measured bound lowers Δt between the checkpoints: the checkpoint holds Δt and the step
-// and time it last changed at.
+// and time it last changed at. Mass scaling raises the inertia of points between them: the
+// checkpoint holds ρ' and the mass added so far (the cap's budget).
 INSTANTIATE_TEST_SUITE_P(StepBound, ContactRunRestart,
-                         ::testing::Values(pd::ContactStepBound::estimate, pd::ContactStepBound::measured),
+                         ::testing::Values(RestartCase{pd::ContactStepBound::estimate, false},
+                                           RestartCase{pd::ContactStepBound::measured, false},
+                                           RestartCase{pd::ContactStepBound::measured, true}),
                          [](const auto& info) {
-                           return info.param == pd::ContactStepBound::estimate ? "Estimate" : "Measured";
+                           if (info.param.mass_scaling) return std::string("MeasuredMassScaled");
+                           return std::string(info.param.bound == pd::ContactStepBound::estimate ? "Estimate"
+                                                                                                 : "Measured");
                          });
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Bad parameters are refused with a message that names the value (issue item 6).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -45,6 +46,22 @@ TEST(SolverInput, BadParametersNameTheProblem) {
       {[](pd::Model& m, pd::SolverOptions&) { m.points.volume[3] = -1; }, "volume"},
       {[](pd::Model&, pd::SolverOptions& o) { o.safety_factor = 1.5; }, "safety factor"},
       {[](pd::Model&, pd::SolverOptions& o) { o.time_step = -1; }, "time step"},
+      {[](pd::Model&, pd::SolverOptions& o) {
+         o.mass_scaling.enabled = true;
+         o.mass_scaling.time_step = -1e-7;
+       }, "mass-scaling target"},
+      {[](pd::Model&, pd::SolverOptions& o) {
+         o.mass_scaling.enabled = true;
+         o.mass_scaling.max_added_mass = 0;
+       }, "cap on the added mass"},
+      {[](pd::Model&, pd::SolverOptions& o) {
+         o.mass_scaling.enabled = true;
+         o.mass_scaling.safety_factor = 1.2;
+       }, "mass-scaled points' safety factor"},
+      {[](pd::Model&, pd::SolverOptions& o) {
+         o.mass_scaling.enabled = true;
+         o.time_step = 1e-8;
+       }, "mass scaling sets"},
       {[](pd::Model& m, pd::SolverOptions&) {
          pd::Material other = m.materials[0];
          other.name = "cement2";
@@ -70,6 +87,29 @@ TEST(SolverInput, BadParametersNameTheProblem) {
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "', got '" << msg << "'";
   }
   EXPECT_EQ(error_of([] { pd::Simulation sim(good_model()); }), "");
+}
+
+// A target step whose static springs need more mass than the cap: refused before the first
+// step, with the share it would take; the same target under a cap that covers it runs.
+TEST(SolverInput, MassScalingBeyondItsCapIsRefused) {
+  pd::SolverOptions o;
+  o.mass_scaling.enabled = true;
+  o.mass_scaling.time_step = 1e-6;  // ~10× the bonds' stable step: every point needs ~100× its mass
+  pd::Simulation capped(good_model(), o);
+  const std::string msg = error_of([&] { capped.time_step(); });
+  EXPECT_NE(msg.find("heavier in all (the cap is 30 %)"), std::string::npos) << msg;
+  o.mass_scaling.max_added_mass = 1;
+  o.mass_scaling.time_step = 1.2 * o.safety_factor * pd::Simulation(good_model()).bonds_only_time_step();
+  pd::Simulation sim(good_model(), o);
+  EXPECT_EQ(sim.time_step(), o.mass_scaling.time_step);
+  EXPECT_GT(sim.mass_scaled_points(), 0u);
+  // The points that needed it step at s_m = 0.5 of their own stable step, ρ' = ½ k (Δt/s_m)²:
+  // the stiffest point (the one that sets the bonds' step) is (1.2 × 0.7/0.5)² = 2.8224× heavier.
+  double most = 0;
+  for (std::size_t i = 0; i < sim.points().size(); ++i)
+    most = std::max(most, sim.inertia()[i] / sim.points().density[i]);
+  EXPECT_NEAR(most, 2.8224, 1e-12);
+  EXPECT_GT(sim.added_mass(), 0.0);
 }
 
 }  // namespace

@@ -169,14 +169,16 @@ class MassDamping final : public pd::ExternalForce {
   std::vector<int> bodies_;
 };
 
-/// Σ ρ V v over the points of one body (all bodies for body < 0), summed in point order [kg m/s].
+/// Σ ρ' V v over the points of one body (all bodies for body < 0), summed in point order
+/// [kg m/s]; ρ' is the inertia the run integrates with (ρ unless mass-scaled).
 inline std::array<double, 3> momentum(const pd::Simulation& sim, int body = -1) {
   const auto& P = sim.points();
   const auto& v = sim.state().v;
+  const auto rho = sim.inertia();
   std::array<double, 3> p{0, 0, 0};
   for (std::size_t i = 0; i < P.size(); ++i)
     if (body < 0 || P.body[i] == body)
-      for (int c = 0; c < 3; ++c) p[c] += P.density[i] * P.volume[i] * v[3 * i + c];
+      for (int c = 0; c < 3; ++c) p[c] += rho[i] * P.volume[i] * v[3 * i + c];
   return p;
 }
 

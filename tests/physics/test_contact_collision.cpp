@@ -20,13 +20,18 @@ struct CollisionResult {
   double point_radius = 0;
   double translational_restitution = 0;  // −p_a,x after / p_a,x before
   std::uint64_t steps = 0, searches = 0;
+  double time_step = 0, initial_time_step = 0;
+  double added_mass_fraction = 0;
+  std::size_t mass_scaled_points = 0;
 };
 
 // Balls of radius 5 mm sampled on shells of spacing h = 1 mm (≈ 520 points each, a smooth
 // contact surface), cement (E 20 GPa), unbreakable, 1 µm apart, approaching at 1 m/s.
 // Double-precision bond records: the float records' rounding breaks the PD bonds' own
 // momentum balance at ~1e-9 (the weights βV_j are rounded differently in the two rows).
-CollisionResult collide(double zeta, double mu) {
+// With `mass_scaling`, the contact bounds the step by its engaged springs and the touching
+// points take the inertia to keep the first Δt (no cap).
+CollisionResult collide(double zeta, double mu, bool mass_scaling = false) {
   test::ScopedThreads one(1);
   const double h = 1e-3, R = 5e-3, gap = 1e-6;
   pd::Material m = test::cement(3 * h, 0.0);
@@ -35,8 +40,11 @@ CollisionResult collide(double zeta, double mu) {
   mb.add(test::shell_ball(R, h, {R + gap / 2, 0, 0}), m, pd::BodyKind::rock);
   pd::SolverOptions so;
   so.precision = pd::Precision::double_precision;
+  so.mass_scaling.enabled = mass_scaling;
+  so.mass_scaling.max_added_mass = 1;
   pd::Simulation sim(mb.m, so);
   pd::ContactOptions co;
+  if (mass_scaling) co.step_bound = pd::ContactStepBound::measured;
   co.damping_ratio = zeta;
   co.friction = mu;
   auto contact = std::make_shared<pd::ContactForce>(sim, co);
@@ -77,6 +85,10 @@ CollisionResult collide(double zeta, double mu) {
   r.translational_restitution = -test::momentum(sim, a)[0] / pa0;
   r.steps = sim.state().step;
   r.searches = contact->model().stats().searches;
+  r.time_step = sim.time_step();
+  r.initial_time_step = sim.initial_time_step();
+  r.added_mass_fraction = sim.added_mass() / sim.model_mass();
+  r.mass_scaled_points = sim.mass_scaled_points();
   return r;
 }
 
@@ -99,6 +111,26 @@ TEST(ContactCollision, MomentumEnergyAndPenetrationOfTwoBalls) {
   EXPECT_EQ(r.searches, 1u);
   RecordProperty("ke_ratio", std::to_string(r.ke_after / r.ke_before));
   RecordProperty("max_penetration_over_r", std::to_string(r.max_penetration / r.point_radius));
+}
+
+// Mass scaling (docs/solver.md §5) raises the inertia of the points as they touch, instead of
+// lowering Δt, and keeps each point's momentum ρ'V v while doing so: the total momentum stays
+// at the level of summation rounding, as without it (a scaling that kept v would change it
+// by the added mass times the points' velocity, ~1e-2 of the scale here).
+TEST(ContactCollision, MassScalingKeepsMomentumEnergyAndTheStep) {
+  const CollisionResult r = collide(0.0, 0.5, true);
+  EXPECT_GT(r.mass_scaled_points, 0u);
+  EXPECT_GT(r.added_mass_fraction, 0.0);
+  EXPECT_EQ(r.time_step, r.initial_time_step);
+  EXPECT_LT(r.momentum_error, 1e-12 * r.momentum_scale);
+  // No energy from the heavier points: as without scaling, within 2 % (measured −0.2 %). The
+  // scaled points' own safety factor (0.5) is what holds it: scaled to the solver's 0.7, this
+  // impact gained 18 % (docs/solver.md §5).
+  EXPECT_NEAR(r.ke_after / r.ke_before, 1.0, 0.02);
+  EXPECT_GT(r.translational_restitution, 0.9);
+  RecordProperty("added_mass_fraction", std::to_string(r.added_mass_fraction));
+  RecordProperty("restitution", std::to_string(r.translational_restitution));
+  RecordProperty("ke_ratio", std::to_string(r.ke_after / r.ke_before));
 }
 
 }  // namespace

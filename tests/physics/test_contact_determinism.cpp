@@ -29,8 +29,13 @@ pd::Model impact_model() {
 struct ImpactRun {
   std::unique_ptr<pd::Simulation> sim;
   std::shared_ptr<pd::ContactForce> contact;
-  explicit ImpactRun(const pd::Model& m, pd::ContactStepBound bound = pd::ContactStepBound::estimate) {
-    sim = std::make_unique<pd::Simulation>(m);
+  explicit ImpactRun(const pd::Model& m, pd::ContactStepBound bound = pd::ContactStepBound::estimate,
+                     bool mass_scaling = false) {
+    pd::SolverOptions so;
+    so.mass_scaling.enabled = mass_scaling;
+    // A cap the impact spends within its first steps: Δt is lowered for the rest.
+    so.mass_scaling.max_added_mass = 0.01;
+    sim = std::make_unique<pd::Simulation>(m, so);
     pd::ContactOptions co;
     co.step_bound = bound;
     contact = std::make_shared<pd::ContactForce>(*sim, co);
@@ -66,12 +71,14 @@ struct Exercised {
   std::size_t max_contacts = 0, max_repulsion = 0;
   std::uint64_t total_terms = 0;
   std::uint64_t step_changes = 0;
+  std::size_t heavier = 0;  // points the mass scaling made heavier
 };
 
 pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* e,
-                                    pd::ContactStepBound bound = pd::ContactStepBound::estimate) {
+                                    pd::ContactStepBound bound = pd::ContactStepBound::estimate,
+                                    bool mass_scaling = false) {
   test::ScopedThreads scope(threads);
-  ImpactRun r(m, bound);
+  ImpactRun r(m, bound, mass_scaling);
   for (int s = 0; s < kSteps; ++s) {
     r.sim->step();
     const pd::ContactStats& st = r.contact->model().stats();
@@ -80,6 +87,7 @@ pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* 
   }
   e->total_terms = r.contact->model().stats().total_pair_terms;
   e->step_changes = r.sim->time_step_changes();
+  e->heavier = r.sim->mass_scaled_points();
   return r.sim->snapshot();
 }
 
@@ -112,6 +120,29 @@ TEST(ContactDeterminism, MeasuredStepBoundOnOneAndTwoThreads) {
   expect_same(one, two);
   EXPECT_EQ(one.time_step, two.time_step);
   EXPECT_EQ(one.state.time, two.state.time);
+}
+
+// Mass scaling spends its cap in the order of the engaged points: the same points get heavier
+// by the same bits on 1 and 2 threads, and Δt is lowered at the same steps once the cap is spent.
+TEST(ContactDeterminism, MassScalingOnOneAndTwoThreads) {
+  const pd::Model m = impact_model();
+  Exercised s1, s2;
+  const auto bound = pd::ContactStepBound::measured;
+  const pd::SolverSnapshot one = run_with_threads(m, 1, &s1, bound, true);
+  const pd::SolverSnapshot two = run_with_threads(m, 2, &s2, bound, true);
+  ASSERT_GT(s1.max_contacts, 100u);
+  ASSERT_FALSE(one.inertia.empty());
+  ASSERT_GT(s1.heavier, 0u);
+  ASSERT_GT(one.added_mass, 0.0);
+  ASSERT_GT(s1.step_changes, 0u);
+  expect_same(one, two);
+  EXPECT_TRUE(same_bits(one.inertia, two.inertia));
+  EXPECT_EQ(one.added_mass, two.added_mass);
+  EXPECT_EQ(s1.heavier, s2.heavier);
+  EXPECT_EQ(s1.step_changes, s2.step_changes);
+  EXPECT_EQ(one.time_step, two.time_step);
+  RecordProperty("heavier_points", std::to_string(s1.heavier));
+  RecordProperty("step_changes", std::to_string(s1.step_changes));
 }
 
 TEST(ContactDeterminism, RestartIsBitIdentical) {

@@ -77,13 +77,19 @@ std::string duration(double s) {
 
 }  // namespace
 
-Progress::Progress(std::string tool, std::string what, double total, bool quiet)
-    : tool_(std::move(tool)), what_(std::move(what)), total_(total), quiet_(quiet), start_(wall_seconds()) {}
+Progress::Progress(std::string tool, std::string what, double total, bool quiet, bool eta_bound)
+    : tool_(std::move(tool)),
+      what_(std::move(what)),
+      total_(total),
+      quiet_(quiet),
+      eta_bound_(eta_bound),
+      start_(wall_seconds()) {}
 
 double Progress::elapsed() const { return wall_seconds() - start_; }
 
 void Progress::update(double done, const std::string& extra) {
   if (quiet_) return;
+  if (first_done_ < 0) first_done_ = done;
   const double now = wall_seconds();
   // A terminal gets one line redrawn twice a second; a log file a new line every 10 s.
   const bool tty = isatty(STDERR_FILENO);
@@ -91,11 +97,14 @@ void Progress::update(double done, const std::string& extra) {
   last_ = now;
   const double t = now - start_;
   const double frac = total_ > 0 ? done / total_ : 0;
-  // Below 1 % done (or in the first second) the rate is still the start-up's: no ETA yet.
-  std::string eta = frac >= 0.01 && t > 1.0 ? duration(t * (1 - frac) / frac) : "?";
-  std::fprintf(stderr, "%s%s: %s %.0f/%.0f (%.0f %%), %s, ETA %s%s%s%s", tty ? "\r" : "",
+  // The rate of this process: from the first report's `done` (a restart starts part way).
+  const double gained = total_ > 0 ? (done - first_done_) / total_ : 0;
+  // Below 1 % gained (or in the first second) the rate is still the start-up's: no ETA yet.
+  std::string eta = gained >= 0.01 && t > 1.0 ? duration(t * (1 - frac) / gained) : "?";
+  std::fprintf(stderr, "%s%s: %s %.0f/%.0f (%.0f %%), %s, ETA %s%s%s%s%s", tty ? "\r" : "",
                tool_.c_str(), what_.c_str(), done, total_, 100 * frac, duration(t).c_str(),
-               eta.c_str(), extra.empty() ? "" : ", ", extra.c_str(), tty ? "\033[K" : "\n");
+               eta_bound_ && eta != "?" ? "≤ " : "", eta.c_str(), extra.empty() ? "" : ", ", extra.c_str(),
+               tty ? "\033[K" : "\n");
   std::fflush(stderr);
 }
 

@@ -27,7 +27,9 @@ int run(CLI::App& app, Common& common, int argc, char** argv, const std::functio
 /// at most twice a second; silent when quiet.
 class Progress {
  public:
-  Progress(std::string tool, std::string what, double total, bool quiet);
+  /// @param eta_bound  the run may end before `total` (pdsolve's post-peak stop): the ETA is
+  ///                   printed as an upper bound ("ETA ≤ …")
+  Progress(std::string tool, std::string what, double total, bool quiet, bool eta_bound = false);
   /// Reports `done` of `total` units (and an optional extra text, e.g. the stress).
   void update(double done, const std::string& extra = "");
   /// Ends the line with the elapsed time.
@@ -37,8 +39,10 @@ class Progress {
  private:
   std::string tool_, what_;
   double total_;
-  bool quiet_;
+  bool quiet_, eta_bound_;
   double start_, last_ = -1;
+  // `done` at the first report: a restarted run's rate counts from where it restarted.
+  double first_done_ = -1;
 };
 
 /// Current local time as ISO 8601, e.g. 2026-12-12T15:46:39+0000.

@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
   std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
-              contact_direction = "centre-line", integrator = "verlet", step_bound = "measured";
+              contact_direction = "centre-line", integrator = "verlet", step_bound = "measured",
+              mass_scaling = "off";
   pd::CompressionOptions opt;
   bool no_damage = false, no_partial = false, no_filter = false, no_contact = false, keep_overlap = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
@@ -109,6 +110,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--time-step", opt.solver.time_step, "explicit time step [s] (0: from the safety factor)")
       ->capture_default_str();
+  app.add_option("--mass-scaling", mass_scaling,
+                 "selective mass scaling: off, bonds (the points whose contact and platen springs would cut "
+                 "the step below the bonds' get the inertia to step at it) or a target step in s; "
+                 "docs/solver.md")
+      ->capture_default_str();
+  app.add_option("--max-added-mass", opt.solver.mass_scaling.max_added_mass,
+                 "mass scaling: most mass added, as a share of the sample's (beyond it the step is lowered)")
+      ->capture_default_str();
+  app.add_option("--mass-scaling-safety", opt.solver.mass_scaling.safety_factor,
+                 "mass scaling: a heavier point steps at this share of its own stable step")
+      ->capture_default_str();
   app.add_option("--precision", precision, "bond-loop records: single (double accumulation) or double")
       ->check(CLI::IsMember({"single", "double"}))
       ->capture_default_str();
@@ -138,7 +150,22 @@ int main(int argc, char** argv) {
         correction == "affine" ? pd::SurfaceCorrection::affine : pd::SurfaceCorrection::none;
     opt.solver.precision =
         precision == "double" ? pd::Precision::double_precision : pd::Precision::single_precision;
-    cli::Progress bar("pdsolve", "strain %", 100.0, quiet);
+    opt.solver.mass_scaling.enabled = mass_scaling != "off";
+    if (mass_scaling != "off" && mass_scaling != "bonds") {
+      std::size_t used = 0;
+      double target = 0;
+      try {
+        target = std::stod(mass_scaling, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != mass_scaling.size() || !(target > 0))
+        throw geom::InputError("--mass-scaling " + mass_scaling +
+                               ": give off, bonds, or a target time step in seconds (e.g. 1e-7)");
+      opt.solver.mass_scaling.time_step = target;
+    }
+    // Progress towards --max-strain; the post-peak stop usually comes first.
+    cli::Progress bar("pdsolve", "strain %", 100.0, quiet, true);
     auto progress = [&](const pd::CompressionProgress& p) {
       char extra[160];
       std::snprintf(extra, sizeof extra, "step %llu, stress %.2f MPa (peak %.2f), %zu broken bonds",
@@ -173,7 +200,13 @@ int main(int argc, char** argv) {
                    "pdsolve: the engaged contacts lowered the step %llu times, from %.3g s to %.3g s (%.2fx)\n",
                    static_cast<unsigned long long>(s.time_step_changes), s.initial_time_step, s.time_step,
                    s.initial_time_step / s.time_step);
-    if (!quiet && s.stable_time_step > 0 && s.stable_time_step_bonds > 1.05 * s.stable_time_step)
+    if (!quiet && s.mass_scaled_points > 0)
+      std::fprintf(stderr,
+                   "pdsolve: mass scaling made %zu points heavier, %.3g %% of the sample's mass added "
+                   "(docs/solver.md §5)\n",
+                   s.mass_scaled_points, 100.0 * s.added_mass_fraction);
+    if (!quiet && s.mass_scaled_points == 0 && s.stable_time_step > 0 &&
+        s.stable_time_step_bonds > 1.05 * s.stable_time_step)
       std::fprintf(stderr,
                    "pdsolve: the step is set by contact and platen stiffness: stable estimate %.3g s, %.1fx below "
                    "the bonds' own %.3g s (docs/profile.md: what the contact cap trades for it)\n",

@@ -89,6 +89,9 @@ struct CompressionSummary {
   double initial_time_step = 0;
   /// times the measured contact bound lowered Δt (this session; ContactStepBound::measured)
   std::uint64_t time_step_changes = 0;
+  /// share of the model's mass the mass scaling added, Σ (ρ' − ρ) V / Σ ρ V (0 without)
+  double added_mass_fraction = 0;
+  std::size_t mass_scaled_points = 0;  ///< points whose inertia the mass scaling raised
   double stable_time_step = 0;       ///< the stable-step estimate Δt was taken from [s]
   /// The estimate from the bonds alone [s]: above stable_time_step where contact or the
   /// platens' stiffness sets Δt.

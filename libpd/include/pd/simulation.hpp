@@ -32,6 +32,30 @@ enum class SurfaceCorrection {
   affine,
 };
 
+/// Selective mass scaling (docs/solver.md §5): the points whose external springs (contact,
+/// platen penalty) would hold Δt below a target get the inertia ρ' > ρ that lets them step at
+/// it, ρ' = ½ (k + κ) (Δt/s_m)² (DESIGN §3.5 solved for ρ, with the scaled points' own safety
+/// factor s_m). The bonds and the masses of all other points are untouched; a quasi-static run
+/// then takes the bonds' step instead of the contacts'. The points are scaled once before the
+/// first step (the static springs: bonds, platens, the contact estimate) and, with the
+/// measured contact bound, at each step for the contacts that engaged a point beyond its step
+/// at the last evaluation (its momentum ρ'V v is kept). Past the cap on
+/// the added mass, Δt is lowered as without scaling.
+struct MassScaling {
+  bool enabled = false;
+  /// Target Δt [s]; 0: safety × the bonds-only stable step (Simulation::bonds_only_time_step)
+  double time_step = 0;
+  /// s_m: a scaled point steps at this share of its own stable step (≤ the solver's safety
+  /// factor). Below the solver's 0.7 on purpose: at 0.7, an undamped frictional impact of two
+  /// balls at 1 m/s gained 18 % kinetic energy; at 0.5 it keeps it to 0.2 % (docs/solver.md §5)
+  double safety_factor = 0.5;
+  /// Most mass added, as a share of the model's Σ ρV, in (0, 1]: the target must not need
+  /// more before the first step (an InputError then); later engagements beyond it lower Δt.
+  /// The 210k-point cemented sample took 27 % to its post-peak stop, with its stress–strain
+  /// curve within 0.2 % of the unscaled run's in the elastic range (docs/solver.md §5)
+  double max_added_mass = 0.3;
+};
+
 struct SolverOptions {
   /// δ [m]; 0: the common horizon of the materials of all bodies (an error if they differ).
   double horizon = 0;
@@ -44,6 +68,7 @@ struct SolverOptions {
   double interface_critical_stretch = -1;
   double safety_factor = 0.7;  ///< Δt = safety × stable estimate (DESIGN §3.5), in (0, 1]
   double time_step = 0;        ///< Δt [s] given explicitly; 0: the safety × stable estimate
+  MassScaling mass_scaling;    ///< off by default
   Precision precision = Precision::single_precision;
   bool reorder_points = true;  ///< Morton-sort the points internally (outputs keep input order)
   bool vectorize = true;       ///< false: scalar bond loops (reference for the SIMD ones)
@@ -93,6 +118,9 @@ struct SolverSnapshot {
   /// while Δt has kept its first value.
   double time_base = 0;
   std::uint64_t step_base = 0;
+  /// #N inertia ρ' [kg/m³] of a mass-scaled run (SolverOptions::mass_scaling); empty without
+  std::vector<double> inertia;
+  double added_mass = 0;  ///< Σ (ρ' − ρ) V [kg] as the run accumulated it
   /// of the point order, the reference bonds (with |ξ|, weights, types and their s_c) and the
   /// model options (precision, surface correction, damage, vectorisation)
   std::uint64_t topology_hash = 0;
@@ -197,7 +225,16 @@ class Simulation {
   /// Whether point i (internal order) uses the affine fit of the surface correction now.
   bool uses_affine_fit(std::size_t i) const;
 
-  /// Kinetic energy Σ ½ ρ V |v|² [J], summed in a fixed order.
+  /// #N inertia ρ' [kg/m³] the integration divides by: ρ, or more at mass-scaled points.
+  std::span<const double> inertia() const { return inertia_; }
+  /// Mass added by the mass scaling so far, Σ (ρ' − ρ) V [kg] (0 without).
+  double added_mass() const { return mass_added_; }
+  /// The model's mass Σ ρ V [kg], fixed order.
+  double model_mass() const;
+  /// Points whose inertia the mass scaling raised (ρ' > ρ).
+  std::size_t mass_scaled_points() const;
+
+  /// Kinetic energy Σ ½ ρ' V |v|² [J] (ρ' = ρ without mass scaling), summed in a fixed order.
   double kinetic_energy() const;
   /// Strain energy Σ V W (lps::energy_density) [J] at the current state, fixed order.
   double elastic_energy();
@@ -232,9 +269,20 @@ class Simulation {
  private:
   struct Records;
   void finalize_time_step();
-  // Lowers Δt to safety × min over the engaged points of sqrt(2ρ/(k + κ_engaged)), where
+  // Lowers Δt to safety × min over the engaged points of sqrt(2ρ'/(k + κ_engaged)), where
   // forces bound the step by their engaged springs; t then counts from the current step.
+  // With mass scaling, the points that need it get heavier first (their momentum kept: v and
+  // a of the last evaluation scale by ρ/ρ'), and only those the cap keeps light bound Δt.
   void adapt_time_step();
+  // min over the points engaged at the last evaluation of sqrt(2ρ'/(k + κ_engaged)) [s]; with
+  // `scale`, first raises ρ' of those that need it while the cap allows (momentum kept), and
+  // leaves the others out.
+  double engaged_step_limit(bool scale);
+  // s_m, at most the solver's safety factor.
+  double scaled_safety() const;
+  // Before the first step: ρ' of the points whose static springs need more than the target
+  // Δt allows; @return the target. @throws geom::InputError beyond the cap
+  double scale_static_masses(std::span<const double> k_static);
   // Bond breaking, f_internal_ and f_external_ at the current u (records packed if `pack`).
   void evaluate(double time, double dt, bool allow_breaking, bool pack);
   void pack_displacements();
@@ -277,6 +325,10 @@ class Simulation {
   bool dt_adaptive_ = false;
   std::vector<double> k_static_, kappa_engaged_;
   std::vector<std::uint32_t> engaged_points_;
+  // #N ρ' (= ρ unless mass-scaled), Σ (ρ' − ρ) V so far, and the cap on it [kg].
+  std::vector<double> inertia_;
+  double mass_added_ = 0;
+  double mass_cap_ = 0;
   double time_base_ = 0;
   std::uint64_t step_base_ = 0;
   std::uint64_t dt_changes_ = 0;
