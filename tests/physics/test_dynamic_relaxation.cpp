@@ -20,16 +20,20 @@ struct Curve {
   std::vector<double> strain, stress;
   pd::StopReason reason{};
   std::uint64_t steps = 0;
+  double added_mass_fraction = 0;
 };
 
 // The cylinder D 50 × H 100 mm at spacing h, δ = `horizon`, loaded by rigid platens (μ 0.5).
 // rate > 0: explicit at that ε̇ with the default ramp; rate = 0: ADR with `adr`.
+// `mass_scaling`: pdsolve's --mass-scaling bonds, uncapped (docs/solver.md §5).
 Curve compress(double h, double horizon, double s_c, bool damage, double max_strain, double rate,
-               const pd::RelaxationOptions& adr = {}, std::uint64_t history_every = 1) {
+               const pd::RelaxationOptions& adr = {}, std::uint64_t history_every = 1, bool mass_scaling = false) {
   const double D = 0.05, H = 0.1;
   pd::Model model = test::cylinder_sample(D, H, h, test::cement(horizon, s_c));
   pd::SolverOptions so;
   so.damage = damage;
+  so.mass_scaling.enabled = mass_scaling;
+  so.mass_scaling.max_added_mass = 1;
   pd::Simulation sim(model, so);
   // As pdsolve: the contact (here only the repulsion across broken bonds acts) before the
   // platens.
@@ -51,6 +55,7 @@ Curve compress(double h, double horizon, double s_c, bool damage, double max_str
   };
   c.reason = rate > 0 ? test.run(observe) : test.run_relaxation(adr, observe);
   c.steps = sim.state().step;
+  c.added_mass_fraction = sim.added_mass() / sim.model_mass();
   return c;
 }
 
@@ -122,7 +127,8 @@ TEST(DynamicRelaxationValidation, CementCylinderAgainstExplicit) {
 // 1/h, so only a coarse case affords it), at the pipelines' 1/s, and by ADR. The issue asks
 // UCS and E within 2 % of the slow run. E is the fit between 40 % and 60 % of the UCS
 // (pd::analyse_curve), as postproc reads it. Measured 2026-12-12: 0.01/s UCS 71.13 MPa,
-// E 22.56 GPa (382,944 steps); 1/s UCS +1.67 %, E −0.00 %; ADR (breaking in the iterations)
+// E 22.56 GPa (382,944 steps); 1/s UCS +1.67 %, E −0.00 %; 1/s with mass scaling (docs/solver.md
+// §5) UCS +1.29 %, E −0.00 %; ADR (breaking in the iterations)
 // UCS +6.4 %, E −1.7 %, so ADR is held to the modulus only. On the same cylinder made by the
 // tools (docs/profile.md) 2/s gave +2.5 %, and at h = 10 mm 1/s gave +6.6 %: the strength's
 // rate sensitivity grows as the discretisation coarsens, and this test pins the pipelines'
@@ -146,6 +152,14 @@ TEST(DynamicRelaxationValidation, CylinderAgainstSlowExplicit) {
   const pd::CurveAnalysis fast = compare("explicit 1/s", compress(h, delta, s_c, true, 8e-3, 1.0, {}, 1));
   EXPECT_NEAR(fast.ucs / cs.ucs, 1.0, 0.02);
   EXPECT_NEAR(fast.youngs_modulus / cs.youngs_modulus, 1.0, 0.02);
+  // Mass scaling at 1/s: the platens' penalty holds this cylinder's step below the bonds'; its
+  // end layers (2 of 20) get heavier instead (63 % of the mass added at this coarse h, 28 %
+  // fewer steps). Measured UCS +1.29 %, E −0.00 % against the slow run.
+  const Curve scaled_run = compress(h, delta, s_c, true, 8e-3, 1.0, {}, 1, true);
+  EXPECT_GT(scaled_run.added_mass_fraction, 0.0);
+  const pd::CurveAnalysis scaled = compare("explicit 1/s, mass-scaled", scaled_run);
+  EXPECT_NEAR(scaled.ucs / cs.ucs, 1.0, 0.02);
+  EXPECT_NEAR(scaled.youngs_modulus / cs.youngs_modulus, 1.0, 0.02);
   pd::RelaxationOptions adr;
   adr.strain_increment = 1e-4;
   adr.break_in_iterations = true;
