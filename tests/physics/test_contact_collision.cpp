@@ -115,8 +115,8 @@ TEST(ContactCollision, MomentumEnergyAndPenetrationOfTwoBalls) {
 
 // Mass scaling (docs/solver.md §5) raises the inertia of the points as they touch, instead of
 // lowering Δt, and keeps each point's momentum ρ'V v while doing so: the total momentum stays
-// at the level of summation rounding, as without it (a scaling that kept v would change it
-// by the added mass times the points' velocity, ~1e-2 of the scale here).
+// at the level of summation rounding, as without it (a scaling that kept v would add the
+// added mass times the points' velocity to it).
 TEST(ContactCollision, MassScalingKeepsMomentumEnergyAndTheStep) {
   const CollisionResult r = collide(0.0, 0.5, true);
   EXPECT_GT(r.mass_scaled_points, 0u);
