@@ -349,9 +349,13 @@ void Simulation::finalize_time_step() {
     kappa_engaged_.assign(N, 0.0);
   }
   if (options_.mass_scaling.enabled) {
-    std::vector<double> k_static(N);
-    for (std::size_t i = 0; i < N; ++i) k_static[i] = k_bonds[i] + kappa[i];
-    dt_ = scale_static_masses(k_static);
+    // The static springs of each point: the engaged bound's k_static_ where there is one.
+    std::vector<double> k_static;
+    if (!dt_adaptive_) {
+      k_static.resize(N);
+      for (std::size_t i = 0; i < N; ++i) k_static[i] = k_bonds[i] + kappa[i];
+    }
+    dt_ = scale_static_masses(dt_adaptive_ ? k_static_ : k_static);
   } else {
     dt_ = options_.time_step > 0 ? options_.time_step : options_.safety_factor * stable_dt_;
   }
