@@ -52,7 +52,7 @@ struct MassScaling {
   /// Most mass added, as a share of the model's Σ ρV, in (0, 1]: the target must not need
   /// more before the first step (an InputError then); later engagements beyond it lower Δt.
   /// The 210k-point cemented sample took 27 % to its post-peak stop, with its stress–strain
-  /// curve within 0.2 % of the unscaled run's in the elastic range (docs/solver.md §5)
+  /// curve within 0.3 % of the unscaled run's from 0.12 to 0.54 σ_c (docs/solver.md §5)
   double max_added_mass = 0.3;
 };
 
