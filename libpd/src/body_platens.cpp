@@ -7,6 +7,7 @@
 
 #include "geom/error.hpp"
 #include "pd/simulation.hpp"
+#include "pd/subdomain.hpp"
 #include "format_number.hpp"
 
 namespace pd {
@@ -54,10 +55,13 @@ BodyPlatens::BodyPlatens(Simulation& sim, const BodyPlatenOptions& opt, std::sha
   if (!contact_) throw geom::InputError("platens: no contact model given");
 
   const SolverPoints& P = sim.points();
+  Subdomain* sub = sim.subdomain();
   double c_max = 0;
   for (std::size_t i = 0; i < P.size(); ++i)
     if (sim.body_kind()[P.body[i]] != BodyKind::platen)
       c_max = std::max(c_max, std::sqrt(P.youngs_modulus[i] / P.density[i]));
+  // The whole model's, not only this rank's points.
+  if (sub) c_max = sub->max(c_max);
   ramp_.speed = opt.strain_rate * opt.height;
   ramp_.ramp_time = opt.ramp_time >= 0 ? opt.ramp_time : (c_max > 0 ? 10.0 * opt.height / c_max : 0.0);
 
@@ -73,6 +77,7 @@ BodyPlatens::BodyPlatens(Simulation& sim, const BodyPlatenOptions& opt, std::sha
         for (int c = 0; c < 3; ++c) s += n_[c] * P.x[3 * i + c];
         outer = std::max(outer, sign * s);
       }
+    if (sub) outer = sub->max(outer);
     std::vector<std::uint32_t> pts;
     for (std::size_t i = 0; i < P.size(); ++i)
       if (P.body[i] == b) {
@@ -81,7 +86,8 @@ BodyPlatens::BodyPlatens(Simulation& sim, const BodyPlatenOptions& opt, std::sha
         const double depth = opt.grip_depth > 0 ? opt.grip_depth : 0.5 * P.spacing[i];
         if (outer - sign * s < depth) pts.push_back(static_cast<std::uint32_t>(i));
       }
-    if (pts.empty()) throw geom::InputError("platens: platen body " + std::to_string(b) + " has no points");
+    const bool none = sub ? sub->sum(pts.size()) == 0 : pts.empty();
+    if (none) throw geom::InputError("platens: platen body " + std::to_string(b) + " has no points");
     SpeedRamp r = k == 0 ? SpeedRamp{0.0, ramp_.ramp_time} : ramp_;
     const std::array<double, 3> down{-n_[0], -n_[1], -n_[2]};
     grips_[k] = std::make_shared<PrescribedMotion>(std::move(pts), down, r);
@@ -95,8 +101,47 @@ void BodyPlatens::add_stiffness(const Simulation& sim, std::span<double> kappa) 
   contact_->add_stiffness(sim, kappa);
 }
 
+PlatenReading BodyPlatens::distributed_reading(const Simulation& sim, Subdomain& sub) const {
+  // The owned points of the platens with a contact force, gathered on rank 0 and summed there
+  // in the global point order, per platen: the single process's body sums.
+  const auto owned = sub.owned();
+  const auto& body = sim.points().body;
+  const auto F = contact_->force();
+  std::vector<std::uint32_t> loaded;  // ascending: loaded_points() is
+  std::vector<double> rows;
+  for (std::uint32_t i : contact_->model().loaded_points()) {
+    if (!owned[i] || (body[i] != opt_.bottom_body && body[i] != opt_.top_body)) continue;
+    loaded.push_back(i);
+    rows.insert(rows.end(), {F[3 * i], F[3 * i + 1], F[3 * i + 2], body[i] == opt_.top_body ? 1.0 : 0.0});
+  }
+  const GatheredRows all = sub.gather_rows(loaded, rows, 4);
+  double sum[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  for (std::size_t k = 0; k < all.global.size(); ++k) {
+    const int top = all.values[4 * k + 3] > 0 ? 1 : 0;
+    for (int c = 0; c < 3; ++c) sum[top][c] += all.values[4 * k + c];
+  }
+  std::uint64_t contacts = 0;
+  for (const DirectContact& c : contact_->model().contacts())
+    if (owned[c.point] && (c.body == opt_.bottom_body || c.body == opt_.top_body) &&
+        sim.body_kind()[body[c.point]] != BodyKind::platen)
+      ++contacts;
+  double r[3] = {0, 0, static_cast<double>(sub.sum(contacts))};
+  for (int k = 0; k < 2; ++k)
+    for (int c = 0; c < 3; ++c) r[k] += n_[c] * sum[k][c];
+  sub.broadcast(std::span<double>(r, 2));
+  PlatenReading out;
+  out.bottom_force = -r[0];
+  out.top_force = r[1];
+  out.contacts = static_cast<std::size_t>(r[2]);
+  return out;
+}
+
 void BodyPlatens::add_forces(const Simulation& sim, const ForceEvaluation& ev, std::span<double> f) {
   contact_->add_forces(sim, ev, f);
+  if (Subdomain* sub = sim.subdomain()) {
+    reading_ = distributed_reading(sim, *sub);
+    return;
+  }
   const auto F = contact_->body_force();
   PlatenReading r;
   double axial[2] = {0, 0};

@@ -206,12 +206,13 @@ void build(Run& r) {
   if (detail::mpi_active()) {
     // docs/mpi.md: what runs distributed; anything else runs on one rank as before.
     std::string missing;
-    if (r.opt.use_contact) missing = "contact (use --no-contact)";
-    if (s.platen_mode != "rigid") missing = "PD platen bodies (re-run cement with --platens rigid)";
+    if (r.opt.use_contact && r.opt.contact.distribution != ContactDistribution::direct)
+      missing = "the indirect contact distribution";
     if (r.opt.integrator != Integrator::verlet) missing = "--integrator adr";
     if (r.opt.solver.surface_correction != SurfaceCorrection::none) missing = "--surface-correction affine";
+    if (r.opt.solver.mass_scaling.enabled) missing = "mass scaling";
     if (missing.empty())
-      r.dist = detail::DistributedRun::create(r.model, r.opt.solver);
+      r.dist = detail::DistributedRun::create(r.model, r.opt.solver, r.opt.use_contact ? &r.opt.contact : nullptr);
     else if (detail::mpi_world_size() > 1)
       throw InputError("pdsolve under MPI with " + std::to_string(detail::mpi_world_size()) + " ranks: " + missing +
                        " is not distributed yet; run it on one rank (without mpirun or with -np 1)");

@@ -24,8 +24,13 @@ double dist2(const double* a, const double* b) {
   return dx * dx + dy * dy + dz * dz;
 }
 
-// Whether k and j share an intact bond: j in the intact (ascending) part of row k.
+// Whether k and j share an intact bond: j in the intact (ascending) part of row k (a ghost's:
+// of its row among this process's points).
 bool intact_bond(const ContactFamilies& f, std::uint32_t k, std::uint32_t j) {
+  if (f.offset[k + 1] == f.offset[k] && !f.ghost_offset.empty()) {
+    const std::uint32_t* b = f.ghost_neighbor.data() + f.ghost_offset[k];
+    return std::binary_search(b, b + f.ghost_intact_count[k], j);
+  }
   const std::uint32_t* b = f.neighbor.data() + f.offset[k];
   return std::binary_search(b, b + f.intact_count[k], j);
 }
@@ -33,7 +38,8 @@ bool intact_bond(const ContactFamilies& f, std::uint32_t k, std::uint32_t j) {
 // A point that can be a direct contact point (or the j* it touches): on its body's surface,
 // or exposed by a broken bond (a crack face).
 bool capable(const ContactPoints& p, const ContactFamilies& f, std::size_t i) {
-  return p.surface[i] || f.intact_count[i] < f.offset[i + 1] - f.offset[i];
+  if (p.surface[i]) return true;
+  return f.exposed.empty() ? f.intact_count[i] < f.offset[i + 1] - f.offset[i] : f.exposed[i] != 0;
 }
 
 double median(std::vector<double> v) {
@@ -181,6 +187,31 @@ void build_csr(std::size_t nq, Query&& query, std::vector<std::uint64_t>& offset
 
 }  // namespace
 
+ContactScales contact_scales(const ContactOptions& opt, std::span<const double> volume,
+                             std::span<const double> radius, std::span<const std::uint8_t> surface) {
+  ContactScales out;
+  // Point spacing and radius of the surface points (all points if none is flagged).
+  std::vector<double> h, r;
+  for (std::size_t i = 0; i < volume.size(); ++i) {
+    out.max_radius = std::max(out.max_radius, radius[i]);
+    if (surface[i]) {
+      h.push_back(std::cbrt(volume[i]));
+      r.push_back(radius[i]);
+    }
+  }
+  if (h.empty())
+    for (std::size_t i = 0; i < volume.size(); ++i) {
+      h.push_back(std::cbrt(volume[i]));
+      r.push_back(radius[i]);
+    }
+  // Default: the factor × the median spacing, at least 1.25 × the largest touch distance.
+  out.contact_radius = opt.contact_radius > 0
+                           ? opt.contact_radius
+                           : std::max(opt.contact_radius_factor * median(h), 2.5 * out.max_radius);
+  out.skin = opt.skin > 0 ? opt.skin : 0.5 * median(r);
+  return out;
+}
+
 TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, const ContactBodies& bodies,
                                      const ContactPoints& p)
     : opt_(opt), horizon_(horizon) {
@@ -230,22 +261,9 @@ TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, 
   }
   std::sort(bondable_.begin(), bondable_.end());
 
-  // Point spacing and radius of the surface points (all points if none is flagged).
-  std::vector<double> h, r;
-  for (std::size_t i = 0; i < n_; ++i)
-    if (p.surface[i]) {
-      h.push_back(std::cbrt(p.volume[i]));
-      r.push_back(p.radius[i]);
-    }
-  if (h.empty())
-    for (std::size_t i = 0; i < n_; ++i) {
-      h.push_back(std::cbrt(p.volume[i]));
-      r.push_back(p.radius[i]);
-    }
-  // Default: the factor × the median spacing, at least 1.25 × the largest touch distance.
-  rc_ = opt.contact_radius > 0 ? opt.contact_radius
-                               : std::max(opt.contact_radius_factor * median(h), 2.5 * r_max_);
-  skin_ = opt.skin > 0 ? opt.skin : 0.5 * median(r);
+  const ContactScales scales = contact_scales(opt, p.volume, p.radius, p.surface);
+  rc_ = scales.contact_radius;
+  skin_ = scales.skin;
   if (!(rc_ > 2 * r_max_))
     throw InputError("contact: contact radius " + num(rc_) + " m must exceed the largest touch distance 2 r_max = " +
                      num(2 * r_max_) + " m (raise the contact radius or its factor)");
@@ -256,6 +274,16 @@ TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, 
   force_.assign(3 * n_, 0.0);
   body_force_.assign(3 * B, 0.0);
   loaded_mark_.assign(n_, 0);
+}
+
+void TouchAwareContact::distribute(std::shared_ptr<ContactExchange> exchange) {
+  if (exchange && opt_.distribution != ContactDistribution::direct)
+    throw InputError("contact: a distributed run needs the direct distribution (the indirect one spreads a "
+                     "contact over points other processes own)");
+  if (exchange && exchange->owned().size() != n_)
+    throw InputError("contact: the exchange describes " + std::to_string(exchange->owned().size()) +
+                     " points, the contact has " + std::to_string(n_));
+  exchange_ = std::move(exchange);
 }
 
 bool TouchAwareContact::bondable(int a, int b) const {
@@ -295,9 +323,11 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   // bounding sphere can find anything (rigid particles falling apart: a small part of them).
   const double reach = std::max(near_r, r_max_ + touch_pad);
   // (The sphere test is padded by 1e-9 relative: rounding must not drop a pair at the edge.)
+  if (exchange_) exchange_->before_search(reach);
   const std::vector<std::uint32_t> near_points = near_other_bodies(p, kind_.size(), reach * (1 + 1e-9));
   std::vector<std::uint8_t> searched(N, 0);
-  for (std::uint32_t i : near_points) searched[i] = 1;
+  // Distributed: the other processes search for their own points.
+  for (std::uint32_t i : near_points) searched[i] = exchange_ ? exchange_->owned()[i] : 1;
   const CellGrid grid(p.y, &near_points, reach);
   // Touch candidates of every point: points of other bodies within r_i + r_max + 2 skin. Every
   // point near another body is searched (not only the surface points of now) so that a point
@@ -373,8 +403,11 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
   // The repulsion and the `indirect` rows read points beyond the watched ones: no skip there.
   if (when == ContactSearch::skip && (opt_.repulsion || opt_.distribution != ContactDistribution::direct))
     when = ContactSearch::automatic;
-  if (never_searched || when == ContactSearch::now || (when == ContactSearch::automatic && needs_search(p, f)))
-    search(p, f);
+  bool search_now =
+      never_searched || when == ContactSearch::now || (when == ContactSearch::automatic && needs_search(p, f));
+  // Every point moved as on its owner: the processes search when the single process would.
+  if (exchange_) search_now = exchange_->any(search_now);
+  if (search_now) search(p, f);
 
   // Bonds only break: re-check the cached "bonded" flags of the points that lost bonds.
 #pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
@@ -734,6 +767,42 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
     sprung_valid_ = true;
   }
 
+  // Distributed: the contacts whose j* another process owns go there, those whose j* is owned
+  // here come in, in the contact order of the single process ((point, body) ascending: local
+  // indices ascend with the global ones).
+  if (exchange_) {
+    const auto owned = exchange_->owned();
+    std::vector<SharedContact> out;
+    for (const Contact& c : contacts_) {
+      if (owned[c.partner]) continue;
+      SharedContact sc;
+      sc.point = c.point;
+      sc.partner = c.partner;
+      sc.body = c.body;
+      for (int q = 0; q < 3; ++q) sc.force[q] = c.G[q];
+      sc.normal_force = c.normal_force;
+      sc.stiffness = c.kn;
+      out.push_back(sc);
+    }
+    const std::size_t own = contacts_.size();
+    for (const SharedContact& sc : exchange_->trade(out)) {
+      Contact c;
+      c.point = sc.point;
+      c.partner = sc.partner;
+      c.body = sc.body;
+      for (int q = 0; q < 3; ++q) c.G[q] = sc.force[q];
+      c.normal_force = sc.normal_force;
+      c.kn = sc.stiffness;
+      contacts_.push_back(c);
+    }
+    auto before = [](const Contact& a, const Contact& b) {
+      return a.point != b.point ? a.point < b.point : a.body < b.body;
+    };
+    std::sort(contacts_.begin() + static_cast<std::ptrdiff_t>(own), contacts_.end(), before);
+    std::inplace_merge(contacts_.begin(), contacts_.begin() + static_cast<std::ptrdiff_t>(own), contacts_.end(),
+                       before);
+  }
+
   // Forces: every term once on each side, in contact order (serial: the same sums for any
   // thread count).
   for (std::uint32_t k : loaded_) {
@@ -861,6 +930,8 @@ void TouchAwareContact::cap_stiffness(const ContactPoints& p, const ContactFamil
   factor_.assign(p.size(), 1.0);
   for (std::size_t i = 0; i < k.size(); ++i)
     if (k[i] > 0 && bond_stiffness[i] > 0) factor_[i] = std::min(1.0, opt_.stiffness_cap * bond_stiffness[i] / k[i]);
+  // A ghost's estimate needs its whole row: its owner's factor.
+  if (exchange_) exchange_->update_ghosts(factor_);
 }
 
 void TouchAwareContact::estimate_stiffness(const ContactPoints& p, const ContactFamilies& f,
@@ -880,9 +951,11 @@ void TouchAwareContact::estimate_stiffness(const ContactPoints& p, const Contact
     // other body's: kMultiplicity springs to points of its own mass, whose Gershgorin bound is
     // 2 k/m each (docs/contact.md; the tangential spring acts in the orthogonal directions).
     constexpr double kMultiplicity = 3;
+    const std::span<const std::uint8_t> owned = exchange_ ? exchange_->owned() : std::span<const std::uint8_t>{};
 #pragma omp parallel for schedule(dynamic, 64) if (N >= 1024)
     for (std::size_t i = 0; i < N; ++i) {
-      if (!capable(p, f, i)) continue;
+      // (a ghost's row is its owner's: its estimate is made there)
+      if (!capable(p, f, i) || (!owned.empty() && !owned[i])) continue;
       const int A = p.body[i];
       double n[3] = {0, 0, 0};
       if (!reference_normal.empty()) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pd/bonds.hpp"
+#include "pd/contact.hpp"
 #include "pd/model.hpp"
 #include "pd/simulation.hpp"
 #include "pd/subdomain.hpp"
@@ -38,8 +39,11 @@ class DistributedRun {
   /// Decomposes `model` over the ranks (collective; every rank holds the whole model).
   /// @param[in] model   the whole model
   /// @param[in] solver  the run's solver options (horizon, partial volumes, point order)
+  /// @param[in] contact the run's contact options, or null without contact: with them the
+  ///                    ghosts reach the contact's candidates and keep their rows of bonds
   /// @return null when MPI is not active
-  static std::unique_ptr<DistributedRun> create(const Model& model, const SolverOptions& solver);
+  static std::unique_ptr<DistributedRun> create(const Model& model, const SolverOptions& solver,
+                                                const ContactOptions* contact);
   virtual ~DistributedRun() = default;
 
   virtual bool root() const = 0;
@@ -48,8 +52,9 @@ class DistributedRun {
   /// materials and sample of the model.
   virtual const Model& local_model() const = 0;
   virtual std::shared_ptr<Subdomain> subdomain() const = 0;
-  /// The veto for the local model's points: ghost–ghost pairs are refused (their rows are
-  /// dropped), the others go to `global` with model indices.
+  /// The veto for the local model's points: ghost–ghost pairs are refused unless the ghosts
+  /// keep their rows (Subdomain::keeps_ghost_rows), the others go to `global` with model
+  /// indices.
   virtual BondFilter local_filter(const BondFilter& global) const = 0;
 
   /// Directed bonds of the whole model (collective).

@@ -220,6 +220,9 @@ class MpiSubdomain final : public Subdomain {
   std::vector<int> peers_;
   std::vector<std::vector<std::uint32_t>> send_, recv_;  // per peer: local indices
   std::vector<std::vector<unsigned char>> sbuf_, rbuf_;
+  std::vector<int> owner_peer_;             // #N peer owning each local point, −1: owned
+  bool ghost_rows_ = false;
+  double depth_ = 0;
   double comm_time_ = 0;
   std::uint64_t messages_ = 0, bytes_ = 0;
 
@@ -318,6 +321,55 @@ class MpiSubdomain final : public Subdomain {
     return out;
   }
 
+  bool keeps_ghost_rows() const override { return ghost_rows_; }
+  double ghost_depth() const override { return depth_; }
+  std::size_t peers() const override { return peers_.size(); }
+  std::span<const std::uint32_t> shared_with(std::size_t p) const override { return send_[p]; }
+  std::span<const int> owner_peer() const override { return owner_peer_; }
+
+  std::vector<std::vector<double>> exchange(const std::vector<std::vector<double>>& out) override {
+    CommTimer t(comm_time_);
+    const std::size_t P = peers_.size();
+    if (out.size() != P) throw std::logic_error("Subdomain::exchange: one message per neighbour needed");
+    // Lengths first, then the messages.
+    std::vector<std::uint64_t> len_out(P), len_in(P);
+    std::vector<MPI_Request> req(2 * P);
+    for (std::size_t p = 0; p < P; ++p) {
+      len_out[p] = out[p].size();
+      MPI_Irecv(&len_in[p], 1, MPI_UINT64_T, peers_[p], 8, MPI_COMM_WORLD, &req[p]);
+      MPI_Isend(&len_out[p], 1, MPI_UINT64_T, peers_[p], 8, MPI_COMM_WORLD, &req[P + p]);
+    }
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    std::vector<std::vector<double>> in(P);
+    for (std::size_t p = 0; p < P; ++p) {
+      in[p].resize(len_in[p]);
+      MPI_Irecv(in[p].data(), static_cast<int>(len_in[p]), MPI_DOUBLE, peers_[p], 9, MPI_COMM_WORLD, &req[p]);
+      MPI_Isend(out[p].data(), static_cast<int>(len_out[p]), MPI_DOUBLE, peers_[p], 9, MPI_COMM_WORLD, &req[P + p]);
+      messages_ += 2;
+      bytes_ += sizeof(std::uint64_t) + out[p].size() * sizeof(double);
+    }
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    return in;
+  }
+
+  std::vector<double> all_gather(std::span<const double> mine) override {
+    CommTimer t(comm_time_);
+    const int n = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_), 0);
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (std::size_t r = 1; r < counts.size(); ++r) displs[r] = displs[r - 1] + counts[r - 1];
+    std::vector<double> all(static_cast<std::size_t>(displs.back() + counts.back()));
+    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    return all;
+  }
+
+  bool any(bool v) override {
+    CommTimer t(comm_time_);
+    int mine = v ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+    return all != 0;
+  }
+
   void broadcast(std::span<double> values) override {
     CommTimer t(comm_time_);
     MPI_Bcast(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
@@ -344,7 +396,8 @@ class MpiSubdomain final : public Subdomain {
 
 class MpiRun final : public DistributedRun {
  public:
-  MpiRun(const Model& model, const SolverOptions& solver) : model_(model), solver_(solver) {
+  MpiRun(const Model& model, const SolverOptions& solver, const ContactOptions* contact)
+      : model_(model), solver_(solver) {
     sub_ = std::make_shared<MpiSubdomain>();
     MpiSubdomain& s = *sub_;
     MPI_Comm_rank(MPI_COMM_WORLD, &s.rank_);
@@ -380,7 +433,18 @@ class MpiRun final : public DistributedRun {
         delta = model.materials[static_cast<std::size_t>(model.bodies.material[b])].horizon;
     if (!(delta > 0)) throw geom::InputError("pdsolve under MPI: no positive horizon in the model");
     // (padded by a relative 1e-9: a ghost too many costs nothing, one too few breaks a row)
-    const double radius = (solver.partial_volumes ? delta + 0.5 * h_max : delta) * (1 + 1e-9);
+    double radius = (solver.partial_volumes ? delta + 0.5 * h_max : delta) * (1 + 1e-9);
+    if (contact) {
+      // The contact of an owned point reads the points within its reach (candidates of the
+      // search, docs/contact.md §1); the margin beyond it is what the points may move relative
+      // to each other before the ghosts no longer cover it (ContactForce checks).
+      // (the model's radii bound the touch-free ones the contact will use)
+      const ContactScales sc =
+          contact_scales(*contact, model.points.volume, model.points.radius, model.points.surface);
+      radius = std::max(radius, sc.reach() + h_max);
+    }
+    s.depth_ = radius;
+    s.ghost_rows_ = contact != nullptr;
     const Grid grid(xg, radius);
 
     // Weights: points × bonds, i.e. 1 + the bonds the point will have by the rules of
@@ -494,6 +558,9 @@ class MpiRun final : public DistributedRun {
       }
       s.send_.push_back(std::move(to_send));
     }
+    s.owner_peer_.assign(n, -1);
+    for (std::size_t p = 0; p < s.peers_.size(); ++p)
+      for (std::uint32_t k : s.recv_[p]) s.owner_peer_[k] = static_cast<int>(p);
     s.sbuf_.resize(s.peers_.size());
     s.rbuf_.resize(s.peers_.size());
 
@@ -525,7 +592,8 @@ class MpiRun final : public DistributedRun {
 
   BondFilter local_filter(const BondFilter& global) const override {
     return [this, global](std::size_t i, std::size_t j) {
-      if (!sub_->owned_[i] && !sub_->owned_[j]) return false;
+      // Ghost–ghost pairs are asked only when the ghosts keep rows (for the contact).
+      if (!sub_->ghost_rows_ && !sub_->owned_[i] && !sub_->owned_[j]) return false;
       if (!global) return true;
       const std::size_t a = model_index_[i], b = model_index_[j];
       return global(std::min(a, b), std::max(a, b));
@@ -579,6 +647,8 @@ class MpiRun final : public DistributedRun {
       }
     }
     s.time_step = loc.time_step;
+    s.time_base = loc.time_base;
+    s.step_base = loc.step_base;
     s.topology_hash = hash;
     if (!root()) return {};
     return s;
@@ -598,6 +668,8 @@ class MpiRun final : public DistributedRun {
     s.state.step = global.state.step;
     s.state.time = global.state.time;
     s.time_step = global.time_step;
+    s.time_base = global.time_base;
+    s.step_base = global.step_base;
     s.topology_hash = own.topology_hash;
     auto rows = [&](const std::vector<double>& from, std::size_t c) {
       std::vector<double> out(sub_->global_.size() * c);
@@ -792,9 +864,10 @@ class MpiRun final : public DistributedRun {
 
 }  // namespace
 
-std::unique_ptr<DistributedRun> DistributedRun::create(const Model& model, const SolverOptions& solver) {
+std::unique_ptr<DistributedRun> DistributedRun::create(const Model& model, const SolverOptions& solver,
+                                                       const ContactOptions* contact) {
   if (!mpi_active()) return nullptr;
-  return std::make_unique<MpiRun>(model, solver);
+  return std::make_unique<MpiRun>(model, solver, contact);
 }
 
 }  // namespace detail
@@ -810,7 +883,9 @@ namespace detail {
 bool mpi_active() { return false; }
 int mpi_world_size() { return 1; }
 int mpi_world_rank() { return 0; }
-std::unique_ptr<DistributedRun> DistributedRun::create(const Model&, const SolverOptions&) { return nullptr; }
+std::unique_ptr<DistributedRun> DistributedRun::create(const Model&, const SolverOptions&, const ContactOptions*) {
+  return nullptr;
+}
 }  // namespace detail
 
 #endif

@@ -266,7 +266,7 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   for (auto& r : rows) fam_neighbor.insert(fam_neighbor.end(), r.begin(), r.end());
   rows.clear();
   rows.shrink_to_fit();
-  const ContactFamilies fam{fam_offset, fam_count, fam_neighbor};
+  const ContactFamilies fam{fam_offset, fam_count, fam_neighbor, {}, {}, {}, {}};
 
   // Stiffness k_n of each ball against a flat body of the same point density, at touch:
   // k_n = ½ c S R/d² with d = R = 2r' (contact.hpp), S = Σ_k V_k Σ_j V_j/|y_k − y_j| over the

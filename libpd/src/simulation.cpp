@@ -214,6 +214,22 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
       kept.offset[i + 1] = kept.offset[i] + len;
       kept.intact_count[i] = static_cast<std::uint32_t>(len);
     }
+    if (subdomain_->keeps_ghost_rows()) {
+      // The ghosts' rows among the local points: the contact asks them whether two points
+      // are bonded (ContactFamilies); build_bonds leaves them ascending and intact.
+      ghost_rows_.offset.assign(N + 1, 0);
+      ghost_rows_.intact_count.assign(N, 0);
+      for (std::size_t i = 0; i < N; ++i) {
+        const std::uint64_t len = owned[i] ? 0 : bonds_.offset[i + 1] - bonds_.offset[i];
+        ghost_rows_.offset[i + 1] = ghost_rows_.offset[i] + len;
+        ghost_rows_.intact_count[i] = static_cast<std::uint32_t>(len);
+        if (len)
+          ghost_rows_.neighbor.insert(ghost_rows_.neighbor.end(),
+                                      bonds_.neighbor.begin() + static_cast<std::ptrdiff_t>(bonds_.offset[i]),
+                                      bonds_.neighbor.begin() + static_cast<std::ptrdiff_t>(bonds_.offset[i + 1]));
+      }
+      exposed_.assign(N, 0);
+    }
     kept.neighbor.resize(kept.offset[N]);
     kept.xi_len.resize(kept.offset[N]);
     kept.weight.resize(kept.offset[N]);
@@ -228,6 +244,7 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
       std::copy_n(bonds_.weight.begin() + from, len, kept.weight.begin() + to);
     }
     bonds_ = std::move(kept);
+    if (subdomain_->keeps_ghost_rows()) synced_intact_ = bonds_.intact_count;
   }
 
   // Bond types (DESIGN §3.2, §3.3) and their critical stretches.
@@ -341,9 +358,6 @@ void Simulation::finalize_time_step() {
   if (options_.time_step == 0)
     for (const auto& f : forces_) dt_adaptive_ = dt_adaptive_ || f->bounds_step_when_engaged();
   if (dt_adaptive_) {
-    if (subdomain_)
-      throw geom::InputError("pdsolve under MPI: the measured contact step bound is not distributed "
-                             "(contact is not); run on one process");
     k_static_.resize(N);
     for (std::size_t i = 0; i < N; ++i) k_static_[i] = k_bonds[i] + kappa[i];
     kappa_engaged_.assign(N, 0.0);
@@ -425,10 +439,12 @@ double Simulation::engaged_step_limit(bool scale) {
   // min is exact in any order; the engaged κ goes back to zero for the next step. The cap is
   // spent in the order of engaged_points_, which does not depend on the thread count.
   double limit = std::numeric_limits<double>::infinity();
+  // A ghost's κ holds only the contacts known here: its owner bounds it.
+  const std::span<const std::uint8_t> owned = subdomain_ ? subdomain_->owned() : std::span<const std::uint8_t>{};
   for (std::uint32_t i : engaged_points_) {
     const double k = k_static_[i] + kappa_engaged_[i];
     kappa_engaged_[i] = 0;
-    if (!(k > 0)) continue;
+    if (!(k > 0) || (!owned.empty() && !owned[i])) continue;
     if (scale) {
       // ½kτ² ≤ ρ': the point steps stably at Δt. Only the points the cap keeps light bound it.
       if (!(0.5 * k * tau * tau > inertia_[i])) continue;
@@ -448,7 +464,7 @@ double Simulation::engaged_step_limit(bool scale) {
     }
     limit = std::min(limit, std::sqrt(2.0 * inertia_[i] / k));
   }
-  return limit;
+  return subdomain_ ? subdomain_->min(limit) : limit;
 }
 
 void Simulation::adapt_time_step() {
@@ -545,6 +561,8 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
     PhaseTimer timer(times_.bond_pass2);
     detail::force_pass(rec.data(), coef.data(), bonds_, f_internal_, vec);
   });
+  // The contact reads this step's breaks, the ghosts' too.
+  if (!exposed_.empty()) sync_ghost_rows();
 
   std::fill(f_external_.begin(), f_external_.end(), 0.0);
   for (std::size_t k = 0; k < forces_.size(); ++k) {
@@ -828,6 +846,65 @@ std::vector<double> Simulation::to_input_order(std::span<const double> internal,
   return out;
 }
 
+void Simulation::sync_ghost_rows() {
+  Subdomain& sub = *subdomain_;
+  const auto gi = sub.global_index();
+  // To each neighbour, per shared point whose row lost bonds since the last sync: its global
+  // index, the number of its broken bonds, their neighbours' global indices (all of them:
+  // the receiver applies what it has not yet).
+  std::vector<std::vector<double>> out(sub.peers());
+  for (std::size_t p = 0; p < out.size(); ++p)
+    for (std::uint32_t i : sub.shared_with(p)) {
+      if (bonds_.intact_count[i] == synced_intact_[i]) continue;
+      const std::uint64_t split = bonds_.offset[i] + bonds_.intact_count[i], end = bonds_.offset[i + 1];
+      out[p].push_back(gi[i]);
+      out[p].push_back(static_cast<double>(end - split));
+      for (std::uint64_t e = split; e < end; ++e) out[p].push_back(gi[bonds_.neighbor[e]]);
+    }
+  const auto owned = sub.owned();
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    if (!owned[i]) continue;
+    synced_intact_[i] = bonds_.intact_count[i];
+    exposed_[i] = bonds_.intact_count[i] < bonds_.offset[i + 1] - bonds_.offset[i] ? 1 : 0;
+  }
+  for (const std::vector<double>& in : sub.exchange(out))
+    for (std::size_t r = 0; r < in.size();) {
+      const std::int64_t k = sub.local_index(static_cast<std::uint32_t>(in[r]));
+      const auto broken = static_cast<std::size_t>(in[r + 1]);
+      if (k < 0 || owned[static_cast<std::size_t>(k)])
+        throw std::logic_error("Simulation: a neighbour sent the bonds of a point that is not a ghost here");
+      exposed_[static_cast<std::size_t>(k)] = 1;
+      const std::uint64_t begin = ghost_rows_.offset[k];
+      std::uint32_t* nb = ghost_rows_.neighbor.data() + begin;
+      std::uint32_t& intact = ghost_rows_.intact_count[static_cast<std::size_t>(k)];
+      const auto len = static_cast<std::uint32_t>(ghost_rows_.offset[k + 1] - begin);
+      for (std::size_t q = 0; q < broken; ++q) {
+        const std::int64_t j = sub.local_index(static_cast<std::uint32_t>(in[r + 2 + q]));
+        if (j < 0) continue;  // beyond this rank's points: never asked
+        std::uint32_t* at = std::lower_bound(nb, nb + intact, static_cast<std::uint32_t>(j));
+        if (at == nb + intact || *at != static_cast<std::uint32_t>(j)) continue;  // broken already
+        // Intact part stays ascending, the broken part too.
+        std::rotate(at, at + 1, nb + intact);
+        --intact;
+        std::sort(nb + intact, nb + len);
+      }
+      r += 2 + broken;
+    }
+}
+
+void Simulation::reset_ghost_rows() {
+  for (std::size_t i = 0; i < ghost_rows_.points(); ++i) {
+    const std::uint64_t b = ghost_rows_.offset[i], e = ghost_rows_.offset[i + 1];
+    std::sort(ghost_rows_.neighbor.begin() + static_cast<std::ptrdiff_t>(b),
+              ghost_rows_.neighbor.begin() + static_cast<std::ptrdiff_t>(e));
+    ghost_rows_.intact_count[i] = static_cast<std::uint32_t>(e - b);
+  }
+  std::fill(exposed_.begin(), exposed_.end(), 0);
+  // Every owned row counts as changed: the next sync sends all its broken bonds.
+  for (std::size_t i = 0; i < synced_intact_.size(); ++i)
+    synced_intact_[i] = static_cast<std::uint32_t>(bonds_.offset[i + 1] - bonds_.offset[i]);
+}
+
 SolverSnapshot Simulation::snapshot() const {
   SolverSnapshot s;
   s.state = state_;
@@ -905,6 +982,7 @@ void Simulation::restore(const SolverSnapshot& s) {
       if (!s.intact[k]) broken.push_back(static_cast<std::uint32_t>(k - bonds_.offset[i]));
     if (!broken.empty()) detail::break_bonds_in_row(bonds_, i, broken);
   }
+  if (!exposed_.empty()) reset_ghost_rows();
   state_ = s.state;
   dt_ = s.time_step;
   time_base_ = s.time_base;

@@ -2,7 +2,8 @@
 # pdsolve under MPI (docs/mpi.md): a small cement cylinder with damage between rigid platens,
 # run on 1, 2 and 3 ranks (oversubscribed), must give the serial run's /history and /frames
 # bit for bit; a checkpoint written on 2 ranks restarts on 3 ranks (and on one process) to
-# the same result; a run that is not distributed yet is refused on several ranks. Skips when
+# the same result; the same for a cemented granular sample with contact and PD platens; a
+# run that is not distributed yet is refused on several ranks. Skips when
 # pdsolve was built without MPI or mpirun is missing.
 set -u
 bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
@@ -59,11 +60,41 @@ same serial.h5 restart3.h5 "2-rank checkpoint restarted on 3 ranks"
 run "$bin" --restart ck2.h5 -o restart1.h5 --threads 1 -q
 same serial.h5 restart1.h5 "2-rank checkpoint restarted on one process"
 
-# Contact is not distributed yet: refused on several ranks, with the reason.
-mpi 2 "$bin" sample.h5 --max-strain 0.001 -q -o contact.h5 >out.txt 2>err.txt
-[ $? -ne 0 ] || fail "a 2-rank run with contact did not fail"
-grep -q "not distributed yet" err.txt || fail "the 2-rank contact run does not say why: $(head -3 err.txt)"
-[ ! -e contact.h5 ] || fail "the refused run left contact.h5"
+# A cemented granular sample between PD platen bodies: rocks, clogs and interface bonds that
+# break, the touch-aware contact between the bodies (rock–rock, rock–platen, crack faces),
+# friction, the measured step bound (Δt lowered as contacts form), run to the post-peak stop
+# on 1, 2 and 3 ranks: every dataset the serial run's; a 2-rank checkpoint continued on 3
+# ranks and on one process, and a serial one on 2 ranks, the same again.
+run "$bindir/rockgen" -n 12 --size 0.008:0.010 --seed 1 -o rocks -q
+run "$bindir/mesh2points" rocks/*.stl --method lattice --spacing 0.002 --horizon 0.006 -o particles.h5 -q
+run "$bindir/pack" particles.h5 -o packing.h5 --count 24 --mould-diameter 0.02 --friction 0.5 --model rigid \
+  --seed 1 -q
+run "$bindir/cement" packing.h5 -o cgm.h5 --scheme clogs --cement-fraction 0.165 --diameter 0.02 --height 0.02 \
+  --spacing 0.002 --cement-method lattice --rock-method lattice --cement-horizon 0.006 --platens body \
+  --min-point-distance 0.5 --platen-thickness 0.004 -q
+cgm=("$bin" cgm.h5 --strain-rate 20 --max-strain 0.01 --history-every 10 --output-every 200 --threads 1 -q)
+run "${cgm[@]}" -o cgm_serial.h5
+stop="$(h5dump -a /history/stop_reason cgm_serial.h5 | grep -o 'post-peak')"
+[ "$stop" = "post-peak" ] || fail "the serial CGM run did not reach its post-peak stop"
+awk -v c="$(h5dump -d /history/contacting_points cgm_serial.h5 | grep -o '[0-9]*' | sort -n | tail -1)" \
+  'BEGIN { exit !(c + 0 > 0) }' || fail "no sample point touched a platen in the CGM run: contact untested"
+run mpi 1 "${cgm[@]}" -o cgm1.h5
+run mpi 2 "${cgm[@]}" -o cgm2.h5 --checkpoint-every 500 --keep-checkpoint --checkpoint cgm_ck2.h5
+run mpi 3 "${cgm[@]}" -o cgm3.h5
+for np in 1 2 3; do same cgm_serial.h5 "cgm$np.h5" "CGM sample with contact, $np ranks"; done
+run mpi 3 "$bin" --restart cgm_ck2.h5 -o cgm_restart3.h5 --threads 1 -q
+same cgm_serial.h5 cgm_restart3.h5 "CGM 2-rank checkpoint restarted on 3 ranks"
+run "$bin" --restart cgm_ck2.h5 -o cgm_restart1.h5 --threads 1 -q
+same cgm_serial.h5 cgm_restart1.h5 "CGM 2-rank checkpoint restarted on one process"
+run "${cgm[@]}" -o cgm_s.h5 --checkpoint-every 500 --keep-checkpoint --checkpoint cgm_ck1.h5
+run mpi 2 "$bin" --restart cgm_ck1.h5 -o cgm_restart12.h5 --threads 1 -q
+same cgm_serial.h5 cgm_restart12.h5 "CGM serial checkpoint restarted on 2 ranks"
+
+# What is not distributed yet is refused on several ranks, with the reason.
+mpi 2 "$bin" cgm.h5 --max-strain 0.001 --mass-scaling bonds -q -o scaled.h5 >out.txt 2>err.txt
+[ $? -ne 0 ] || fail "a 2-rank run with mass scaling did not fail"
+grep -q "not distributed yet" err.txt || fail "the 2-rank mass-scaled run does not say why: $(head -3 err.txt)"
+[ ! -e scaled.h5 ] || fail "the refused run left scaled.h5"
 
 [ "$failures" -eq 0 ] && echo "pdsolve MPI: all checks passed"
 exit "$failures"

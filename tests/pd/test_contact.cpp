@@ -43,7 +43,7 @@ struct TwoPoints {
     intact = intact_bond ? std::vector<std::uint32_t>{1, 1} : std::vector<std::uint32_t>{0, 0};
   }
   pd::ContactPoints points() const { return {x, y, v, radius, volume, density, K, body, surface}; }
-  pd::ContactFamilies families() const { return {offset, intact, neighbor}; }
+  pd::ContactFamilies families() const { return {offset, intact, neighbor, {}, {}, {}, {}}; }
   pd::ContactBodies bodies(const std::vector<int>& bondable = {}) const { return {kind, bondable}; }
 };
 

@@ -14,6 +14,7 @@
 namespace pd {
 
 class Simulation;
+class Subdomain;
 
 struct BodyPlatenOptions {
   std::array<double, 3> axis{0, 0, 1};  ///< loading axis (normalised internally)
@@ -70,6 +71,9 @@ class BodyPlatens final : public LoadingBoundary {
   const ContactForce& contact() const { return *contact_; }
 
  private:
+  // The reading of a distributed run, summed in the single process's order (collective).
+  PlatenReading distributed_reading(const Simulation& sim, Subdomain& sub) const;
+
   BodyPlatenOptions opt_;
   std::array<double, 3> n_{};
   SpeedRamp ramp_;

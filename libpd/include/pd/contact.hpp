@@ -6,7 +6,9 @@
 /// ids, surface flags, families as CSR), so that the PD solver (contact_force.hpp) and a
 /// rigid-body model can share it. docs/contact.md gives the discrete equations and choices.
 #include <cstdint>
+#include <algorithm>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -114,6 +116,69 @@ struct ContactFamilies {
   std::span<const std::uint64_t> offset;        ///< #N+1
   std::span<const std::uint32_t> intact_count;  ///< #N
   std::span<const std::uint32_t> neighbor;      ///< #entries
+  /// A distributed run (ContactExchange): the ghosts' rows, whose rows above are empty (their
+  /// owners hold them), as bonds to the other points of this process in the same layout;
+  /// empty spans: none.
+  std::span<const std::uint64_t> ghost_offset;        ///< #N+1
+  std::span<const std::uint32_t> ghost_intact_count;  ///< #N
+  std::span<const std::uint32_t> ghost_neighbor;      ///< #entries
+  /// #N 1 where the point's whole row holds a broken bond (a ghost's row here is not whole);
+  /// empty: read from the rows above.
+  std::span<const std::uint8_t> exposed;
+};
+
+/// The derived lengths of the contact (ContactOptions' zeros resolved).
+struct ContactScales {
+  double contact_radius = 0;  ///< r_c [m]
+  double skin = 0;            ///< Verlet skin [m]
+  double max_radius = 0;      ///< r_max over all points [m]
+  /// How far from a point the candidate search reaches [m]: the touch lists (2 r_max) and the
+  /// neighbourhoods (r_c), padded by the skin on both sides.
+  double reach() const { return std::max(contact_radius, 2 * max_radius) + 2 * skin; }
+};
+
+/// The contact's lengths for a set of points, as TouchAwareContact computes them: r_c from the
+/// median spacing of the surface points (all points when none is on a surface) and r_max, the
+/// skin from their median radius.
+/// @param[in] opt      parameters (a non-zero contact_radius or skin is taken as given)
+/// @param[in] volume   #N V [m³]
+/// @param[in] radius   #N r [m]
+/// @param[in] surface  #N 1 on the surface of its body
+ContactScales contact_scales(const ContactOptions& opt, std::span<const double> volume,
+                             std::span<const double> radius, std::span<const std::uint8_t> surface);
+
+/// A direct contact whose touching point j* another process of a distributed run owns
+/// (ContactExchange::trade).
+struct SharedContact {
+  std::uint32_t point = 0;    ///< i (local index: of the sender, on return of the receiver)
+  std::uint32_t partner = 0;  ///< j* (likewise)
+  int body = 0;               ///< j*'s body
+  double force[3] = {0, 0, 0};  ///< on i (−it on j*) [N]
+  double normal_force = 0;    ///< N [N]
+  double stiffness = 0;       ///< k_n [N/m]
+};
+
+/// How the processes of a distributed run share the contact (pdsolve under MPI, docs/mpi.md;
+/// ContactForce implements it over a Subdomain). Each process holds its owned points and the
+/// ghosts around them, in the global order; it evaluates the contacts of its owned points only
+/// and receives the contacts of other processes' points whose j* it owns, so the forces on its
+/// owned points are the single process's, summed in the same order.
+class ContactExchange {
+ public:
+  virtual ~ContactExchange() = default;
+  /// #N 1 for the points this process owns.
+  virtual std::span<const std::uint8_t> owned() const = 0;
+  /// Whether `mine` is true on any process (collective): the processes search together.
+  virtual bool any(bool mine) = 0;
+  /// Called on every process before each candidate search (collective): the ghosts must hold
+  /// every point within `reach` of an owned point.
+  /// @throws geom::InputError when they may not
+  virtual void before_search(double reach) = 0;
+  /// Sends each contact to the owner of its j*; returns those the other processes sent here
+  /// (collective).
+  virtual std::vector<SharedContact> trade(std::span<const SharedContact> out) = 0;
+  /// Copies the owners' values of a per-point array over the ghosts' (collective).
+  virtual void update_ghosts(std::span<double> per_point) = 0;
 };
 
 /// The bodies: their kind (platen pairs may take another μ) and the body pairs that may share
@@ -207,6 +272,12 @@ class TouchAwareContact {
   void evaluate(const ContactPoints& p, const ContactFamilies& f, const NormalFunction& normals, double dt,
                 ContactSearch when = ContactSearch::automatic);
 
+  /// Shares the contact with the other processes of a distributed run (ContactExchange):
+  /// from now on only the owned points are direct contact points here. Call before
+  /// cap_stiffness and the first evaluation. `direct` distribution only.
+  /// @throws geom::InputError for the `indirect` distribution
+  void distribute(std::shared_ptr<ContactExchange> exchange);
+
   /// The points whose positions and velocities the evaluations read until the next search
   /// (ascending): the points with touch candidates, their candidates and families. With
   /// ContactSearch::skip the other points may be stale.
@@ -216,9 +287,11 @@ class TouchAwareContact {
   std::span<const double> force() const { return force_; }
   /// Points whose force() may be non-zero (ascending).
   std::span<const std::uint32_t> loaded_points() const { return loaded_; }
-  /// #B×3 total contact force on each body [N], summed in a fixed order.
+  /// #B×3 total contact force on each body [N], summed in a fixed order (distributed: over
+  /// this process's points, ghosts too; sum the owned points' force() instead).
   std::span<const double> body_force() const { return body_force_; }
-  /// The direct contacts, ascending in (point, body).
+  /// The direct contacts, ascending in (point, body) (distributed: those of the owned points
+  /// and those received whose j* is owned).
   std::span<const DirectContact> contacts() const { return direct_; }
 
   /// Adds to kappa an estimate of the stiffness density [N/m⁴] the contact can give each point
@@ -305,6 +378,7 @@ class TouchAwareContact {
   double mu(int a, int b) const;
 
   ContactOptions opt_;
+  std::shared_ptr<ContactExchange> exchange_;  // null: one process
   double horizon_ = 0, rc_ = 0, skin_ = 0, c_ = 0, r_max_ = 0;
   double next_skin_ = 0;  // set_skin's, applied at the next search; 0: none
   std::vector<BodyKind> kind_;

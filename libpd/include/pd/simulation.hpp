@@ -257,6 +257,13 @@ class Simulation {
 
   /// This rank's share of a distributed run; null for a single process.
   Subdomain* subdomain() const { return subdomain_.get(); }
+  /// A subdomain that keeps ghost rows (Subdomain::keeps_ghost_rows): each ghost's bonds to
+  /// the other local points in the layout of bonds() (offset, intact_count, neighbor; no
+  /// per-bond data), with the broken flags of its owner's row; empty otherwise.
+  const Bonds& ghost_rows() const { return ghost_rows_; }
+  /// #N 1 where the point's whole row holds a broken bond (ghosts: their owners' rows); empty
+  /// without ghost rows.
+  std::span<const std::uint8_t> exposed() const { return exposed_; }
 
   /// Wall time of each phase so far (steps, force evaluations, energies).
   const PhaseTimes& phase_times() const { return times_; }
@@ -292,6 +299,10 @@ class Simulation {
   void update_acceleration();
   // Distributed run: gathers ρ and V on rank 0 once (collective).
   void gather_constants() const;
+  // Ghost rows: the bonds the owners broke since the last call, and exposed_ (collective).
+  void sync_ghost_rows();
+  // Ghost rows back to all intact, to be broken again by the next sync (restore).
+  void reset_ghost_rows();
 
   SolverOptions options_;
   std::shared_ptr<Subdomain> subdomain_;
@@ -299,6 +310,9 @@ class Simulation {
   SolverPoints points_;
   std::vector<BodyKind> body_kind_;
   Bonds bonds_;
+  Bonds ghost_rows_;                         // ghost_rows()
+  std::vector<std::uint8_t> exposed_;        // exposed()
+  std::vector<std::uint32_t> synced_intact_;  // #N owned rows' intact count at the last sync
   std::vector<double> critical_stretch_;
   double min_critical_stretch_ = 0;
   std::uint64_t topology_hash_ = 0;
