@@ -90,6 +90,13 @@ run "${cgm[@]}" -o cgm_s.h5 --checkpoint-every 500 --keep-checkpoint --checkpoin
 run mpi 2 "$bin" --restart cgm_ck1.h5 -o cgm_restart12.h5 --threads 1 -q
 same cgm_serial.h5 cgm_restart12.h5 "CGM serial checkpoint restarted on 2 ranks"
 
+# A run whose points move farther than the ghost layer covers stops with the reason: with its
+# initial overlaps kept this sample blows apart (docs/contact.md §4), by more than the margin.
+mpi 2 "${cgm[@]}" --keep-initial-overlap -o burst.h5 >out.txt 2>err.txt
+[ $? -ne 0 ] || fail "a 2-rank run that outgrew its ghost layer did not fail"
+grep -q "ghost layer's margin" err.txt || fail "the run that outgrew its ghosts does not say why: $(head -3 err.txt)"
+[ ! -e burst.h5 ] || fail "the stopped run left burst.h5"
+
 # What is not distributed yet is refused on several ranks, with the reason.
 mpi 2 "$bin" cgm.h5 --max-strain 0.001 --mass-scaling bonds -q -o scaled.h5 >out.txt 2>err.txt
 [ $? -ne 0 ] || fail "a 2-rank run with mass scaling did not fail"
