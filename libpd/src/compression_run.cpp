@@ -210,7 +210,6 @@ void build(Run& r) {
       missing = "the indirect contact distribution";
     if (r.opt.integrator != Integrator::verlet) missing = "--integrator adr";
     if (r.opt.solver.surface_correction != SurfaceCorrection::none) missing = "--surface-correction affine";
-    if (r.opt.solver.mass_scaling.enabled) missing = "mass scaling";
     if (missing.empty())
       r.dist = detail::DistributedRun::create(r.model, r.opt.solver, r.opt.use_contact ? &r.opt.contact : nullptr);
     else if (detail::mpi_world_size() > 1)

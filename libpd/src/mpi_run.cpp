@@ -646,6 +646,10 @@ class MpiRun final : public DistributedRun {
         }
       }
     }
+    if (!loc.inertia.empty()) {
+      s.inertia = sub_->gather_owned(loc.inertia, 1);
+      s.added_mass = loc.added_mass;
+    }
     s.time_step = loc.time_step;
     s.time_base = loc.time_base;
     s.step_base = loc.step_base;
@@ -680,6 +684,12 @@ class MpiRun final : public DistributedRun {
     s.state.u = rows(global.state.u, 3);
     s.state.v = rows(global.state.v, 3);
     s.state.a = rows(global.state.a, 3);
+    if (!global.inertia.empty()) {
+      if (global.inertia.size() != N)
+        throw geom::InputError("restart: the checkpoint's mass-scaled inertia is not per point");
+      s.inertia = rows(global.inertia, 1);
+      s.added_mass = global.added_mass;
+    }
     for (const auto& h : global.force_history) {
       if (h.size() % N != 0)
         throw geom::InputError("restart: an external force's history in the checkpoint is not per point");

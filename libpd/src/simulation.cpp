@@ -117,8 +117,6 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
     if (opt.time_step > 0)
       throw geom::InputError("solver: mass scaling sets Δt from its target; give the target as the "
                              "mass-scaling time step instead of an explicit time step");
-    if (subdomain)
-      throw geom::InputError("pdsolve under MPI: mass scaling is not distributed yet; run on one process");
   }
   if (!std::isfinite(opt.interface_critical_stretch))
     throw geom::InputError("solver: interface critical stretch must be finite (< 0 = the "
@@ -396,12 +394,30 @@ double Simulation::scale_static_masses(std::span<const double> k_static) {
   const double tau2_scaled = (target / scaled_safety()) * (target / scaled_safety());
   mass_added_ = 0;
   std::size_t scaled = 0;
+  // (distributed: the owned points, then the mass added summed in the global point order on
+  // rank 0, and the ghosts take their owners' inertia)
+  const std::span<const std::uint8_t> owned = subdomain_ ? subdomain_->owned() : std::span<const std::uint8_t>{};
+  std::vector<double> added(subdomain_ ? P.size() : 0, 0.0);
   for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!owned.empty() && !owned[i]) continue;
     if (!(0.5 * k_static[i] * tau2 > inertia_[i])) continue;
     const double need = 0.5 * k_static[i] * tau2_scaled;
-    mass_added_ += (need - inertia_[i]) * P.volume[i];
+    const double dm = (need - inertia_[i]) * P.volume[i];
+    if (subdomain_)
+      added[i] = dm;
+    else
+      mass_added_ += dm;
     inertia_[i] = need;
     ++scaled;
+  }
+  if (subdomain_) {
+    Subdomain& sub = *subdomain_;
+    const std::vector<double> all = sub.gather_owned(added, 1);
+    for (double dm : all)
+      if (dm != 0) mass_added_ += dm;
+    sub.broadcast({&mass_added_, 1});
+    scaled = static_cast<std::size_t>(sub.sum(scaled));
+    sub.update_ghosts(inertia_.data(), sizeof(double), sizeof(double));
   }
   if (mass_added_ > mass_cap_)
     throw geom::InputError("mass scaling: a step of " + num(target) + " s needs " + std::to_string(scaled) +
@@ -421,13 +437,22 @@ double Simulation::scaled_safety() const {
 
 double Simulation::model_mass() const {
   const SolverPoints& P = points_;
-  return ordered_sum(P.size(), [&](std::size_t i) { return P.density[i] * P.volume[i]; });
+  if (!subdomain_) return ordered_sum(P.size(), [&](std::size_t i) { return P.density[i] * P.volume[i]; });
+  // The serial sum on rank 0, over the gathered arrays.
+  gather_constants();
+  const std::vector<double>& rho = gathered_density_;
+  const std::vector<double>& V = gathered_volume_;
+  double total = subdomain_->rank() == 0 ? ordered_sum(rho.size(), [&](std::size_t i) { return rho[i] * V[i]; }) : 0.0;
+  subdomain_->broadcast({&total, 1});
+  return total;
 }
 
 std::size_t Simulation::mass_scaled_points() const {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < points_.size(); ++i) n += inertia_[i] > points_.density[i] ? 1 : 0;
-  return n;
+  const std::span<const std::uint8_t> owned = subdomain_ ? subdomain_->owned() : std::span<const std::uint8_t>{};
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i < points_.size(); ++i)
+    if (owned.empty() || owned[i]) n += inertia_[i] > points_.density[i] ? 1 : 0;
+  return static_cast<std::size_t>(subdomain_ ? subdomain_->sum(n) : n);
 }
 
 double Simulation::engaged_step_limit(bool scale) {
@@ -436,35 +461,59 @@ double Simulation::engaged_step_limit(bool scale) {
     if (f->bounds_step_when_engaged()) f->add_engaged_stiffness(*this, kappa_engaged_, engaged_points_);
   const double tau = dt_ / options_.safety_factor;
   const double tau_scaled = dt_ / scaled_safety();
-  // min is exact in any order; the engaged κ goes back to zero for the next step. The cap is
-  // spent in the order of engaged_points_, which does not depend on the thread count.
+  // min is exact in any order; the engaged κ goes back to zero for the next step.
   double limit = std::numeric_limits<double>::infinity();
   // A ghost's κ holds only the contacts known here: its owner bounds it.
   const std::span<const std::uint8_t> owned = subdomain_ ? subdomain_->owned() : std::span<const std::uint8_t>{};
+  std::vector<double> heavier;  // points that need more inertia: (index, ρ' needed, mass added, bound)
   for (std::uint32_t i : engaged_points_) {
     const double k = k_static_[i] + kappa_engaged_[i];
     kappa_engaged_[i] = 0;
     if (!(k > 0) || (!owned.empty() && !owned[i])) continue;
-    if (scale) {
-      // ½kτ² ≤ ρ': the point steps stably at Δt. Only the points the cap keeps light bound it.
-      if (!(0.5 * k * tau * tau > inertia_[i])) continue;
-      const double need = 0.5 * k * tau_scaled * tau_scaled;
-      const double dm = (need - inertia_[i]) * points_.volume[i];
-      if (mass_added_ + dm <= mass_cap_) {
-        // The point keeps its momentum ρ'V v; a = f/ρ' follows the new inertia.
-        const double keep = inertia_[i] / need;
-        for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
-          state_.v[c] *= keep;
-          state_.a[c] *= keep;
-        }
-        inertia_[i] = need;
-        mass_added_ += dm;
-        continue;
-      }
+    const double bound = std::sqrt(2.0 * inertia_[i] / k);
+    if (!scale) {
+      limit = std::min(limit, bound);
+      continue;
     }
-    limit = std::min(limit, std::sqrt(2.0 * inertia_[i] / k));
+    // ½kτ² ≤ ρ': the point steps stably at Δt. Only the points the cap keeps light bound it.
+    if (!(0.5 * k * tau * tau > inertia_[i])) continue;
+    const double need = 0.5 * k * tau_scaled * tau_scaled;
+    const double index = subdomain_ ? subdomain_->global_index()[i] : i;
+    heavier.insert(heavier.end(), {index, need, (need - inertia_[i]) * points_.volume[i], bound});
   }
+  if (scale) limit = std::min(limit, spend_mass_cap(heavier));
   return subdomain_ ? subdomain_->min(limit) : limit;
+}
+
+double Simulation::spend_mass_cap(std::vector<double> heavier) {
+  constexpr std::size_t kRow = 4;
+  // The cap is spent in ascending point order (global under MPI: every rank sees every
+  // candidate and replays the same decisions), whatever the thread or rank count.
+  if (subdomain_) heavier = subdomain_->all_gather(heavier);
+  std::vector<std::size_t> order(heavier.size() / kRow);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return heavier[kRow * a] < heavier[kRow * b]; });
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::size_t r : order) {
+    const double* row = &heavier[kRow * r];
+    if (!(mass_added_ + row[2] <= mass_cap_)) {
+      limit = std::min(limit, row[3]);
+      continue;
+    }
+    mass_added_ += row[2];
+    const std::int64_t i = subdomain_ ? subdomain_->local_index(static_cast<std::uint32_t>(row[0]))
+                                      : static_cast<std::int64_t>(row[0]);
+    if (i < 0) continue;  // not a point of this rank
+    // The point keeps its momentum ρ'V v; a = f/ρ' follows the new inertia (a ghost as its owner).
+    const double keep = inertia_[static_cast<std::size_t>(i)] / row[1];
+    for (std::size_t c = 3 * static_cast<std::size_t>(i); c < 3 * static_cast<std::size_t>(i) + 3; ++c) {
+      state_.v[c] *= keep;
+      state_.a[c] *= keep;
+    }
+    inertia_[static_cast<std::size_t>(i)] = row[1];
+  }
+  return limit;
 }
 
 void Simulation::adapt_time_step() {
@@ -764,7 +813,9 @@ double Simulation::kinetic_energy() const {
   Subdomain& sub = *subdomain_;
   gather_constants();
   const std::vector<double> v = sub.gather_owned(state_.v, 3);
-  double total = sub.rank() == 0 ? kinetic_energy_sum(gathered_density_, gathered_volume_, v) : 0.0;
+  // ρ', which mass scaling changes during the run.
+  const std::vector<double> rho = options_.mass_scaling.enabled ? sub.gather_owned(inertia_, 1) : gathered_density_;
+  double total = sub.rank() == 0 ? kinetic_energy_sum(rho, gathered_volume_, v) : 0.0;
   sub.broadcast({&total, 1});
   return total;
 }

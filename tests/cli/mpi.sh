@@ -97,11 +97,23 @@ mpi 2 "${cgm[@]}" --keep-initial-overlap -o burst.h5 >out.txt 2>err.txt
 grep -q "ghost layer's margin" err.txt || fail "the run that outgrew its ghosts does not say why: $(head -3 err.txt)"
 [ ! -e burst.h5 ] || fail "the stopped run left burst.h5"
 
+# Mass scaling with a cap that binds (the cap is spent in ascending point order whatever the
+# rank count): 3 ranks and a 2-rank checkpoint continued on 3 ranks give the serial run.
+scaled=("${cgm[@]}" --mass-scaling bonds --max-added-mass 0.05)
+run "${scaled[@]}" -o ms_serial.h5
+run mpi 3 "${scaled[@]}" -o ms3.h5
+same ms_serial.h5 ms3.h5 "mass-scaled CGM sample, 3 ranks"
+run mpi 2 "${scaled[@]}" -o ms2.h5 --checkpoint-every 500 --keep-checkpoint --checkpoint ms_ck2.h5
+run mpi 3 "$bin" --restart ms_ck2.h5 -o ms_restart3.h5 --threads 1 -q
+same ms_serial.h5 ms_restart3.h5 "mass-scaled 2-rank checkpoint restarted on 3 ranks"
+awk -v f="$(h5dump -a /history/added_mass_fraction ms3.h5 | grep -o '0\.[0-9e-]*' | head -1)" \
+  'BEGIN { exit !(f > 0.04 && f <= 0.05) }' || fail "the mass-scaled run did not spend its cap of 5 %"
+
 # What is not distributed yet is refused on several ranks, with the reason.
-mpi 2 "$bin" cgm.h5 --max-strain 0.001 --mass-scaling bonds -q -o scaled.h5 >out.txt 2>err.txt
-[ $? -ne 0 ] || fail "a 2-rank run with mass scaling did not fail"
-grep -q "not distributed yet" err.txt || fail "the 2-rank mass-scaled run does not say why: $(head -3 err.txt)"
-[ ! -e scaled.h5 ] || fail "the refused run left scaled.h5"
+mpi 2 "$bin" sample.h5 --no-contact --integrator adr -q -o adr.h5 >out.txt 2>err.txt
+[ $? -ne 0 ] || fail "a 2-rank run with dynamic relaxation did not fail"
+grep -q "not distributed yet" err.txt || fail "the 2-rank adr run does not say why: $(head -3 err.txt)"
+[ ! -e adr.h5 ] || fail "the refused run left adr.h5"
 
 [ "$failures" -eq 0 ] && echo "pdsolve MPI: all checks passed"
 exit "$failures"

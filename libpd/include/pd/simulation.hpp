@@ -290,6 +290,10 @@ class Simulation {
   // Before the first step: ρ' of the points whose static springs need more than the target
   // Δt allows; @return the target. @throws geom::InputError beyond the cap
   double scale_static_masses(std::span<const double> k_static);
+  // Makes the points of `heavier` (rows of index, ρ' needed, mass added, their step bound)
+  // heavier while the cap allows, in ascending point order; returns the bound of those it
+  // leaves (collective under MPI).
+  double spend_mass_cap(std::vector<double> heavier);
   // Bond breaking, f_internal_ and f_external_ at the current u (records packed if `pack`).
   void evaluate(double time, double dt, bool allow_breaking, bool pack);
   void pack_displacements();
