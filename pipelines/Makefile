@@ -22,7 +22,8 @@
 #   clean       remove $(OUT)
 #
 # SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke) to Slurm as job arrays
-# (pipelines/slurm_sweep.sh); otherwise they run here under make -j.
+# (pipelines/slurm_sweep.sh); otherwise they run here under make -j. RANKS=N runs each pdsolve
+# on N MPI ranks (docs/pipelines.md).
 
 ROOT    := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
 BIN     ?= $(ROOT)/build/tools
@@ -32,6 +33,11 @@ OUT     ?= $(ROOT)/out
 THREADS ?= 0
 SEED    ?= 1
 SCHEDULER ?= local
+# MPI ranks per pdsolve run (docs/mpi.md: the same result on any count), each with THREADS
+# threads, started by MPIRUN; 1: one process, no launcher. Under SCHEDULER=slurm each sample's
+# task asks for RANKS tasks.
+RANKS   ?= 1
+MPIRUN  ?= mpirun
 
 # --- particles (DESIGN.md §4: 70 particles of 14–20 mm) -----------------------------------
 ROCKS         ?= 70
@@ -93,6 +99,7 @@ SMOKE_VARS ?= ROCKS=40 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MO
               DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=2 QUICK_SAMPLES="bonds/0.1 clogs/0.165 clogs-defects/0.265"
 
 T := --threads $(THREADS)
+PDSOLVE = $(if $(filter-out 1,$(strip $(RANKS))),$(MPIRUN) -np $(RANKS) )$(BIN)/pdsolve
 # Steps run side by side under make -j: OpenMP threads must not spin-wait for a descheduled
 # partner (measured: 10× slower at 2 threads on a loaded 2-core machine).
 export OMP_WAIT_POLICY ?= passive
@@ -170,7 +177,7 @@ $(OUT)/samples/%/sample.h5: $(OUT)/packings/$$(call stem_word,$$*,3)/packing.h5
 	  $(if $(BOND_RADIUS_$(call stem_word,$*,2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$*,2))) $(T) -q
 
 $(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5
-	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
+	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
 
 # The pure-cement cylinder, lattice points (exact flat ends), loaded between rigid platens.
 $(OUT)/cylinder/cylinder.stl:
@@ -185,7 +192,7 @@ $(OUT)/cylinder/sample.h5: $(OUT)/cylinder/cylinder.h5
 	$(BIN)/cement $< --scheme none --platens rigid -o $@ -q
 
 $(CYLINDER_RESULT): $(OUT)/cylinder/sample.h5
-	$(BIN)/pdsolve $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
+	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
 
 # --- reports ------------------------------------------------------------------------------
 report = $(BIN)/postproc $(1) -o $(@D) --measured $(MEASURED) -q

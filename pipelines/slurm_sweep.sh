@@ -15,6 +15,8 @@
 # environment:
 #   MAKEFILE      the pipelines Makefile (required)
 #   SLURM_CPUS    CPUs per task (default 2); also the tools' OpenMP threads
+# The sweep's RANKS=N (make variable, default 1) gives each sample's task N tasks of
+# SLURM_CPUS CPUs: pdsolve runs under mpirun inside the allocation (docs/mpi.md).
 #   SBATCH_ARGS   extra sbatch arguments, e.g. "--partition=compute --time=12:00:00"
 #   SLURM_WAIT    1: wait until the report job has finished and return its status
 set -euo pipefail
@@ -30,8 +32,10 @@ command -v sbatch > /dev/null || {
 
 # The sweep's variables, quoted for the job scripts; the scheduler itself is local inside a job.
 vars=()
+ranks=1
 for v in "$@"; do
   case "$v" in SCHEDULER=* | THREADS=*) ;; *) vars+=("$v") ;; esac
+  case "$v" in RANKS=*) ranks="${v#RANKS=}" ;; esac
 done
 vars+=("SCHEDULER=local" "THREADS=$cpus" "OUT=$out")
 quoted="$(printf '%q ' "${vars[@]}")"
@@ -76,7 +80,7 @@ submit() {  # submit NAME DEPENDENCY [sbatch args...]: prints the job id
 j1="$(submit particles "")"
 j2="$j1"
 [ "$n_pack" -gt 0 ] && j2="$(submit packings "$j1" --array=1-"$n_pack")"
-j3="$(submit results "$j2" --array=1-"$n_res")"
+j3="$(submit results "$j2" --array=1-"$n_res" --ntasks="$ranks")"
 wait_arg=()
 [ "${SLURM_WAIT:-0}" = 1 ] && wait_arg=(--wait)
 echo "slurm_sweep: $target: jobs $j1 (particles), $j2 ($n_pack packings), $j3 ($n_res samples)," \

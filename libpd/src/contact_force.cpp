@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <set>
@@ -83,12 +84,13 @@ class SubdomainExchange final : public ContactExchange {
   bool any(bool mine) override { return sub_.any(mine); }
 
   void before_search(double reach) override {
+    reach = sub_.max(reach);  // the largest r_max of all ranks
+    const double margin = sub_.ghost_depth() - reach;
     // A point not here lay farther than the ghost depth D from every owned point at the
     // reference; it is within `reach` now only if two points moved by more than D − reach
     // relative to each other, which the extent of all displacements bounds.
     const std::vector<double>& u = sim_.state().u;
-    double lo[3], hi[3];
-    for (int c = 0; c < 3; ++c) lo[c] = hi[c] = 0;
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (std::size_t k = 0; k < u.size(); ++k) {
       lo[k % 3] = std::min(lo[k % 3], u[k]);
       hi[k % 3] = std::max(hi[k % 3], u[k]);
@@ -98,13 +100,66 @@ class SubdomainExchange final : public ContactExchange {
       const double e = sub_.max(hi[c]) + sub_.max(-lo[c]);
       extent2 += e * e;
     }
-    const double margin = sub_.ghost_depth() - sub_.max(reach);  // the largest r_max of all ranks
-    if (std::sqrt(extent2) > margin)
-      throw geom::InputError("pdsolve under MPI: the points moved up to " + detail::num(std::sqrt(extent2)) +
-                             " m relative to each other, more than the ghost layer's margin of " +
-                             detail::num(margin) +
-                             " m beyond the contact's reach; continue from the last checkpoint on one process "
-                             "(pdsolve --restart CHECKPOINT, without mpirun)");
+    if (std::sqrt(extent2) <= margin) return;
+    // Some points moved farther (a fragment thrown off, say): look for a point within reach
+    // of a rank's owned points that this rank does not hold.
+    if (!covered(reach))
+      throw geom::InputError("pdsolve under MPI: a point moved within the contact's reach of points whose rank "
+                             "does not hold it (displacements up to " + detail::num(std::sqrt(extent2)) +
+                             " m apart, the ghost layer's margin beyond the reach is " + detail::num(margin) +
+                             " m); continue from the last checkpoint on one process (pdsolve --restart "
+                             "CHECKPOINT, without mpirun)");
+  }
+
+  // Whether every point within `reach` of a rank's owned points is one of that rank's points
+  // (collective). The owners of the points inside another rank's box (its owned points'
+  // bounding box, grown by the reach) that that rank does not hold send them to all; each
+  // rank measures those against its owned points.
+  bool covered(double reach) {
+    const SolverPoints& P = sim_.points();
+    const std::vector<double>& u = sim_.state().u;
+    const auto owned = sub_.owned();
+    const auto gi = sub_.global_index();
+    const std::size_t N = P.size();
+    auto y = [&](std::size_t i, int c) { return P.x[3 * i + c] + u[3 * i + c]; };
+    const double inf = std::numeric_limits<double>::infinity();
+    double box[6] = {inf, inf, inf, -inf, -inf, -inf};
+    for (std::size_t i = 0; i < N; ++i)
+      if (owned[i])
+        for (int c = 0; c < 3; ++c) box[c] = std::min(box[c], y(i, c)), box[3 + c] = std::max(box[3 + c], y(i, c));
+    for (int c = 0; c < 3; ++c) box[c] -= reach, box[3 + c] += reach;
+    const std::vector<double> boxes = sub_.all_gather(box);
+    const std::size_t R = boxes.size() / 6;
+    std::vector<int> peer_of(R, -1);
+    for (std::size_t p = 0; p < sub_.peers(); ++p) peer_of[static_cast<std::size_t>(sub_.peer_rank(p))] = static_cast<int>(p);
+    auto inside = [&](const double* b, const double* q) {
+      return q[0] >= b[0] && q[1] >= b[1] && q[2] >= b[2] && q[0] <= b[3] && q[1] <= b[4] && q[2] <= b[5];
+    };
+    std::vector<double> suspects;  // global index, y
+    for (std::size_t j = 0; j < N; ++j) {
+      if (!owned[j]) continue;
+      const double q[3] = {y(j, 0), y(j, 1), y(j, 2)};
+      for (std::size_t r = 0; r < R; ++r) {
+        if (static_cast<int>(r) == sub_.rank() || !inside(&boxes[6 * r], q)) continue;
+        const int p = peer_of[r];
+        const auto shared = p >= 0 ? sub_.shared_with(static_cast<std::size_t>(p)) : std::span<const std::uint32_t>{};
+        if (std::binary_search(shared.begin(), shared.end(), static_cast<std::uint32_t>(j))) continue;
+        suspects.insert(suspects.end(), {static_cast<double>(gi[j]), q[0], q[1], q[2]});
+        break;
+      }
+    }
+    const std::vector<double> all = sub_.all_gather(suspects);
+    bool reached = false;
+    for (std::size_t s = 0; s + 3 < all.size() && !reached; s += 4) {
+      if (sub_.local_index(static_cast<std::uint32_t>(all[s])) >= 0 || !inside(box, &all[s + 1])) continue;
+      for (std::size_t i = 0; i < N && !reached; ++i) {
+        if (!owned[i]) continue;
+        double d2 = 0;
+        for (int c = 0; c < 3; ++c) d2 += (y(i, c) - all[s + 1 + c]) * (y(i, c) - all[s + 1 + c]);
+        reached = d2 < reach * reach;
+      }
+    }
+    return !sub_.any(reached);
   }
 
   std::vector<SharedContact> trade(std::span<const SharedContact> out) override {

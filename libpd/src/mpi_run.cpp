@@ -324,6 +324,7 @@ class MpiSubdomain final : public Subdomain {
   bool keeps_ghost_rows() const override { return ghost_rows_; }
   double ghost_depth() const override { return depth_; }
   std::size_t peers() const override { return peers_.size(); }
+  int peer_rank(std::size_t p) const override { return peers_[p]; }
   std::span<const std::uint32_t> shared_with(std::size_t p) const override { return send_[p]; }
   std::span<const int> owner_peer() const override { return owner_peer_; }
 
@@ -885,7 +886,11 @@ std::unique_ptr<DistributedRun> DistributedRun::create(const Model& model, const
 #else  // no MPI in the build
 
 bool MpiSession::available() { return false; }
-MpiSession::MpiSession(int&, char**&) {}
+MpiSession::MpiSession(int&, char**&) {
+  // Launched by mpirun all the same: say how many, so that the tool can refuse to run.
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* v = std::getenv(name)) size_ = std::max(1, std::atoi(v));
+}
 MpiSession::~MpiSession() = default;
 void MpiSession::finish(int) {}
 

@@ -3,7 +3,9 @@
 # sample per scheme) → pdsolve → postproc, and the pure-cement cylinder. Asserts a finite,
 # positive UCS and Young's modulus for every sample, one row per sample, and the PNGs.
 # With SLURM_CONF set (a running Slurm, scripts/slurm-local.sh), the same sweep goes through
-# sbatch job arrays into a second folder and must give the same summary.csv.
+# sbatch job arrays into a second folder and must give the same summary.csv; where pdsolve
+# has MPI, each sample's task there runs it on 2 MPI ranks (RANKS=2), which must not change a
+# digit.
 # shellcheck source=pipeline_common.bash
 source "$(dirname "${BASH_SOURCE[0]}")/pipeline_common.bash"
 check_report() { check_summary "$1/smoke/quickstart/report"; }
@@ -18,8 +20,19 @@ if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
   # samples (cement → pdsolve) and the report.
   mkdir -p "$work/slurm/smoke"
   cp -r "$work/local/smoke/particles" "$work/local/smoke/packings" "$work/slurm/smoke/"
-  SLURM_WAIT=1 SLURM_CPUS=1 make -C "$root/pipelines" smoke SCHEDULER=slurm OUT="$work/slurm" BIN="$bindir" \
-    > "$work/slurm.log" 2>&1 || fail "make smoke SCHEDULER=slurm exited $?: $(tail -5 "$work/slurm.log")"
+  ranks=1
+  if command -v mpirun > /dev/null && ldd "$bindir/pdsolve" | grep -q libmpi; then
+    ranks=2
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  fi
+  SLURM_WAIT=1 SLURM_CPUS=1 make -C "$root/pipelines" smoke SCHEDULER=slurm RANKS="$ranks" OUT="$work/slurm" \
+    BIN="$bindir" > "$work/slurm.log" 2>&1 ||
+    fail "make smoke SCHEDULER=slurm RANKS=$ranks exited $?: $(tail -5 "$work/slurm.log")"
+  if [ "$ranks" -gt 1 ]; then
+    for r in "$work"/slurm/smoke/samples/*/*/seed1/result.h5; do
+      h5dump -a /history/mpi_ranks "$r" 2>/dev/null | grep -q "(0): 2" || fail "$r did not run on 2 MPI ranks"
+    done
+  fi
   check_report "$work/slurm"
   # Same numbers (the file column names the folder, so compare the rest).
   diff <(cut -d, -f2- "$work/local/smoke/quickstart/report/summary.csv" | cut -d, -f1-12) \

@@ -128,6 +128,10 @@ int main(int argc, char** argv) {
                "allow bonds whose segment crosses void (skips the Embree segment test)");
   cli::add_common(app, common);
   const int status = cli::run(app, common, argc, argv, [&] {
+    if (mpi.size() > 1 && !pd::MpiSession::available())
+      throw geom::InputError("launched as " + std::to_string(mpi.size()) +
+                             " processes by mpirun, but this pdsolve was built without MPI: each would write "
+                             "the same file; rebuild with libopenmpi-dev (docs/mpi.md) or run one process");
     // Only rank 0 reports.
     const bool quiet = common.quiet || mpi.rank() != 0;
     if (input.empty() && restart.empty())

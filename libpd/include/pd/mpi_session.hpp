@@ -16,6 +16,7 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
 
   int rank() const { return rank_; }
+  /// Processes of the run (built without MPI: how many mpirun started, each on its own).
   int size() const { return size_; }
   /// Whether libpd was built with MPI.
   static bool available();

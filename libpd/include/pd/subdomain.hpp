@@ -65,6 +65,8 @@ class Subdomain {
   virtual double ghost_depth() const = 0;
   /// The neighbouring ranks (those this rank shares ghosts with, either way), in a fixed order.
   virtual std::size_t peers() const = 0;
+  /// The rank of neighbour p.
+  virtual int peer_rank(std::size_t p) const = 0;
   /// Local indices of the owned points that are ghosts on neighbour p (ascending).
   virtual std::span<const std::uint32_t> shared_with(std::size_t p) const = 0;
   /// #N the neighbour (index into peers) that owns each local point; −1 for the owned ones.
