@@ -322,8 +322,8 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   // Every query below reaches at most `reach`; only the points within reach of another body's
   // bounding sphere can find anything (rigid particles falling apart: a small part of them).
   const double reach = std::max(near_r, r_max_ + touch_pad);
-  // (The sphere test is padded by 1e-9 relative: rounding must not drop a pair at the edge.)
   if (exchange_) exchange_->before_search(reach);
+  // (The sphere test is padded by 1e-9 relative: rounding must not drop a pair at the edge.)
   const std::vector<std::uint32_t> near_points = near_other_bodies(p, kind_.size(), reach * (1 + 1e-9));
   std::vector<std::uint8_t> searched(N, 0);
   // Distributed: the other processes search for their own points.
@@ -767,41 +767,7 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
     sprung_valid_ = true;
   }
 
-  // Distributed: the contacts whose j* another process owns go there, those whose j* is owned
-  // here come in, in the contact order of the single process ((point, body) ascending: local
-  // indices ascend with the global ones).
-  if (exchange_) {
-    const auto owned = exchange_->owned();
-    std::vector<SharedContact> out;
-    for (const Contact& c : contacts_) {
-      if (owned[c.partner]) continue;
-      SharedContact sc;
-      sc.point = c.point;
-      sc.partner = c.partner;
-      sc.body = c.body;
-      for (int q = 0; q < 3; ++q) sc.force[q] = c.G[q];
-      sc.normal_force = c.normal_force;
-      sc.stiffness = c.kn;
-      out.push_back(sc);
-    }
-    const std::size_t own = contacts_.size();
-    for (const SharedContact& sc : exchange_->trade(out)) {
-      Contact c;
-      c.point = sc.point;
-      c.partner = sc.partner;
-      c.body = sc.body;
-      for (int q = 0; q < 3; ++q) c.G[q] = sc.force[q];
-      c.normal_force = sc.normal_force;
-      c.kn = sc.stiffness;
-      contacts_.push_back(c);
-    }
-    auto before = [](const Contact& a, const Contact& b) {
-      return a.point != b.point ? a.point < b.point : a.body < b.body;
-    };
-    std::sort(contacts_.begin() + static_cast<std::ptrdiff_t>(own), contacts_.end(), before);
-    std::inplace_merge(contacts_.begin(), contacts_.begin() + static_cast<std::ptrdiff_t>(own), contacts_.end(),
-                       before);
-  }
+  if (exchange_) trade_contacts();
 
   // Forces: every term once on each side, in contact order (serial: the same sums for any
   // thread count).
@@ -894,6 +860,42 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
   stats_.repulsion_pairs = repulsion;
   stats_.slots_exhausted = exhausted;
   stats_.max_overlap_ratio = max_overlap;
+}
+
+void TouchAwareContact::trade_contacts() {
+  // The contacts whose j* another process owns go there, those whose j* is owned here come
+  // in, in the contact order of the single process ((point, body) ascending: local indices
+  // ascend with the global ones).
+  const auto owned = exchange_->owned();
+  std::vector<SharedContact> out;
+  for (const Contact& c : contacts_) {
+    if (owned[c.partner]) continue;
+    SharedContact sc;
+    sc.point = c.point;
+    sc.partner = c.partner;
+    sc.body = c.body;
+    for (int q = 0; q < 3; ++q) sc.force[q] = c.G[q];
+    sc.normal_force = c.normal_force;
+    sc.stiffness = c.kn;
+    out.push_back(sc);
+  }
+  const std::size_t own = contacts_.size();
+  for (const SharedContact& sc : exchange_->trade(out)) {
+    Contact c;
+    c.point = sc.point;
+    c.partner = sc.partner;
+    c.body = sc.body;
+    for (int q = 0; q < 3; ++q) c.G[q] = sc.force[q];
+    c.normal_force = sc.normal_force;
+    c.kn = sc.stiffness;
+    contacts_.push_back(c);
+  }
+  auto before = [](const Contact& a, const Contact& b) {
+    return a.point != b.point ? a.point < b.point : a.body < b.body;
+  };
+  std::sort(contacts_.begin() + static_cast<std::ptrdiff_t>(own), contacts_.end(), before);
+  std::inplace_merge(contacts_.begin(), contacts_.begin() + static_cast<std::ptrdiff_t>(own), contacts_.end(),
+                     before);
 }
 
 void TouchAwareContact::add_stiffness(const ContactPoints& p, const ContactFamilies& f,

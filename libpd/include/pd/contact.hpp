@@ -370,6 +370,8 @@ class TouchAwareContact {
     double n[3] = {0, 0, 0};    // unit normal, outward of A at i
   };
   void search(const ContactPoints& p, const ContactFamilies& f);
+  // Distributed: sends the contacts of ghost partners to their owners, merges those received.
+  void trade_contacts();
   // add_stiffness without the cap
   void estimate_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
                           std::span<double> kappa) const;
