@@ -694,9 +694,6 @@ std::size_t Simulation::break_bonds(double time) {
 }
 
 RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
-  if (subdomain_)
-    throw geom::InputError("pdsolve under MPI: dynamic relaxation (--integrator adr) is not distributed yet; "
-                           "run it on one process");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     throw geom::InputError("relaxation: tolerance " + num(o.tolerance) + " must be positive (default 1e-4)");
   if (!(o.safety_factor > 0 && o.safety_factor <= 1))
@@ -718,6 +715,8 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
       bond_stiffness_density(bonds_, stable_bulk_modulus_, horizon_, options_.influence);
   const double scale = 1.0 / (2.0 * o.safety_factor * o.safety_factor);
   for (std::size_t i = 0; i < N; ++i) lambda[i] = (lambda[i] + kappa_external_[i]) * scale;
+  // A ghost's row is its owner's: so are its λ and, each iteration, its residual force.
+  if (subdomain_) subdomain_->update_ghosts(lambda.data(), sizeof(double), sizeof(double));
   // Prescribed points sit at their motion's displacement at `time`, at rest; points without
   // any stiffness (λ = 0) stay where they are.
   std::vector<std::uint8_t> held(N, 0);
@@ -740,16 +739,44 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
     for (std::size_t i = 0; i < N; ++i)
       for (std::size_t k = 3 * i; k < 3 * i + 3; ++k) F[k] = held[i] ? 0.0 : f_internal_[k] + f_external_[k];
-    const double r2 = ordered_sum(N, [&](std::size_t i) {
+    if (subdomain_) subdomain_->update_ghosts(F.data(), 3 * sizeof(double), 3 * sizeof(double));
+    // The iteration's four sums (the residual's two, the Rayleigh quotient's two), each in the
+    // point order (distributed: the terms gathered on rank 0 in the global order).
+    auto term = [&](std::size_t i, int which) {
       const double V = P.volume[i];
-      return V * V * (F[3 * i] * F[3 * i] + F[3 * i + 1] * F[3 * i + 1] + F[3 * i + 2] * F[3 * i + 2]);
-    });
-    const double f2 = ordered_sum(N, [&](std::size_t i) {
-      if (held[i]) return 0.0;
-      const double V = P.volume[i];
-      const double* f = &f_internal_[3 * i];
-      return V * V * (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    });
+      switch (which) {
+        case 0:
+          return V * V * (F[3 * i] * F[3 * i] + F[3 * i + 1] * F[3 * i + 1] + F[3 * i + 2] * F[3 * i + 2]);
+        case 1: {
+          if (held[i]) return 0.0;
+          const double* f = &f_internal_[3 * i];
+          return V * V * (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        }
+        case 2: {
+          double s = 0;
+          for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
+            if (v[k] != 0) s += u[k] * u[k] * (-(F[k] - F_prev[k]) / (lambda[i] * v[k]));
+          return s;
+        }
+        default:
+          return u[3 * i] * u[3 * i] + u[3 * i + 1] * u[3 * i + 1] + u[3 * i + 2] * u[3 * i + 2];
+      }
+    };
+    double sums[4] = {0, 0, 0, 0};
+    const int nsums = n > 0 ? 4 : 2;
+    if (!subdomain_) {
+      for (int w = 0; w < nsums; ++w) sums[w] = ordered_sum(N, [&](std::size_t i) { return term(i, w); });
+    } else {
+      std::vector<double> terms(4 * N, 0.0);
+      for (std::size_t i = 0; i < N; ++i)
+        for (int w = 0; w < nsums; ++w) terms[4 * i + static_cast<std::size_t>(w)] = term(i, w);
+      const std::vector<double> all = subdomain_->gather_owned(terms, 4);
+      if (subdomain_->rank() == 0)
+        for (int w = 0; w < nsums; ++w)
+          sums[w] = ordered_sum(all.size() / 4, [&](std::size_t i) { return all[4 * i + static_cast<std::size_t>(w)]; });
+      subdomain_->broadcast(sums);
+    }
+    const double r2 = sums[0], f2 = sums[1];
     res.residual = f2 > 0 ? std::sqrt(r2 / f2) : (r2 > 0 ? std::numeric_limits<double>::infinity() : 0.0);
     if (res.residual <= o.tolerance) {
       res.converged = true;
@@ -762,15 +789,7 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
       // components that moved in the last iteration enter ¹K.
       double c = 0;
       if (n > 0) {
-        const double num_k = ordered_sum(N, [&](std::size_t i) {
-          double s = 0;
-          for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
-            if (v[k] != 0) s += u[k] * u[k] * (-(F[k] - F_prev[k]) / (lambda[i] * v[k]));
-          return s;
-        });
-        const double den = ordered_sum(N, [&](std::size_t i) {
-          return u[3 * i] * u[3 * i] + u[3 * i + 1] * u[3 * i + 1] + u[3 * i + 2] * u[3 * i + 2];
-        });
+        const double num_k = sums[2], den = sums[3];
         if (num_k > 0 && den > 0) c = std::min(1.9, 2.0 * std::sqrt(num_k / den));
       }
       const bool first = n == 0;
@@ -796,6 +815,7 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
   for (std::size_t i = 0; i < N; ++i)
     for (std::size_t k = 3 * i; k < 3 * i + 3; ++k)
       state_.a[k] = (f_internal_[k] + f_external_[k]) / inertia_[i];
+  if (subdomain_) subdomain_->update_ghosts(state_.a.data(), 3 * sizeof(double), 3 * sizeof(double));
   return res;
 }
 

@@ -109,11 +109,19 @@ same ms_serial.h5 ms_restart3.h5 "mass-scaled 2-rank checkpoint restarted on 3 r
 awk -v f="$(h5dump -a /history/added_mass_fraction ms3.h5 | grep -o '0\.[0-9e-]*' | head -1)" \
   'BEGIN { exit !(f > 0.04 && f <= 0.05) }' || fail "the mass-scaled run did not spend its cap of 5 %"
 
+# Dynamic relaxation (load steps relaxed by adr, its residual and damping sums taken in the
+# serial order): the cylinder to its post-peak stop on 2 and 3 ranks.
+relax=("$bin" sample.h5 --no-contact --integrator adr --max-strain 0.004 --threads 1 -q)
+run "${relax[@]}" -o adr_serial.h5
+run mpi 2 "${relax[@]}" -o adr2.h5
+run mpi 3 "${relax[@]}" -o adr3.h5
+for np in 2 3; do same adr_serial.h5 "adr$np.h5" "adr, $np ranks"; done
+
 # What is not distributed yet is refused on several ranks, with the reason.
-mpi 2 "$bin" sample.h5 --no-contact --integrator adr -q -o adr.h5 >out.txt 2>err.txt
-[ $? -ne 0 ] || fail "a 2-rank run with dynamic relaxation did not fail"
-grep -q "not distributed yet" err.txt || fail "the 2-rank adr run does not say why: $(head -3 err.txt)"
-[ ! -e adr.h5 ] || fail "the refused run left adr.h5"
+mpi 2 "$bin" sample.h5 --no-contact --surface-correction affine -q -o affine.h5 >out.txt 2>err.txt
+[ $? -ne 0 ] || fail "a 2-rank run with the affine surface correction did not fail"
+grep -q "not distributed yet" err.txt || fail "the 2-rank affine run does not say why: $(head -3 err.txt)"
+[ ! -e affine.h5 ] || fail "the refused run left affine.h5"
 
 [ "$failures" -eq 0 ] && echo "pdsolve MPI: all checks passed"
 exit "$failures"
