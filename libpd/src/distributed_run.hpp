@@ -30,8 +30,10 @@ struct RankBalance {
   double communication_share = 0;      ///< mean over ranks of communication time / loop time
   double communication_share_max = 0;  ///< its maximum
   double ghost_points = 0;     ///< Σ ghosts over ranks
-  double messages_per_step = 0;    ///< point-to-point messages per step, all ranks (ghost updates)
-  double ghost_bytes_per_step = 0; ///< bytes of ghost updates per step, all ranks
+  /// point-to-point messages per step, all ranks (ghost updates; with contact also the
+  /// broken-bond and contact exchanges)
+  double messages_per_step = 0;
+  double ghost_bytes_per_step = 0; ///< bytes of those messages per step, all ranks
 };
 
 class DistributedRun {

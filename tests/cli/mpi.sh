@@ -19,7 +19,8 @@ if ! ldd "$bin" | grep -q libmpi; then
   echo "SKIP: pdsolve was built without MPI"
   exit 0
 fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+# Ranks yield the core while they wait (ctest runs other tests beside this one).
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_mpi_yield_when_idle=1
 mpi() { local np="$1"; shift; mpirun --oversubscribe -np "$np" "$@"; }
 
 # The cylinder of tests/cli/pdsolve.sh: 10 × 20 mm, lattice 1.25 mm, horizon 3.75 mm, loaded
