@@ -15,13 +15,9 @@ option(PDCGM_BUILD_TESTS "Build the test suite" ON)
 option(PDCGM_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(PDCGM_NATIVE "Compile for the host CPU (-march=native)" ON)
 
-# Real CT-scanned particles used by tests and pipelines when present (never required).
-set(_nist_default "")
-foreach(_cand "${CMAKE_SOURCE_DIR}/../shared/data/nist-ma111" "/work/shared/data/nist-ma111")
-  if(NOT _nist_default AND EXISTS "${_cand}/stl")
-    get_filename_component(_nist_default "${_cand}" ABSOLUTE)
-  endif()
-endforeach()
+# Real CT-scanned particles shipped with the project (data/particles/nist-ma111, MIT licence /
+# public domain, see its README): tests, benchmarks and PARTICLES=nist pipelines read them.
+set(_nist_default "${CMAKE_SOURCE_DIR}/data/particles/nist-ma111")
 set(PDCGM_NIST_DIR "${_nist_default}" CACHE PATH "NIST MA111 particle folder (tests skip when empty)")
 
 find_package(OpenMP REQUIRED)

@@ -1,5 +1,5 @@
 // pack (issue "pack"): wall time to rest of the rigid model, 70 NIST particles (rockgen rocks
-// when ../shared/data is absent) with ≈2k surface points each (lattice, 0.6 mm), μ 0.5,
+// when data/particles/nist-ma111 is absent) with ≈2k surface points each (lattice, 0.6 mm), μ 0.5,
 // gravity; and of the pd model on a smaller case (4 rockgen rocks, 3 mm lattice points,
 // particles softened by 1e-3 with the contact stiffness scaled alike: at granite's own
 // modulus the step is 2e-7 s and a pour needs ~5e6 steps). Run with --threads via

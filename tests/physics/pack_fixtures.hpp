@@ -3,7 +3,7 @@
 /// Particle sets and cached packings for the `pack` tests (header-only, so that
 /// bench/bench_pack.cpp can use them too).
 ///
-/// Particle sets: the 24 NIST MA111 particles (../shared/data, when present) and 24 rockgen
+/// Particle sets: the 24 NIST MA111 particles (data/particles/nist-ma111) and 24 rockgen
 /// rocks of 14–20 mm (seed 1), discretised by mesh2points' lattice method at 2 mm. The rigid
 /// model takes its contact balls from the surface meshes (about 2 mm apart by default), so the
 /// coarse interior points change only the mass properties (by well under 1 % of the inertia),

@@ -31,7 +31,7 @@
 namespace geom {
 
 /// Parameters of the rock-shape model. The defaults are the fit to the 24 NIST MA111-7-coarse
-/// particles of /work/shared/data/nist-ma111 (12.0–19.8 mm ESD), made on 2026-12-12 by
+/// particles of data/particles/nist-ma111 (12.0–19.8 mm ESD), made on 2026-12-12 by
 /// fit_rock_shape_model (rockgen_fit.hpp) and checked by tests/geom/test_rockgen_fit.cpp,
 /// which prints these lines when the data or the fit change. The perturbation is fitted up to
 /// degree 18, the smallest truncation degree (Nnn) NIST used for any of the 24: above it the
