@@ -12,9 +12,10 @@
 #   smoke       the same chain, small and coarse (≤ 5 min on 2 cores; CI runs it)
 #   particles   rockgen → mesh2points: $(OUT)/particles/particles.h5
 #   packing     pack: $(OUT)/packings/seed1/packing.h5
-#   cylinder    pure-cement cylinder D 50 × H 100 mm → pdsolve → postproc
-#   calibrate   cement critical stretch such that the cylinder's UCS is 85 ± 1 MPa (paper
-#               §4.2) → $(OUT)/calibration/cement.mk, read by every later target
+#   cylinder    the pure-cement and the granite cylinders D 50 × H 100 mm → pdsolve → postproc
+#   calibrate   cement and granite critical stretches such that their cylinders' UCS are 85 and
+#               150 ± 1 MPa (paper §3, §4.2), made afresh → $(OUT)/calibration/<material>-KEY.mk;
+#               any other target uses the committed one for its resolution or makes it first
 #   scheme1 scheme2 scheme3
 #               the paper's sweeps: SCHEMEn_FRACTIONS × REPLICATES samples → $(OUT)/schemeN/report/
 #   paper       the three sweeps and the cylinder in one report → $(OUT)/paper/report/
@@ -27,7 +28,10 @@
 
 ROOT    := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
 BIN     ?= $(ROOT)/build/tools
-OUT     ?= $(ROOT)/out
+# The particles: rockgen (generated, the default) or nist (the 24 CT-scanned NIST MA111
+# particles shipped in data/particles/nist-ma111, repeated to ROCKS and scaled, see below).
+PARTICLES ?= rockgen
+OUT     ?= $(ROOT)/out$(if $(filter nist,$(PARTICLES)),/nist)
 # OpenMP threads per tool (0 = all cores); the seed of the generated rocks; local (make -j)
 # or slurm (sweeps as sbatch job arrays).
 THREADS ?= 0
@@ -48,6 +52,12 @@ SPACING       ?= 0.0033
 HORIZON       ?= 0.01
 ROCK_METHOD   ?= lattice
 ROCK_SPACING  ?= $(SPACING)
+# PARTICLES=nist: the scans' equivalent-sphere diameters span 12.0–19.8 mm (mean 15.06 mm), a
+# wider ratio (1.65) than ROCK_SIZE's 14–20 mm (1.43), so no one factor maps both ends: every
+# particle is scaled by one factor that gives the set ROCK_SIZE's mean diameter (1.129 for the
+# paper's 14–20 mm: 13.5–22.4 mm).
+NIST_DIR      ?= $(ROOT)/data/particles/nist-ma111
+NIST_SCALE    ?= $(shell echo $(ROCK_SIZE) | awk -F: '{printf "%.4g", ($$1 + $$2) / 2 / 0.01506}')
 
 # --- packing (paper §4.1: 70 particles in a mould of D 50 mm, μ 0.5) ----------------------
 PACK_COUNT    ?= $(ROCKS)
@@ -75,13 +85,13 @@ BOND_RADIUS_0.5   ?= 3
 REPLICATES        ?= 1
 QUICK_SAMPLES     ?= bonds/0.15 clogs/0.265 clogs-defects/0.265
 
-# --- the cement cylinder (paper §4.2: D 5 × H 10 cm, E 20 GPa, ν 0.2, δ 10 mm) -------------
+# --- the calibration cylinders (paper §3, §4.2: D 5 × H 10 cm of cement, and of granite) ----
 CYL_SIZE      ?= 0.05:0.1
 CYL_SPACING   ?= $(SPACING)
-# The calibrated cement s_c: from `make calibrate` when it has run, else the committed value
-# (made by the same script, see the file).
-CALIBRATION   ?= $(firstword $(wildcard $(OUT)/calibration/cement.mk) $(ROOT)/data/calibration/cement.mk)
-include $(CALIBRATION)
+CYL_METHOD    ?= lattice
+# s_c of the rock–cement bonds = INTERFACE_FACTOR × the cement's (cement --interface-factor:
+# the interfacial zone is weaker than the paste; docs/validation.md measures its effect).
+INTERFACE_FACTOR ?= 0.5
 
 # --- loading ------------------------------------------------------------------------------
 # 1/s: the rate study of the cylinder shows UCS within 0.5 % of 0.5/s (docs/pipelines.md);
@@ -89,6 +99,35 @@ include $(CALIBRATION)
 STRAIN_RATE   ?= 1
 MAX_STRAIN    ?= 0.02
 RATES         ?= 4 2 1 0.5
+
+# --- calibration (paper §3, §4.2) ---------------------------------------------------------
+# CEMENT_SC and ROCK_SC: the critical stretches with which a cylinder of cement alone has the
+# measured UCS of 85 MPa and one of granite alone 150 MPa, at this resolution. A calibration
+# belongs to (spacing, horizon, strain rate, cylinder size, point method): its file is named
+# after them (CAL_KEY) and says which it is (<PREFIX>_SC_KEY), so another resolution never
+# silently reuses it. Used: the one made here by `make calibrate` (OUT/calibration/), else the
+# committed one (data/calibration/, made by the same script), else one is made here first
+# (make remakes an included file it has a rule for).
+CAL_KEY := h$(CYL_SPACING)-d$(HORIZON)-r$(STRAIN_RATE)-s$(subst :,x,$(CYL_SIZE))-$(CYL_METHOD)
+calibration_file = $(firstword $(wildcard $(OUT)/calibration/$(1)-$(CAL_KEY).mk \
+                     $(ROOT)/data/calibration/$(1)-$(CAL_KEY).mk) $(OUT)/calibration/$(1)-$(CAL_KEY).mk)
+CEMENT_CALIBRATION := $(call calibration_file,cement)
+ROCK_CALIBRATION   := $(call calibration_file,rock)
+CALIBRATIONS       := $(CEMENT_CALIBRATION) $(ROCK_CALIBRATION)
+# Goals that need no s_c do not calibrate.
+ifneq ($(if $(MAKECMDGOALS),$(filter-out clean calibrate particles packing print-%,$(MAKECMDGOALS)),default),)
+ifeq ($(strip $(SCHEDULER)),slurm)
+# Array tasks would each calibrate side by side: calibrate once before submitting.
+$(foreach c,$(CALIBRATIONS),$(if $(wildcard $(c)),,$(error no calibration $(c) for this resolution \
+  ($(CAL_KEY)): run `make -C pipelines calibrate` with the same variables first)))
+endif
+include $(CALIBRATIONS)
+# (Checked once the file exists: make reads it, remakes it if missing, and reads it again.)
+check_calibration = $(if $(wildcard $(1)),$(if $(filter $(CAL_KEY),$(2)),,$(error $(1) is a calibration \
+  for '$(2)', not for this run's $(CAL_KEY): remove it and run `make -C pipelines calibrate`)))
+$(call check_calibration,$(CEMENT_CALIBRATION),$(CEMENT_SC_KEY))
+$(call check_calibration,$(ROCK_CALIBRATION),$(ROCK_SC_KEY))
+endif
 # More pdsolve options for the CGM samples, e.g. SOLVE_FLAGS="--mass-scaling bonds" for
 # fine, contact-dominated samples (3× fewer steps on a 210k-point sample, docs/solver.md §5).
 SOLVE_FLAGS   ?=
@@ -115,6 +154,7 @@ SCHEME1_RESULTS = $(call results,bonds,$(SCHEME1_FRACTIONS))
 SCHEME2_RESULTS = $(call results,clogs,$(SCHEME2_FRACTIONS))
 SCHEME3_RESULTS = $(call results,clogs-defects,$(SCHEME3_FRACTIONS))
 CYLINDER_RESULT = $(OUT)/cylinder/pure-cement.h5
+GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
         rate-study clean
@@ -134,9 +174,10 @@ ifeq ($(strip $(SCHEDULER)),slurm)
 quickstart scheme1 scheme2 scheme3 paper:
 	MAKEFILE=$(abspath $(firstword $(MAKEFILE_LIST))) $(ROOT)/pipelines/slurm_sweep.sh $@ $(OUT) $(MAKEOVERRIDES)
 else
-quickstart: $(OUT)/quickstart/report/summary.csv
-	@echo "quickstart: report in $(OUT)/quickstart/report"
+quickstart: $(OUT)/quickstart/report/summary.csv $(OUT)/cylinder/report/summary.csv
+	@echo "quickstart: report in $(OUT)/quickstart/report; the calibration cylinders in $(OUT)/cylinder/report"
 	@column -s, -t < $< | cut -c1-160
+	@column -s, -t < $(OUT)/cylinder/report/summary.csv | cut -c1-160
 scheme1: $(OUT)/scheme1/report/summary.csv
 scheme2: $(OUT)/scheme2/report/summary.csv
 scheme3: $(OUT)/scheme3/report/summary.csv
@@ -158,9 +199,19 @@ $(OUT)/particles/rocks/rocks.csv:
 	@mkdir -p $(@D)
 	$(BIN)/rockgen -n $(ROCKS) --size $(ROCK_SIZE) --seed $(SEED) -o $(@D) $(T) -q
 
+ifeq ($(strip $(PARTICLES)),nist)
+$(OUT)/particles/particles.h5: $(wildcard $(NIST_DIR)/stl/*.stl)
+	@mkdir -p $(@D)
+	$(BIN)/mesh2points $^ --unit mm --repeat $(shell echo $$(( ($(ROCKS) + 23) / 24 ))) \
+	  --scale-range $(NIST_SCALE):$(NIST_SCALE) --method $(ROCK_METHOD) \
+	  --spacing $(ROCK_SPACING) --horizon $(HORIZON) -o $@ $(T) -q
+else ifeq ($(strip $(PARTICLES)),rockgen)
 $(OUT)/particles/particles.h5: $(OUT)/particles/rocks/rocks.csv
 	$(BIN)/mesh2points $(OUT)/particles/rocks/*.stl --method $(ROCK_METHOD) \
 	  --spacing $(ROCK_SPACING) --horizon $(HORIZON) -o $@ $(T) -q
+else
+$(error PARTICLES=$(PARTICLES): use rockgen (generated particles) or nist (the shipped CT scans))
+endif
 
 $(OUT)/packings/seed%/packing.h5: $(OUT)/particles/particles.h5
 	@mkdir -p $(@D)
@@ -168,12 +219,13 @@ $(OUT)/packings/seed%/packing.h5: $(OUT)/particles/particles.h5
 	  --friction $(PACK_FRICTION) --model $(PACK_MODEL) --seed $* $(T) -q
 
 # A sample SCHEME/FRACTION/seedK is cut from packing K with cement seed K.
-$(OUT)/samples/%/sample.h5: $(OUT)/packings/$$(call stem_word,$$*,3)/packing.h5
+$(OUT)/samples/%/sample.h5: $(OUT)/packings/$$(call stem_word,$$*,3)/packing.h5 $(CALIBRATIONS)
 	@mkdir -p $(@D)
 	$(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
 	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(DIAMETER) --height $(HEIGHT) \
 	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
-	  --cement-critical-stretch $(CEMENT_SC) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
+	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
+	  --interface-factor $(INTERFACE_FACTOR) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
 	  $(if $(BOND_RADIUS_$(call stem_word,$*,2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$*,2))) $(T) -q
 
 $(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5
@@ -184,8 +236,8 @@ $(OUT)/cylinder/cylinder.stl:
 	@mkdir -p $(@D)
 	$(BIN)/rockgen --cylinder $(CYL_SIZE) -o $@ -q
 
-$(OUT)/cylinder/cylinder.h5: $(OUT)/cylinder/cylinder.stl
-	$(BIN)/mesh2points $< --method lattice --spacing $(CYL_SPACING) --material cement \
+$(OUT)/cylinder/cylinder.h5: $(OUT)/cylinder/cylinder.stl $(CEMENT_CALIBRATION)
+	$(BIN)/mesh2points $< --method $(CYL_METHOD) --spacing $(CYL_SPACING) --material cement \
 	  --critical-stretch $(CEMENT_SC) --horizon $(HORIZON) -o $@ $(T) -q
 
 $(OUT)/cylinder/sample.h5: $(OUT)/cylinder/cylinder.h5
@@ -194,10 +246,21 @@ $(OUT)/cylinder/sample.h5: $(OUT)/cylinder/cylinder.h5
 $(CYLINDER_RESULT): $(OUT)/cylinder/sample.h5
 	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
 
+# The granite cylinder (paper §3: UCS 150 MPa, E 55 GPa), the same way.
+$(OUT)/cylinder/granite-points.h5: $(OUT)/cylinder/cylinder.stl $(ROCK_CALIBRATION)
+	$(BIN)/mesh2points $< --method $(CYL_METHOD) --spacing $(CYL_SPACING) --material rock \
+	  --critical-stretch $(ROCK_SC) --horizon $(HORIZON) -o $@ $(T) -q
+
+$(OUT)/cylinder/granite-sample.h5: $(OUT)/cylinder/granite-points.h5
+	$(BIN)/cement $< --scheme none --platens rigid -o $@ -q
+
+$(GRANITE_RESULT): $(OUT)/cylinder/granite-sample.h5
+	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
+
 # --- reports ------------------------------------------------------------------------------
 report = $(BIN)/postproc $(1) -o $(@D) --measured $(MEASURED) -q
 
-$(OUT)/cylinder/report/summary.csv: $(CYLINDER_RESULT)
+$(OUT)/cylinder/report/summary.csv: $(CYLINDER_RESULT) $(GRANITE_RESULT)
 	$(call report,$^)
 $(OUT)/quickstart/report/summary.csv: $$(quick_results) $(CYLINDER_RESULT)
 	$(call report,$^)
@@ -210,9 +273,18 @@ $(OUT)/scheme3/report/summary.csv: $(SCHEME3_RESULTS)
 $(OUT)/paper/report/summary.csv: $(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3_RESULTS) $(CYLINDER_RESULT)
 	$(call report,$^)
 
+calibrate_vars = BIN=$(BIN) STRAIN_RATE=$(STRAIN_RATE) CYL_SPACING=$(CYL_SPACING) CYL_SIZE=$(CYL_SIZE) \
+  CYL_METHOD=$(CYL_METHOD) HORIZON=$(HORIZON) KEY=$(CAL_KEY) THREADS=$(THREADS)
+$(OUT)/calibration/%-$(CAL_KEY).mk:
+	@mkdir -p $(@D)
+	$(calibrate_vars) MATERIAL=$* $(ROOT)/pipelines/calibrate.sh $@
+
+# Both materials afresh at this resolution → OUT/calibration/ (copy the .mk and .csv files to
+# data/calibration/ to commit them).
 calibrate:
-	BIN=$(BIN) STRAIN_RATE=$(STRAIN_RATE) CYL_SPACING=$(CYL_SPACING) CYL_SIZE=$(CYL_SIZE) \
-	  THREADS=$(THREADS) $(ROOT)/pipelines/calibrate.sh $(OUT)/calibration
+	@mkdir -p $(OUT)/calibration
+	$(calibrate_vars) MATERIAL=cement $(ROOT)/pipelines/calibrate.sh $(OUT)/calibration/cement-$(CAL_KEY).mk
+	$(calibrate_vars) MATERIAL=rock $(ROOT)/pipelines/calibrate.sh $(OUT)/calibration/rock-$(CAL_KEY).mk
 
 rate-study: $(OUT)/cylinder/sample.h5
 	BIN=$(BIN) THREADS=$(THREADS) MAX_STRAIN=$(MAX_STRAIN) \

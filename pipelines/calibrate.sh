@@ -1,58 +1,83 @@
 #!/usr/bin/env bash
-# Calibrates the cement critical stretch s_c (paper §4.2): finds s_c such that the simulated
-# UCS of the pure-cement cylinder (D 50 × H 100 mm, paper Table 2 properties) is the measured
-# 85 MPa within ±TOL. The UCS of a brittle PD solid grows monotonically with s_c, so the root
-# is bracketed in [LO, HI] and found by regula falsi with the Illinois modification (a
-# bracketing method like bisection, with the bisection's guarantee but far fewer runs, since
-# UCS is close to linear in s_c).
+# Calibrates the critical stretch s_c of one material (paper §3, §4.2): finds s_c such that the
+# simulated UCS of a cylinder of that material alone (D 50 × H 100 mm by default, lattice
+# points, rigid platens) is the measured UCS within ±TOL:
+#   MATERIAL=cement  paper Table 2 properties, UCS 85 MPa (paper §3, §4.2);
+#   MATERIAL=rock    the paper's granite (Table 1: E 55 GPa, ν 0.2), UCS 150 MPa (paper §3).
+# The UCS of a brittle PD solid grows monotonically with s_c (close to linearly), so the root
+# is bracketed in [LO, HI] (the bracket is widened, ×2 per try, when it does not hold the
+# target) and found by regula falsi with the Illinois modification: bisection's guarantee in far
+# fewer runs.
 #
-# usage: calibrate.sh OUTDIR   (variables from the environment, defaults below)
-# writes OUTDIR/cement.mk ("CEMENT_SC := value", included by the sweeps) and
-#        OUTDIR/iterations.csv (s_c, UCS, E of every run)
+# A calibration belongs to its resolution: the lattice spacing, the horizon, the strain rate,
+# the cylinder's size and point method. They are written into the result, with KEY (the
+# pipelines name the file after them and refuse one whose KEY is not theirs).
+#
+# usage: calibrate.sh OUTFILE.mk   (variables from the environment, defaults below)
+# writes OUTFILE.mk ("<PREFIX>_SC := value" and the resolution it belongs to) and
+#        OUTFILE.csv (s_c, UCS, E of every run); runs in OUTFILE.runs/
 set -euo pipefail
-out="${1:?usage: calibrate.sh OUTDIR}"
+outfile="${1:?usage: calibrate.sh OUTFILE.mk}"
 bin="${BIN:?BIN must point at the built tools}"
-target="${TARGET_UCS:-85e6}"     # [Pa] paper §3: pure cement UCS
+material="${MATERIAL:-cement}"
+case "$material" in
+  cement) prefix=CEMENT; target="${TARGET_UCS:-85e6}"; lo="${LO:-8e-4}"; hi="${HI:-1.6e-3}" ;;
+  rock)   prefix=ROCK;   target="${TARGET_UCS:-150e6}"; lo="${LO:-5e-4}"; hi="${HI:-1.2e-3}" ;;
+  *) echo "calibrate: MATERIAL '$material': use cement or rock" >&2; exit 2 ;;
+esac
 tol="${TOL:-1e6}"                # [Pa]
-lo="${LO:-2e-4}"
-hi="${HI:-4e-3}"
-rate="${STRAIN_RATE:-2}"         # [1/s] must match the sweeps (see docs/pipelines.md)
-spacing="${CYL_SPACING:-0.0033}" # [m]   must match the sweeps' cement spacing
+rate="${STRAIN_RATE:-1}"         # [1/s] must match the sweeps (see docs/pipelines.md)
+spacing="${CYL_SPACING:-0.0033}" # [m]   must match the sweeps' spacing
+horizon="${HORIZON:-0.01}"       # [m]   must match the sweeps' horizon
 size="${CYL_SIZE:-0.05:0.1}"
+method="${CYL_METHOD:-lattice}"
+key="${KEY:-}"
 threads="${THREADS:-0}"
 max_iter="${MAX_ITER:-12}"
 
-mkdir -p "$out/runs"
-[ -f "$out/runs/cylinder.stl" ] || "$bin/rockgen" --cylinder "$size" -o "$out/runs/cylinder.stl" -q
-echo "s_c,ucs_pa,youngs_modulus_pa" > "$out/iterations.csv.tmp"
+runs="${outfile%.mk}.runs"
+csv="${outfile%.mk}.csv"
+mkdir -p "$runs"
+[ -f "$runs/cylinder.stl" ] || "$bin/rockgen" --cylinder "$size" -o "$runs/cylinder.stl" -q
+echo "s_c,ucs_pa,youngs_modulus_pa" > "$csv.tmp"
 
 # ucs S → prints the UCS [Pa] of the cylinder with critical stretch S (and logs the run).
 ucs() {
-  local s="$1" d="$out/runs/sc-$1"
+  local s="$1" d="$runs/sc-$1"
   mkdir -p "$d"
   if [ ! -f "$d/report/summary.csv" ]; then
-    "$bin/mesh2points" "$out/runs/cylinder.stl" --method lattice --spacing "$spacing" \
-      --material cement --critical-stretch "$s" -o "$d/cylinder.h5" -q --threads "$threads"
+    local t0=$SECONDS
+    "$bin/mesh2points" "$runs/cylinder.stl" --method "$method" --spacing "$spacing" --horizon "$horizon" \
+      --material "$material" --critical-stretch "$s" -o "$d/cylinder.h5" -q --threads "$threads"
     "$bin/cement" "$d/cylinder.h5" --scheme none --platens rigid -o "$d/sample.h5" -q
     "$bin/pdsolve" "$d/sample.h5" -o "$d/result.h5" --strain-rate "$rate" --max-strain 0.02 \
       -q --threads "$threads"
     "$bin/postproc" "$d/result.h5" -o "$d/report" --no-plots -q
+    echo "calibrate: $material run s_c = $s took $((SECONDS - t0)) s" >&2
   fi
-  local row
+  local row u e
   row="$(sed -n 2p "$d/report/summary.csv")"
-  local u e
   u="$(echo "$row" | cut -d, -f4)"
   e="$(echo "$row" | cut -d, -f5)"
-  echo "$s,$u,$e" >> "$out/iterations.csv.tmp"
-  echo "calibrate: s_c = $s -> UCS = $(awk -v u="$u" 'BEGIN{printf "%.3f", u/1e6}') MPa" >&2
+  echo "$s,$u,$e" >> "$csv.tmp"
+  echo "calibrate: $material s_c = $s -> UCS = $(awk -v u="$u" 'BEGIN{printf "%.3f", u/1e6}') MPa" >&2
   echo "$u"
 }
 
 f() { awk -v u="$1" -v t="$target" 'BEGIN{printf "%.17g", u - t}'; }
 fl="$(f "$(ucs "$lo")")"
 fh="$(f "$(ucs "$hi")")"
+for ((w = 0; w < 4; ++w)); do
+  awk -v a="$fl" -v b="$fh" 'BEGIN{exit !(a * b > 0)}' || break
+  # Both ends on one side of the target: move the bracket towards it (UCS rises with s_c).
+  if awk -v a="$fl" 'BEGIN{exit !(a > 0)}'; then
+    hi="$lo"; fh="$fl"; lo="$(awk -v x="$lo" 'BEGIN{printf "%.6g", x / 2}')"; fl="$(f "$(ucs "$lo")")"
+  else
+    lo="$hi"; fl="$fh"; hi="$(awk -v x="$hi" 'BEGIN{printf "%.6g", x * 2}')"; fh="$(f "$(ucs "$hi")")"
+  fi
+done
 if awk -v a="$fl" -v b="$fh" 'BEGIN{exit !(a * b > 0)}'; then
-  echo "calibrate: UCS(LO=$lo) and UCS(HI=$hi) lie on the same side of $target Pa: widen LO/HI" >&2
+  echo "calibrate: UCS(LO=$lo) and UCS(HI=$hi) lie on the same side of $target Pa: set LO/HI" >&2
   exit 1
 fi
 side=0
@@ -75,16 +100,21 @@ for ((k = 0; k < max_iter; ++k)); do
     side=-1
   fi
 done
-mv "$out/iterations.csv.tmp" "$out/iterations.csv"
+mv "$csv.tmp" "$csv"
 if [ -z "$best" ]; then
-  echo "calibrate: no s_c within ±$tol Pa of $target Pa after $max_iter runs (see $out/iterations.csv)" >&2
+  echo "calibrate: no s_c within ±$tol Pa of $target Pa after $max_iter runs (see $csv)" >&2
   exit 1
 fi
+e_best="$(awk -F, -v s="$best" '$1 == s {print $3}' "$csv" | tail -1)"
+u_best="$(awk -F, -v s="$best" '$1 == s {print $2}' "$csv" | tail -1)"
 {
-  echo "# Cement critical stretch calibrated by pipelines/calibrate.sh on $(date -u +%F):"
-  echo "# pure-cement cylinder $size m, lattice spacing $spacing m, strain rate $rate 1/s,"
-  echo "# target UCS $target Pa ± $tol Pa (runs: iterations.csv)."
-  echo "CEMENT_SC := $best"
-} > "$out/cement.mk.tmp"
-mv "$out/cement.mk.tmp" "$out/cement.mk"
-echo "calibrate: CEMENT_SC = $best -> $out/cement.mk" >&2
+  echo "# $material critical stretch calibrated by pipelines/calibrate.sh on $(date -u +%F):"
+  echo "# $material cylinder $size m, $method spacing $spacing m, horizon $horizon m, strain rate $rate 1/s,"
+  echo "# target UCS $target Pa ± $tol Pa; reached UCS $u_best Pa, E $e_best Pa (runs: $(basename "$csv"))."
+  echo "${prefix}_SC := $best"
+  echo "${prefix}_SC_KEY := $key"
+  echo "${prefix}_SC_UCS := $u_best"
+  echo "${prefix}_SC_E := $e_best"
+} > "$outfile.tmp"
+mv "$outfile.tmp" "$outfile"
+echo "calibrate: ${prefix}_SC = $best -> $outfile" >&2

@@ -120,9 +120,35 @@ std::size_t clip_above(geom::PointSample& s, double ztop) {
   return removed;
 }
 
+/// The sample's material rules: the rock bodies' s_c when one is given, and the rock–cement
+/// bonds' s_c from the cement's (CementSampleOptions).
+Model with_material_rules(Model m, const CementSampleOptions& opt) {
+  if (opt.rock_critical_stretch >= 0)
+    for (std::size_t b = 0; b < m.bodies.size(); ++b)
+      if (m.bodies.kind[b] == static_cast<int>(BodyKind::rock))
+        m.materials[static_cast<std::size_t>(m.bodies.material[b])].critical_stretch = opt.rock_critical_stretch;
+  if (m.sample && opt.scheme != "none")
+    m.sample->interface_critical_stretch = opt.interface_factor * opt.cement_material.critical_stretch;
+  return m;
+}
+
+Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, CementSummary* summary);
+
 }  // namespace
 
 Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSummary* summary) {
+  if (!(opt.interface_factor > 0 && opt.interface_factor <= 10))
+    throw InputError((std::ostringstream() << "--interface-factor " << opt.interface_factor
+                      << " must be in (0, 10]: the rock–cement bonds' s_c as a multiple of the cement's "
+                         "(default 0.5)").str());
+  if (!std::isfinite(opt.rock_critical_stretch))
+    throw InputError("--rock-critical-stretch must be a finite number (≥ 0; 0 = unbreakable)");
+  return with_material_rules(cement_geometry_sample(in, opt, summary), opt);
+}
+
+namespace {
+
+Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, CementSummary* summary) {
   CementSummary sum;
   auto log = [&](const std::string& line) {
     if (opt.log) opt.log(line);
@@ -524,5 +550,7 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   if (summary) *summary = std::move(sum);
   return m;
 }
+
+}  // namespace
 
 }  // namespace pd

@@ -125,6 +125,7 @@ void write_sample(hid_t f, const SampleInfo& s) {
   attr(f, g, "platen_bottom", s.platen_bottom);
   attr(f, g, "platen_top", s.platen_top);
   attr(f, g, "platen_diameter", s.platen_diameter);
+  attr(f, g, "interface_critical_stretch", s.interface_critical_stretch);
 }
 
 SampleInfo read_sample(const h5::File& f) {
@@ -149,6 +150,9 @@ SampleInfo read_sample(const h5::File& f) {
   s.platen_bottom = h5::attr_f8(f, g, "platen_bottom");
   s.platen_top = h5::attr_f8(f, g, "platen_top");
   s.platen_diameter = h5::attr_f8(f, g, "platen_diameter");
+  // Samples written before the interface rule have none: the smaller of the two materials'.
+  if (h5::has_attr(f, g, "interface_critical_stretch"))
+    s.interface_critical_stretch = h5::attr_f8(f, g, "interface_critical_stretch");
   return s;
 }
 

@@ -120,7 +120,10 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
   }
   if (!std::isfinite(opt.interface_critical_stretch))
     throw geom::InputError("solver: interface critical stretch must be finite (< 0 = the "
-                           "smaller of the two materials')");
+                           "sample's, else the smaller of the two materials')");
+  // The sample's interface rule (cement --interface-factor) unless the run gives its own.
+  if (options_.interface_critical_stretch < 0 && model.sample && model.sample->interface_critical_stretch >= 0)
+    options_.interface_critical_stretch = model.sample->interface_critical_stretch;
   if (!(opt.horizon >= 0) || !std::isfinite(opt.horizon))
     throw geom::InputError("solver: horizon " + num(opt.horizon) +
                            " m must be ≥ 0 and finite (0 = the materials' horizon)");
@@ -246,7 +249,7 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
   }
 
   // Bond types (DESIGN §3.2, §3.3) and their critical stretches.
-  critical_stretch_ = detail::assign_bond_types(bonds_, P.body, P.material, body_kind_, model.materials, opt);
+  critical_stretch_ = detail::assign_bond_types(bonds_, P.body, P.material, body_kind_, model.materials, options_);
   const double inf = std::numeric_limits<double>::infinity();
   min_critical_stretch_ = inf;
   for (std::size_t t = 1; t < critical_stretch_.size(); ++t)

@@ -30,3 +30,23 @@ check_summary() {
         print "FAIL: " $1 ": UCS " u " Pa below " ucs_min " Pa: does the platen reach the skeleton?"; bad = 1 } }
     END { exit bad }' "$rep/summary.csv" || failures=$((failures + 1))
 }
+
+# check_cylinders CYLINDER_REPORT_DIR: the calibration cylinders rerun from the committed
+# calibration of their resolution reach the measured UCS (paper §3: pure cement 85 MPa,
+# granite 150 MPa) within ±2 MPa: the calibration stops within ±1 MPa, and a rerun of the
+# same file is deterministic, so more than that means the calibration no longer holds (the
+# solver or the point set changed since it was made: recalibrate, pipelines/calibrate.sh).
+check_cylinders() {
+  local rep="$1"
+  [ -f "$rep/summary.csv" ] || { fail "no $rep/summary.csv"; return; }
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+    { n = $1; sub(/.*\//, "", n); sub(/\.h5$/, "", n); u = $col["ucs_pa"] / 1e6;
+      want = n == "pure-cement" ? 85 : n == "granite" ? 150 : -1;
+      if (want < 0) { print "FAIL: unexpected cylinder " $1; bad = 1; next }
+      seen[n] = 1;
+      if (u < want - 2 || u > want + 2) {
+        printf "FAIL: %s: UCS %.2f MPa, calibrated to %g ± 2 MPa\n", n, u, want; bad = 1 }
+      else printf "%s: UCS %.2f MPa (calibrated to %g ± 2)\n", n, u, want }
+    END { if (!seen["pure-cement"] || !seen["granite"]) { print "FAIL: a cylinder is missing"; bad = 1 }
+          exit bad }' "$rep/summary.csv" || failures=$((failures + 1))
+}

@@ -13,6 +13,7 @@ check_report() { check_summary "$1/smoke/quickstart/report"; }
 make -C "$root/pipelines" smoke OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 > "$work/local.log" 2>&1 ||
   fail "make smoke exited $?: $(tail -5 "$work/local.log")"
 check_report "$work/local"
+check_cylinders "$work/local/smoke/cylinder/report"
 cat "$work/local/smoke/quickstart/report/summary.csv" 2>/dev/null | cut -d, -f1-6
 
 if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then

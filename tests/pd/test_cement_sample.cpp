@@ -226,13 +226,32 @@ TEST(CementSample, BondsScheme) {
 }
 
 // Scheme 2 at 21.5 %: bonds at 2 %, clogs the rest.
+// The material rules reach the sample: the rocks' s_c (a calibrated granite) and the
+// rock–cement bonds' s_c as a factor of the cement's (/sample@interface_critical_stretch).
 TEST(CementSample, ClogsScheme) {
-  const auto o = options("clogs", 0.215);
+  auto o = options("clogs", 0.215);
+  o.rock_critical_stretch = 7.9e-4;
+  o.interface_factor = 0.4;
   pd::CementSummary s;
   const pd::Model m = pd::cement_sample(packing(), o, &s);
   check_sample(m, s, o);
   EXPECT_NEAR(s.geometry.bond_fraction, 0.02, 1e-4);
   EXPECT_GT(s.geometry.clog_centre.size(), 3 * 30u);
+  EXPECT_EQ(m.sample->interface_critical_stretch, 0.4 * o.cement_material.critical_stretch);
+  int rocks = 0, cements = 0;
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    const double s_c = m.materials[static_cast<std::size_t>(m.bodies.material[b])].critical_stretch;
+    if (m.bodies.kind[b] == static_cast<int>(pd::BodyKind::rock)) {
+      EXPECT_EQ(s_c, 7.9e-4);
+      ++rocks;
+    }
+    if (m.bodies.kind[b] == static_cast<int>(pd::BodyKind::cement)) {
+      EXPECT_EQ(s_c, o.cement_material.critical_stretch);
+      ++cements;
+    }
+  }
+  EXPECT_GT(rocks, 0);
+  EXPECT_GT(cements, 0);
 }
 
 // Scheme 3 at 26.5 %: the clog-free band splits the cement into parts on its two sides; no
@@ -396,6 +415,9 @@ TEST(CementSample, NamedErrors) {
   expect_error(o, "bonds reach at most");
   o = options("glue", 0.1);
   expect_error(o, "--scheme 'glue'");
+  o = options("bonds", 0.05);
+  o.interface_factor = 0;
+  expect_error(o, "--interface-factor 0");
 }
 
 // Every fraction of the paper's lists (DESIGN §4), geometry only (no points): within

@@ -147,6 +147,23 @@ TEST(Damage, InterfaceBondsTakeTheSmallerCriticalStretch) {
   m.materials[0].critical_stretch = 0;  // unbreakable cement: the rock's s_c is the smaller
   opt.damage = true;
   EXPECT_EQ(interface_s_c(opt), (std::set<double>{2.7e-4}));
+  // A sample made by cement --interface-factor carries its rule: it reaches the rock–cement
+  // bonds (and only them), and a run's own value still wins.
+  m.materials[0].critical_stretch = 1e-4;
+  m.sample->interface_critical_stretch = 3e-5;
+  EXPECT_EQ(interface_s_c(opt), (std::set<double>{3e-5}));
+  {
+    pd::Simulation sim(m, opt);
+    const pd::Bonds& b = sim.bonds();
+    std::set<double> within;
+    for (std::size_t i = 0; i < b.points(); ++i)
+      for (auto k = b.offset[i]; k < b.offset[i + 1]; ++k)
+        if (sim.points().body[i] == sim.points().body[b.neighbor[k]])
+          within.insert(sim.critical_stretch_by_type()[b.type[k]]);
+    EXPECT_EQ(within, (std::set<double>{1e-4, 2.7e-4}));
+  }
+  opt.interface_critical_stretch = 5e-5;
+  EXPECT_EQ(interface_s_c(opt), (std::set<double>{5e-5}));
 }
 
 }  // namespace

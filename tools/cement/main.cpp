@@ -84,6 +84,13 @@ int main(int argc, char** argv) {
   auto* nu = app.add_option("--cement-poisson-ratio", props.poisson_ratio, "cement Poisson's ratio [-] (0.2)");
   auto* sc = app.add_option("--cement-critical-stretch", props.critical_stretch, "cement critical stretch [-] (1e-4)");
   auto* horizon = app.add_option("--cement-horizon", props.horizon, "cement PD horizon [m] (0.01)");
+  app.add_option("--interface-factor", opt.interface_factor,
+                 "s_c of the rock-cement bonds = this x the cement's s_c [-] (0.5: the interfacial zone is "
+                 "weaker than the paste; DESIGN.md §3.3)")
+      ->capture_default_str();
+  app.add_option("--rock-critical-stretch", opt.rock_critical_stretch,
+                 "s_c of the rock bodies' material [-] (< 0: the packing's; pipelines: the calibrated granite)")
+      ->capture_default_str();
   app.add_option("--platens", wrap.platen_mode, "body: PD discs of the platen material (10x rock E); rigid: planes")
       ->check(CLI::IsMember({"body", "rigid"}))
       ->capture_default_str();

@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "affine"}))
       ->capture_default_str();
   app.add_option("--interface-critical-stretch", opt.solver.interface_critical_stretch,
-                 "s_c of rock-cement bonds (< 0: the smaller of the two materials')")
+                 "s_c of rock-cement bonds (< 0: the sample's /sample@interface_critical_stretch, set by cement "
+                 "--interface-factor; samples without it: the smaller of the two materials')")
       ->capture_default_str();
   app.add_option("--safety-factor", opt.solver.safety_factor, "time step = factor x stable estimate")
       ->capture_default_str();

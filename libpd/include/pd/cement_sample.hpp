@@ -40,6 +40,15 @@ struct CementSampleOptions {
   double min_point_distance = 0;
   geom::CementOptions cement;    ///< scheme parameters; scheme and seed are set from here
   Material cement_material = default_material("cement");
+  /// s_c of the rock–cement bonds = this × the cement's s_c (/sample@interface_critical_stretch,
+  /// DESIGN §3.3). 0.5 because the interfacial transition zone of concrete is weaker than its
+  /// paste (Hsu & Slate 1963, ACI J. 60(4):465–486, measured paste–aggregate bond strengths well
+  /// below the paste's tensile strength); 0.5 is a round value within that range, not a
+  /// measurement of ours: docs/validation.md measures its effect. In (0, 10].
+  double interface_factor = 0.5;
+  /// ≥ 0: the s_c of the materials of the rock bodies (a calibrated granite, DESIGN §4);
+  /// < 0: the input's.
+  double rock_critical_stretch = -1;
   WrapOptions wrap;              ///< platens
   std::uint64_t seed = 1;        ///< sample position, bonds' jitter, clogs, band
   /// Called with a short line at each stage ("truncating 70 rocks", …), may be empty.

@@ -113,6 +113,9 @@ struct SampleInfo {
   double platen_top = 0;            ///< height of the top platen face along axis [m]
   double platen_diameter = 0;       ///< [m]
   std::array<int, 2> platen_bodies{-1, -1};  ///< (bottom, top) body indices in "body" mode
+  /// s_c of the rock–cement bonds (DESIGN §3.3, set by `cement --interface-factor`); < 0: the
+  /// smaller s_c of the two materials (files made before the option, and samples without cement).
+  double interface_critical_stretch = -1;
 };
 
 /// Root attributes of every file.

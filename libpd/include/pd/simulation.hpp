@@ -63,8 +63,9 @@ struct SolverOptions {
   bool partial_volumes = true;            ///< DESIGN §3.1, see BondOptions
   SurfaceCorrection surface_correction = SurfaceCorrection::none;
   bool damage = true;  ///< false: no bond ever breaks (--no-damage)
-  /// s_c of rock–cement bonds; < 0: the smaller s_c of the two materials (DESIGN §3.3),
-  /// where a material s_c of 0 means unbreakable.
+  /// s_c of rock–cement bonds; < 0: the sample's /sample@interface_critical_stretch, and for a
+  /// sample without one the smaller s_c of the two materials (DESIGN §3.3), where a material
+  /// s_c of 0 means unbreakable.
   double interface_critical_stretch = -1;
   double safety_factor = 0.7;  ///< Δt = safety × stable estimate (DESIGN §3.5), in (0, 1]
   double time_step = 0;        ///< Δt [s] given explicitly; 0: the safety × stable estimate
