@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "geom/error.hpp"
 #include "pd/body_platens.hpp"
 #include "pd/contact_force.hpp"
+#include "pd/extensometer.hpp"
 #include "pd/platens.hpp"
 #include "pd/read_model.hpp"
 #include "pd/result_file.hpp"
@@ -252,6 +254,8 @@ void build(Run& r) {
   uo.max_steps = r.opt.max_steps;
   uo.stop_after_peak = r.opt.stop_after_peak;
   r.test = std::make_unique<UniaxialTest>(*r.sim, platens, uo);
+  // The middle-half strain of the experiment's LVDTs, on every history row (issue #18).
+  r.test->set_extensometer(std::make_shared<const Extensometer>(*r.sim, extensometer_options(r.model)));
   const double dt = r.sim->time_step();
   // Steps to reach the maximum strain: the half-cosine ramp lags a constant speed by t_r/2
   // (adr: load steps).
@@ -277,6 +281,7 @@ void append_row(History& h, const Measurement& m) {
   h.append({{"step", static_cast<double>(m.step)},
             {"t", m.time},
             {"strain", m.strain},
+            {"strain_extensometer", m.strain_extensometer},
             {"stress", m.stress},
             {"force_top", m.top_force},
             {"force_bottom", m.bottom_force},
@@ -592,6 +597,12 @@ CompressionSummary resume_compression(const std::string& checkpoint, const std::
   std::unique_ptr<ResultWriter> writer;
   if (r.root()) writer = ResultWriter::resume(output, checkpoint, creator);
   History history = d.history;
+  // A checkpoint written before the extensometer existed: its rows have no value (NaN).
+  const auto& names = history.columns;
+  if (history.rows() > 0 && std::find(names.begin(), names.end(), "strain_extensometer") == names.end()) {
+    const std::size_t c = history.column("strain_extensometer");
+    history.values[c].assign(history.rows(), std::numeric_limits<double>::quiet_NaN());
+  }
   const std::int64_t last_frame = d.frame_steps.empty() ? -1 : d.frame_steps.back();
   return drive(r, writer.get(), history, last_frame, loop_before, checkpoint_path(r.opt, output),
                progress);

@@ -44,6 +44,7 @@ Measurement UniaxialTest::measure(bool with_elastic_energy) const {
   m.step = s.step;
   m.time = s.time;
   m.strain = boundary_->approach(s.time) / boundary_->initial_height();
+  if (extensometer_) m.strain_extensometer = extensometer_->strain(sim_);
   m.top_force = r.top_force;
   m.bottom_force = r.bottom_force;
   m.stress = 0.5 * (r.top_force + r.bottom_force) / boundary_->area();

@@ -3,8 +3,10 @@
 /// Uniaxial compression run: steps, measurements and stopping rules (DESIGN.md §3.5, §3.6).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 
+#include "pd/extensometer.hpp"
 #include "pd/platens.hpp"
 #include "pd/simulation.hpp"
 
@@ -15,6 +17,9 @@ struct Measurement {
   std::uint64_t step = 0;
   double time = 0;            ///< [s]
   double strain = 0;          ///< platen approach / H₀ [-]
+  /// Extensometer strain over the middle half (extensometer.hpp), compression > 0 [-];
+  /// NaN without an extensometer (UniaxialTest::set_extensometer)
+  double strain_extensometer = std::numeric_limits<double>::quiet_NaN();
   double stress = 0;          ///< mean platen reaction / (π D²/4), compression > 0 [Pa]
   double top_force = 0;       ///< [N]
   double bottom_force = 0;    ///< [N]
@@ -83,10 +88,13 @@ class UniaxialTest {
   /// (peak) is kept. @throws geom::InputError as the constructor
   void set_options(const UniaxialOptions& options);
   LoadingBoundary& boundary() const { return *boundary_; }
+  /// Measures the extensometer strain too (Measurement::strain_extensometer); null: not.
+  void set_extensometer(std::shared_ptr<const Extensometer> extensometer) { extensometer_ = std::move(extensometer); }
 
  private:
   Simulation& sim_;
   std::shared_ptr<LoadingBoundary> boundary_;
+  std::shared_ptr<const Extensometer> extensometer_;
   // Tracks the peak and applies the stopping rules after a step or load step.
   bool stop_now(StopReason& reason, bool after_ramp);
 
