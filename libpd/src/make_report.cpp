@@ -1,6 +1,8 @@
 #include "pd/make_report.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 
@@ -49,6 +51,36 @@ void write_snapshot(const std::string& xmf, const std::string& h5_rel, std::size
   write_xdmf(xmf, d);
 }
 
+/// Young's moduli and the strain at the peak from the extensometer strain.
+struct ExtensometerCurve {
+  double youngs_modulus = std::numeric_limits<double>::quiet_NaN();  ///< window fit [Pa]
+  double tangent_modulus = std::numeric_limits<double>::quiet_NaN(); ///< tangent at 0.5 σ_c [Pa]
+  double strain_at_peak = std::numeric_limits<double>::quiet_NaN();  ///< [-]
+};
+
+/// The curve analysis of /history/strain_extensometer against the stress: NaN values for a
+/// result written before pdsolve measured it (no such column, or NaN rows from a restart of
+/// an older checkpoint), and for an extensometer curve whose window fit fails (e.g. a
+/// single strain in the window), which does not fail the platen analysis.
+ExtensometerCurve extensometer_analysis(const History& h, const std::vector<double>& stress, CurveOptions co) {
+  ExtensometerCurve out;
+  if (std::find(h.columns.begin(), h.columns.end(), "strain_extensometer") == h.columns.end()) return out;
+  const std::vector<double>& strain = h.at("strain_extensometer");
+  for (double e : strain)
+    if (!std::isfinite(e)) return out;
+  co.strain_name = "/history/strain_extensometer";
+  try {
+    const CurveAnalysis a = analyse_curve(strain, stress, co);
+    out.youngs_modulus = a.youngs_modulus;
+    out.tangent_modulus = a.tangent_modulus;
+    out.strain_at_peak = a.strain_at_peak;
+  } catch (const geom::InputError&) {
+    // Only the strain differs from the platen analysis, which succeeded: the extensometer's
+    // columns stay empty.
+  }
+  return out;
+}
+
 }  // namespace
 
 Report make_report(const std::vector<std::string>& results, const std::string& dir,
@@ -94,6 +126,13 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
       auto it = d.summary.numbers.find(key);
       if (it != d.summary.numbers.end()) row.extra.emplace_back(key, it->second);
     }
+    // Ē both ways (the 0.4–0.6 σ_c window fit, the tangent at 0.5 σ_c) from both strains
+    // (platen, extensometer), appended after the older columns, whose positions scripts read.
+    const ExtensometerCurve ext = extensometer_analysis(d.history, stress, co);
+    row.extra.insert(row.extra.end(), {{"youngs_modulus_tangent50_pa", a.tangent_modulus},
+                                       {"youngs_modulus_extensometer_pa", ext.youngs_modulus},
+                                       {"youngs_modulus_tangent50_extensometer_pa", ext.tangent_modulus},
+                                       {"strain_at_peak_extensometer", ext.strain_at_peak}});
     rep.rows.push_back(row);
     curves.push_back({label_of(row), strain, stress});
 

@@ -233,3 +233,62 @@ TEST(CurveAnalysis, TooFewRowsInTheWindowSuggestMoreOutput) {
                   }),
                   "same strain"));
 }
+
+// The tangent at 0.5 σ_c (the paper's "slope at 50 % of σ_c") against closed forms.
+
+TEST(CurveAnalysis, TangentAtHalfUcsOfAParabolaIsExact) {
+  // σ = E0 ε − k ε² rises to σ_c = E0²/(4k) at ε_p = E0/(2k). σ = σ_c/2 at
+  // ε₅₀ = ε_p (1 − 1/√2), where dσ/dε = E0 − 2k ε₅₀ = E0/√2. The quadratic fit through the
+  // 0.4–0.6 σ_c band reproduces a parabola up to round-off, so kRel holds; the band's
+  // straight-line fit Ē is a chord and differs by ≈ 0.4 % (checked > 0.1 %, so the two
+  // definitions are told apart).
+  const double E0 = 20e9, eps_p = 4e-3, k = E0 / (2 * eps_p), sc = E0 * E0 / (4 * k);
+  std::vector<double> eps, sig;
+  for (int r = 0; r <= 1000; ++r) {  // uneven rows: the fit must not rely on a regular grid
+    const double e = eps_p * (r + 0.3 * std::sin(1.7 * r) * (r > 0 && r < 1000)) / 1000.0;
+    eps.push_back(e);
+    sig.push_back(E0 * e - k * e * e);
+  }
+  for (int r = 1; r <= 50; ++r) {
+    eps.push_back(eps_p * (1 + 0.002 * r));
+    sig.push_back(sc * (1 - 0.01 * r));
+  }
+  const auto a = pd::analyse_curve(eps, sig);
+  EXPECT_NEAR(a.ucs, sc, 1e-6 * sc);  // the peak row is within a row of ε_p: σ off by O(h²)
+  EXPECT_NEAR(a.tangent_modulus, E0 / std::sqrt(2.0), kRel * E0);
+  EXPECT_NEAR(a.tangent_strain, eps_p * (1 - 1 / std::sqrt(2.0)), 1e-6 * eps_p);
+  EXPECT_GT(a.tangent_points, 3u);
+  EXPECT_GT(std::abs(a.youngs_modulus - a.tangent_modulus), 1e-3 * a.tangent_modulus);
+}
+
+TEST(CurveAnalysis, TangentIgnoresBeddingBelowItsWindow) {
+  // Bedding: a soft start (E_b = 4 GPa) to 0.2 σ_c, then E = 25 GPa to the peak. The tangent
+  // window 0.4–0.6 σ_c lies on the straight part: tangent and Ē are 25 GPa exactly, though
+  // the secant from the origin is much lower.
+  const double Eb = 4e9, E = 25e9, sc = 60e6, e_b = 0.2 * sc / Eb;
+  std::vector<double> eps, sig;
+  const double e_p = e_b + 0.8 * sc / E;
+  for (int r = 0; r <= 600; ++r) {
+    const double e = e_p * r / 600.0;
+    eps.push_back(e);
+    sig.push_back(e <= e_b ? Eb * e : 0.2 * sc + E * (e - e_b));
+  }
+  for (int r = 1; r <= 20; ++r) {
+    eps.push_back(e_p * (1 + 0.01 * r));
+    sig.push_back(sc * (1 - 0.02 * r));
+  }
+  const auto a = pd::analyse_curve(eps, sig);
+  EXPECT_NEAR(a.tangent_modulus, E, kRel * E);
+  EXPECT_NEAR(a.youngs_modulus, E, kRel * E);
+  EXPECT_NEAR(a.tangent_strain, e_b + 0.3 * sc / E, kRel * e_p);
+}
+
+TEST(CurveAnalysis, TangentIsNaNWithFewerThanThreeRowsInItsWindow) {
+  // Two rows in 0.4–0.6 σ_c: Ē (a line) exists, a quadratic does not.
+  const std::vector<double> eps = {0, 1e-4, 2.2e-4, 2.8e-4, 5e-4, 6e-4}, sig = {0, 20e6, 44e6, 56e6, 100e6, 80e6};
+  const auto a = pd::analyse_curve(eps, sig);
+  EXPECT_EQ(a.fit_points, 2u);
+  EXPECT_EQ(a.tangent_points, 2u);
+  EXPECT_TRUE(std::isnan(a.tangent_modulus));
+  EXPECT_NEAR(a.youngs_modulus, 12e6 / 0.6e-4, kRel * 2e11);
+}

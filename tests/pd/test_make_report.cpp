@@ -2,6 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "geom/error.hpp"
 #include "pd/make_report.hpp"
@@ -14,8 +18,10 @@ namespace fs = std::filesystem;
 namespace {
 
 /// A result file with a synthetic curve: σ = E ε up to the UCS, then a linear drop to 60 %.
+/// ext > 0: also /history/strain_extensometer = ext · ε (the middle half strained ext times as
+/// much as the whole); 0: none, as in a file written before pdsolve measured it.
 void synthetic_result(const std::string& path, double E, double ucs, const std::string& scheme,
-                      double fraction, bool nan = false) {
+                      double fraction, bool nan = false, double ext = 0) {
   pd::Model m;
   m.info.stage = pd::Stage::sample;
   m.materials = {pd::default_material("rock")};
@@ -42,7 +48,9 @@ void synthetic_result(const std::string& path, double E, double ucs, const std::
     double eps = eps_peak * k / 100.0;
     double sig = k <= 100 ? E * eps : ucs * (1.0 - 0.4 * (k - 100) / 50.0);
     if (nan && k == 42) sig = std::nan("");
-    h.append({{"t", 1e-3 * k}, {"strain", eps}, {"stress", sig}});
+    std::vector<std::pair<std::string, double>> row = {{"t", 1e-3 * k}, {"strain", eps}, {"stress", sig}};
+    if (ext > 0) row.emplace_back("strain_extensometer", ext * eps);
+    h.append(row);
     if (k % 50 == 0) {
       pd::Frame f;
       f.step = k;
@@ -95,4 +103,68 @@ TEST(MakeReport, NamesTheFileWithNaNs) {
     EXPECT_NE(msg.find("bad.h5"), std::string::npos) << msg;
     EXPECT_NE(msg.find("NaN"), std::string::npos) << msg;
   }
+}
+
+namespace {
+
+/// The cells of line `line` (0: the header) of a CSV without quoted cells.
+std::vector<std::string> csv_line(const fs::path& path, int line) {
+  std::ifstream in(path);
+  std::string text;
+  for (int k = 0; k <= line; ++k) std::getline(in, text);
+  std::vector<std::string> cells;
+  std::stringstream ss(text);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  if (!text.empty() && text.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+double extra_of(const pd::ResultRow& r, const std::string& name) {
+  for (const auto& [k, v] : r.extra)
+    if (k == name) return v;
+  return -1;  // absent: no test value is negative
+}
+
+}  // namespace
+
+// Ē both ways (window fit, tangent at 0.5 σ_c) from both strains. The synthetic middle half
+// strains 0.8× as much as the platen strain says (bedding outside it), so its moduli are
+// E/0.8 = 1.25 E; the curve is straight, so the tangent equals the window fit. A result
+// without /history/strain_extensometer (an older pdsolve) gets empty extensometer cells.
+TEST(MakeReport, ReportsModuliFromPlatenAndExtensometerStrain) {
+  auto dir = test::scratch_dir("make_report_extensometer");
+  synthetic_result((dir / "new.h5").string(), 20e9, 60e6, "bonds", 0.05, false, 0.8);
+  synthetic_result((dir / "old.h5").string(), 20e9, 60e6, "bonds", 0.05);
+  pd::ReportOptions opt;
+  opt.plots = false;
+  const auto rep = pd::make_report({(dir / "new.h5").string(), (dir / "old.h5").string()},
+                                   (dir / "report").string(), opt);
+  ASSERT_EQ(rep.rows.size(), 2u);
+  const pd::ResultRow& n = rep.rows[0];
+  EXPECT_NEAR(n.youngs_modulus, 20e9, 20e9 * 1e-9);
+  EXPECT_NEAR(extra_of(n, "youngs_modulus_tangent50_pa"), 20e9, 20e9 * 1e-9);
+  EXPECT_NEAR(extra_of(n, "youngs_modulus_extensometer_pa"), 25e9, 25e9 * 1e-9);
+  EXPECT_NEAR(extra_of(n, "youngs_modulus_tangent50_extensometer_pa"), 25e9, 25e9 * 1e-9);
+  EXPECT_NEAR(extra_of(n, "strain_at_peak_extensometer"), 0.8 * 60e6 / 20e9, 1e-15);
+  const pd::ResultRow& o = rep.rows[1];
+  EXPECT_NEAR(extra_of(o, "youngs_modulus_tangent50_pa"), 20e9, 20e9 * 1e-9);  // platen strain only
+  EXPECT_TRUE(std::isnan(extra_of(o, "youngs_modulus_extensometer_pa")));
+  EXPECT_TRUE(std::isnan(extra_of(o, "youngs_modulus_tangent50_extensometer_pa")));
+  EXPECT_TRUE(std::isnan(extra_of(o, "strain_at_peak_extensometer")));
+
+  // summary.csv: the first six columns where the pipelines read them, the new ones appended,
+  // the old file's extensometer cells empty.
+  const fs::path csv = dir / "report" / "summary.csv";
+  const std::vector<std::string> head = csv_line(csv, 0);
+  ASSERT_GE(head.size(), 10u);
+  EXPECT_EQ(head[3], "ucs_pa");
+  EXPECT_EQ(head[4], "youngs_modulus_pa");
+  EXPECT_EQ(head[5], "strain_at_peak");
+  const std::vector<std::string> last = {"youngs_modulus_tangent50_pa", "youngs_modulus_extensometer_pa",
+                                         "youngs_modulus_tangent50_extensometer_pa", "strain_at_peak_extensometer"};
+  for (std::size_t k = 0; k < last.size(); ++k) EXPECT_EQ(head[head.size() - last.size() + k], last[k]);
+  const std::vector<std::string> old_row = csv_line(csv, 2);
+  ASSERT_EQ(old_row.size(), head.size());
+  for (std::size_t k = head.size() - 3; k < head.size(); ++k) EXPECT_EQ(old_row[k], "") << head[k];
+  EXPECT_NE(csv_line(csv, 1)[head.size() - 3], "");
 }
