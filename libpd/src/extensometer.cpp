@@ -122,7 +122,9 @@ std::array<double, 2> Extensometer::displacement_sums(const Simulation& sim) con
 
 double Extensometer::strain(const Simulation& sim) const {
   const std::array<double, 2> sum = displacement_sums(sim);
-  return -(sum[1] / volume_[1] - sum[0] / volume_[0]) / gauge_length_;
+  // (ū_bottom − ū_top)/L rather than −(ū_top − ū_bottom)/L: the same number (IEEE negation
+  // is exact), but +0 rather than −0 in the unloaded first row.
+  return (sum[0] / volume_[0] - sum[1] / volume_[1]) / gauge_length_;
 }
 
 }  // namespace pd

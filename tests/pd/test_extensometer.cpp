@@ -61,6 +61,7 @@ TEST(Extensometer, HomogeneousStrainOfALatticeCylinderIsExact) {
     EXPECT_EQ(ext.band_points(0), points_at(m, c.layer_lo) * (two_layers ? 2 : 1));
     EXPECT_EQ(ext.band_points(1), points_at(m, c.layer_hi) * (two_layers ? 2 : 1));
     EXPECT_EQ(ext.strain(sim), 0.0);  // u = 0
+    EXPECT_FALSE(std::signbit(ext.strain(sim)));  // +0, not −0, in an unloaded first row
     for (double eps : {1e-3, -2e-4, 3e-6}) {
       sim.set_displacement(homogeneous_u(m, eps, 0.2, 7e-5));
       EXPECT_NEAR(ext.strain(sim), eps, 1e-9 * std::abs(eps)) << "H = " << c.H << ", ε = " << eps;
