@@ -156,10 +156,14 @@ PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
     out.surface[p] = 1;
     for (int k = 0; k < 3; ++k) out.normal[3 * p + k] += s * nn[k];
   }
+  // A cell whose boundary facets face opposite ways (a sliver with two of them: their cross
+  // products cancel) has no mean direction: its normal stays zero, "no direction", as
+  // pdsolve reads it. Divided by the zero length it was NaN (a cut rock piece of a quickstart-
+  // like sample, found by CementSample.SameSeedSameSampleAnyThreads: NaN ≠ NaN).
   for (std::size_t p = 0; p < np; ++p) {
     if (!out.surface[p]) continue;
     const double len = tri::norm(&out.normal[3 * p]);
-    for (int k = 0; k < 3; ++k) out.normal[3 * p + k] /= len;
+    for (int k = 0; k < 3; ++k) out.normal[3 * p + k] = len > 0 ? out.normal[3 * p + k] / len : 0.0;
   }
   // Where the input surface is concave, Mesh_3's boundary facets (chords) bulge outside it by
   // up to facet_distance, and the insphere centre of a flat boundary tetrahedron can lie in
