@@ -11,10 +11,10 @@
 
 #include "geom/enclosed_volume.hpp"
 #include "geom/error.hpp"
-#include "geom/lattice_volume.hpp"
 #include "geom/surface_query.hpp"
 #include "geom/truncate.hpp"
 #include "geom/validate_surface.hpp"
+#include "pd/bed_profile.hpp"
 #include "pd/particles_from_surfaces.hpp"
 #include "pd/thin_close_points.hpp"
 
@@ -120,6 +120,33 @@ std::size_t clip_above(geom::PointSample& s, double ztop) {
   return removed;
 }
 
+// The sample's bottom z0: uniform over the dense interior of the bed over the sample's disc
+// (dense_interior: one d̄ above the bed's lower edge — the floor for a poured bed — and one d̄
+// below its top, from the rock fraction by height on a lattice of d̄/20, measured from the
+// rocks' lowest point zlo) when that interior holds the height H; else centred on the
+// interior, within the bed, and summary.window_in_dense false. The old rule (uniform between
+// the floor and V_rock / (π D_mould²/4 · φ_central)) ignored where the bed is loose
+// (docs/cement.md, "Cut window").
+double place_window(const std::vector<geom::Mesh>& rocks, const geom::SampleCylinder& cyl, double floor, double zlo,
+                    double zhi, double mean_size, std::mt19937_64& rng, CementSummary& sum) {
+  const double h = mean_size / 20;
+  ProfileGrid grid;
+  grid.cx = cyl.cx, grid.cy = cyl.cy, grid.radius = cyl.radius;
+  grid.bottom = zlo, grid.top = zhi;
+  grid.dr = cyl.radius, grid.dz = h;
+  const DenseInterior d = dense_interior(bed_profile(rocks, grid, h).by_height(), zlo, h, mean_size);
+  sum.packing_height = d.surface - floor;
+  sum.bed_base = d.base, sum.bed_surface = d.surface;
+  sum.dense_bottom = d.bottom, sum.dense_top = d.top, sum.bed_plateau = d.plateau;
+  if (cyl.height > d.surface - d.base)
+    throw InputError("sample height " + metres(cyl.height) + " exceeds the packing's " + metres(d.surface - d.base) +
+                     ": lower --height or pack more particles");
+  const double lo = d.bottom, hi = d.top - cyl.height;
+  sum.window_in_dense = hi >= lo;
+  if (sum.window_in_dense) return lo + u01(rng) * (hi - lo);
+  return std::clamp(0.5 * (d.bottom + d.top - cyl.height), d.base, d.surface - cyl.height);
+}
+
 }  // namespace
 
 Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSummary* summary) {
@@ -183,29 +210,20 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   std::mt19937_64 rng(mix(mix(opt.seed) + 0x73616d70));  // "samp"
   cyl.phase = 2 * std::numbers::pi / cyl.segments * u01(rng);
   if (opt.truncate) {
-    // Filled height: the rocks' volume at the packing's rock fraction (central region).
-    double phi = in.packing ? in.packing->rock_fraction : 0.0;
-    if (!(phi > 0)) {
-      geom::SampleCylinder mid;
-      mid.cx = cx, mid.cy = cy, mid.radius = 0.5 * mould;
-      mid.z0 = zlo + 0.25 * (zhi - zlo), mid.height = 0.5 * (zhi - zlo);
-      phi = geom::lattice_volume(in.bodies.surface, mid, 1e-3).fraction();
-    }
-    sum.packing_height = V / (0.25 * std::numbers::pi * mould * mould * phi);
     if (opt.diameter > mould * (1 + 1e-9))
       throw InputError("sample diameter " + metres(opt.diameter) + " exceeds the packing's " + metres(mould) +
                        ": lower --diameter to at most the mould diameter");
-    if (opt.height > sum.packing_height)
-      throw InputError("sample height " + metres(opt.height) + " exceeds the packing's " +
-                       metres(sum.packing_height) + ": lower --height or pack more particles");
     cyl.radius = 0.5 * opt.diameter;
     cyl.height = opt.height;
-    cyl.z0 = floor + u01(rng) * (sum.packing_height - opt.height);
-    const double room = 0.5 * (mould - opt.diameter);
-    if (room > 1e-6) {
-      const double r = room * std::sqrt(u01(rng)), th = 2 * std::numbers::pi * u01(rng);
-      cyl.cx += r * std::cos(th), cyl.cy += r * std::sin(th);
-    }
+    double mean_size = 0;
+    for (double v : rock_volume) mean_size += std::cbrt(6 * v / std::numbers::pi);
+    mean_size /= static_cast<double>(B);
+    sum.mean_size = mean_size;
+    sum.mould_diameter = mould;
+    // On the mould's axis, where the bed is densest (the layer along a wall, or along the free
+    // side of a bed held off the wall, is loose over about d̄); along it, inside the bed's dense
+    // interior over the sample's own disc (place_window; docs/cement.md, "Cut window").
+    cyl.z0 = place_window(in.bodies.surface, cyl, floor, zlo, zhi, mean_size, rng, sum);
   } else {
     cyl.radius = 0.5 * mould;
     cyl.z0 = zlo;

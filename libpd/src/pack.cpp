@@ -8,6 +8,7 @@
 
 #include "geom/error.hpp"
 #include "pack_detail.hpp"
+#include "pd/bed_profile.hpp"
 #include "pd/pack_fraction.hpp"
 #include "pd/pack_overlap.hpp"
 #include "pd/pack_placement.hpp"
@@ -207,6 +208,17 @@ Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
     report->region_bottom = region.bottom;
     report->region_top = region.top;
     report->coordination_number = end.coordination_number;
+    // Where the bed is loose: the wall's layer (r within ~d̄/2 of the wall), the floor's and
+    // the rough top (docs/pack.md §5).
+    ProfileGrid grid;
+    grid.radius = 0.5 * opt.mould_diameter;
+    grid.bottom = st.mould.floor_z, grid.top = top_of(out.bodies.surface);
+    grid.dr = grid.dz = 0.5 * st.mean_size;
+    const BedProfile profile = bed_profile(out.bodies.surface, grid, st.mean_size / 20);
+    const int iz0 = static_cast<int>(std::floor((region.bottom - grid.bottom) / grid.dz));
+    const int iz1 = static_cast<int>(std::ceil((region.top - grid.bottom) / grid.dz));
+    report->fraction_by_radius = profile.by_radius(iz0, iz1);
+    report->fraction_by_height = profile.by_height();
     report->max_penetration = overlap.max_penetration / st.mean_size;
     report->max_mould_penetration = overlap.max_mould_penetration / st.mean_size;
     report->contact_searches = end.searches;

@@ -31,7 +31,11 @@ expect 2 "" -- missing.h5 --scheme bonds
 
 "$bin" "$packing" -o s.h5 --scheme bonds --cement-fraction 0.05 --height 0.04 --spacing 0.005 \
   --platens rigid --threads 2 2>run.txt || fail "cement --scheme bonds exited $? ($(cat run.txt))"
-grep -q "fractions: cement 0.05" run.txt || fail "cement did not report the 5 % it made: $(cat run.txt)"
+# The 5 % within ±0.5 % absolute (the tolerance, as CementSample's checks).
+made="$(sed -n 's/.*fractions: cement \([0-9.]*\).*/\1/p' run.txt)"
+awk -v f="$made" 'BEGIN { exit !(f != "" && f - 0.05 <= 0.005 && 0.05 - f <= 0.005) }' ||
+  fail "cement did not report the 5 % it made: $(cat run.txt)"
+grep -q "rock [0-9.]*, void" run.txt || fail "cement did not report the sample's rock fraction: $(cat run.txt)"
 "$bin" "$packing" -o n.h5 --scheme none -q || fail "cement --scheme none exited $?"
 if command -v h5dump >/dev/null; then
   grep -q '"sample"' <(h5dump -a /stage s.h5) || fail "s.h5 stage is not sample"

@@ -18,6 +18,7 @@
 #include "geom/lattice_volume.hpp"
 #include "geom/surface_query.hpp"
 #include "geom/truncate.hpp"
+#include "pd/bed_profile.hpp"
 #include "pd/cement_sample.hpp"
 #include "test_cement_packing.hpp"
 #include "test_support.hpp"
@@ -153,6 +154,41 @@ TEST(CementPacking, FixtureIsPaperSized) {
   const double phi = geom::lattice_volume(m.bodies.surface, mid, 1e-3).fraction();
   ::testing::Test::RecordProperty("central_rock_fraction", std::to_string(phi));
   EXPECT_NEAR(phi, 0.46, 0.03);
+}
+
+// The cut window lies in the bed's dense interior over the sample's disc: one mean rock size
+// above the bed's lower edge and one below its top (docs/cement.md, "Cut window"). And that
+// interior is denser than the ends: the fixture's bed, cut at the floor or at its top, holds
+// less rock over H than the window cement chose (the loose layers the old rule, uniform up
+// to V/(A φ), let into the sample).
+TEST(CementSample, CutWindowInsideTheDenseInterior) {
+  const auto o = options("bonds", 0.05);
+  pd::CementSummary s;
+  const pd::Model m = pd::cement_sample(packing(), o, &s);
+  ASSERT_TRUE(m.sample);
+  EXPECT_TRUE(s.window_in_dense);
+  EXPECT_GT(s.mean_size, 0.014);  // rockgen's 14–20 mm
+  EXPECT_LT(s.mean_size, 0.020);
+  EXPECT_NEAR(s.dense_bottom, s.bed_base + s.mean_size, 1e-12);
+  EXPECT_NEAR(s.dense_top, s.bed_surface - s.mean_size, 1e-12);
+  EXPECT_GE(s.sample_z0, s.dense_bottom);
+  EXPECT_LE(s.sample_z0 + o.height, s.dense_top);
+  EXPECT_NEAR(m.sample->center[2], s.sample_z0 + 0.5 * o.height, 1e-12);
+  // The rock fraction over a window of height H, from the same profile cement uses.
+  pd::ProfileGrid g;
+  g.radius = 0.5 * o.diameter, g.dr = g.radius;
+  g.bottom = s.bed_base - 0.01, g.top = s.bed_surface + 0.01, g.dz = 0.001;
+  const pd::BedProfile p = pd::bed_profile(packing().bodies.surface, g, 0.001);
+  const auto window = [&](double z0) {
+    const int k0 = static_cast<int>(std::lround((z0 - g.bottom) / g.dz));
+    return p.fraction(-1, k0, k0 + static_cast<int>(std::lround(o.height / g.dz)));
+  };
+  const double chosen = window(s.sample_z0), at_floor = window(s.bed_base), at_top = window(s.bed_surface - o.height);
+  ::testing::Test::RecordProperty("window_fraction", std::to_string(chosen));
+  EXPECT_GT(chosen, at_floor);
+  EXPECT_GT(chosen, at_top);
+  // The profile's window agrees with the exact volumes of the cut rocks (lattice at 1 mm: ~1 %).
+  EXPECT_NEAR(chosen, m.sample->rock_fraction, 0.01);
 }
 
 // Scheme 1 at 10 %: the checks, and cement only inside the bond cylinders.
@@ -331,6 +367,9 @@ TEST(CementSample, WholeRocksEndAtTheGridLayersToo) {
   std::size_t clipped = 0;
   for (const double height : {0.0412, 0.0418}) {
     auto o = options("bonds", 0.1);
+    // Seed 1 cuts where whole rocks reach past the end layers (23 and 45 points at these
+    // heights) since cement cuts in the bed's dense interior; seed 3's window has none there.
+    o.seed = 1;
     o.height = height;
     o.cement_method = o.rock_method = "lattice";
     pd::CementSummary s;

@@ -11,6 +11,30 @@
 #include "pd/read_model.hpp"
 #include "pd/write_model.hpp"
 
+namespace {
+
+// Warnings (also under --quiet): a sample cut partly from a loose layer, or whose rock fraction
+// is outside the paper's (its samples hold 48-52 % rock: docs/cement.md, "Cut window").
+void warn_fractions(const pd::CementSummary& s, const pd::CementSampleOptions& opt) {
+  if (!opt.truncate) return;
+  if (!s.window_in_dense)
+    std::fprintf(stderr,
+                 "cement: warning: the bed's dense interior (z %.4g..%.4g m) is shorter than the sample's %.4g m: the "
+                 "sample includes the loose layer at the bed's bottom or top; pack more particles\n",
+                 s.dense_bottom, s.dense_top, opt.height);
+  if (s.rock_fraction >= 0.48 && s.rock_fraction <= 0.52) return;
+  const bool wall = s.rock_fraction < 0.48 && opt.diameter > s.mould_diameter - 2 * s.mean_size * (1 - 1e-9);
+  std::fprintf(stderr,
+               "cement: warning: the sample's rock fraction %.4f is outside the paper's 0.50 +- 0.02 (the bed's dense "
+               "interior over the sample's disc: %.3f)%s\n",
+               s.rock_fraction, s.bed_plateau,
+               wall ? "; the sample reaches into the loose layer along the mould's wall: pack in a mould at least "
+                      "D + 2 d wide (d the mean rock size), e.g. pipelines/Makefile's PACK_MOULD"
+                    : "");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"cement: cut a test sample from a packing, cement it (paper §4.3 schemes) and add loading platens",
                "cement"};
@@ -121,17 +145,21 @@ int main(int argc, char** argv) {
         geom::write_stl(out.bodies.surface[b], stl_dir + "/" + name + ".stl", "pdcgm cement body " + name);
       }
     }
-    if (common.quiet) return;
+    if (common.quiet) {
+      if (opt.scheme != "none") warn_fractions(s, opt);
+      return;
+    }
     const auto& g = s.geometry;
     std::fprintf(stderr, "cement: %s: %zu points, %zu bodies, D = %.4g m, H0 = %.4g m, platens %s\n", output.c_str(),
                  out.points.size(), out.bodies.size(), out.sample->diameter, out.sample->height,
                  out.sample->platen_mode.c_str());
     if (opt.scheme == "none") return;
     std::fprintf(stderr,
-                 "cement: sample z0 = %.4g m (packing filled height %.4g m); rocks: %d in, %d inside, %d cut "
-                 "(%d pieces), %d dropped; %zu rock points\n",
-                 s.sample_z0, s.packing_height, s.rocks_in, s.rocks_inside, s.rocks_cut, s.rock_pieces,
-                 s.rocks_dropped, s.rock_points);
+                 "cement: sample z0 = %.4g m (bed over the sample's disc: top %.4g m above the floor, dense interior "
+                 "z %.4g..%.4g m at rock fraction %.3f, d = %.3g mm); rocks: %d in, %d inside, %d cut (%d pieces), "
+                 "%d dropped; %zu rock points\n",
+                 s.sample_z0, s.packing_height, s.dense_bottom, s.dense_top, s.bed_plateau, 1e3 * s.mean_size,
+                 s.rocks_in, s.rocks_inside, s.rocks_cut, s.rock_pieces, s.rocks_dropped, s.rock_points);
     int kept = 0;
     for (auto k : g.bond_kept) kept += k;
     std::fprintf(stderr,
@@ -146,5 +174,6 @@ int main(int argc, char** argv) {
                  "%.1f s truncation, %.1f s cement (%.1f s Booleans), %.1f s points\n",
                  s.cement_fraction, g.target_fraction, g.lattice_fraction, s.rock_fraction, s.void_fraction,
                  s.seconds_truncate, s.seconds_cement, g.seconds_booleans, s.seconds_points);
+    warn_fractions(s, opt);
   });
 }

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "geom/error.hpp"
@@ -105,10 +106,31 @@ int main(int argc, char** argv) {
                   r.region_radius * 1e3, r.region_bottom * 1e3, r.region_top * 1e3, r.coordination_number,
                   r.height * 1e3, 100 * r.max_penetration, r.mean_size * 1e3);
     bar.finish(line);
+    if (!common.quiet) {
+      // Where the bed is loose (docs/pack.md §5): the wall's, floor's and top's layers.
+      const auto row = [](const std::vector<double>& v) {
+        std::string out;
+        char cell[16];
+        for (double f : v) std::snprintf(cell, sizeof cell, " %.3f", f), out += cell;
+        return out;
+      };
+      std::fprintf(stderr, "pack: rock fraction by radius (annuli of d/2 from the axis to the wall, central heights):%s\n",
+                   row(r.fraction_by_radius).c_str());
+      std::fprintf(stderr, "pack: rock fraction by height (slabs of d/2 from the floor, the mould's cross-section):%s\n",
+                   row(r.fraction_by_height).c_str());
+    }
     if (!r.converged)
       std::fprintf(stderr, "pack: warning: not at rest after %.3g s (kinetic %.2e > %.1e or unbalanced %.3f > %.3f); "
                    "raise --max-time\n", r.time, r.kinetic_ratio, opt.kinetic_tolerance, r.unbalanced,
                    opt.unbalanced_tolerance);
+    // The paper's samples hold 48-52 % rock (Mohajerani et al. 2022, §4.1).
+    if (r.rock_fraction < 0.48 || r.rock_fraction > 0.52)
+      std::fprintf(stderr, "pack: warning: the central rock fraction %.4f is outside the paper's 0.50 +- 0.02%s\n",
+                   r.rock_fraction,
+                   r.region_radius < 2 * r.mean_size
+                       ? " (the central region is narrower than 4 particle sizes: a few particles move it by "
+                         "hundredths; a wider mould measures it better)"
+                       : "");
     if (std::isnan(r.rock_fraction))
       std::fprintf(stderr, "pack: warning: the central region (one particle size from the wall, floor and top) is "
                    "empty; no rock fraction (more particles or a wider mould)\n");

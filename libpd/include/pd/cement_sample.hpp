@@ -53,7 +53,19 @@ struct CementSummary {
   int rocks_cut = 0;             ///< cut by the cylinder (re-discretised)
   int rocks_dropped = 0;         ///< outside, or only slivers inside
   int rock_pieces = 0;           ///< bodies made from cut rocks
-  double packing_height = 0;     ///< filled height of the packing [m] (see cement_sample)
+  /// Height of the bed's top over the floor, over the sample's disc [m]: where its rock
+  /// fraction by height, smoothed over d̄, falls below half its plateau (bed_profile.hpp).
+  double packing_height = 0;
+  /// The bed over the sample's disc: its lower and upper edges (half the plateau) [m].
+  double bed_base = 0, bed_surface = 0;
+  double mean_size = 0;          ///< d̄: mean volume-equivalent diameter of the rocks [m]
+  double mould_diameter = 0;     ///< the packing's mould, or the rocks' extent [m]
+  /// The dense interior over the sample's disc (dense_interior): floor + d̄ … top − d̄ [m],
+  /// and its median rock fraction by height.
+  double dense_bottom = 0, dense_top = 0, bed_plateau = 0;
+  /// Whether the sample lies inside that interior; false: the bed is shorter than H + 2 d̄ and
+  /// the sample includes loose floor or top layers (pack more particles).
+  bool window_in_dense = true;
   double sample_z0 = 0;          ///< bottom of the sample [m]
   int cement_bodies = 0;
   /// Cement bodies too small or thin for `spacing` (no tetrahedron), discretised at a finer
@@ -82,11 +94,11 @@ struct CementSummary {
 
 /// Builds a sample from a packing:
 ///
-/// 1. truncation (unless !truncate): a D × H cylinder at a seeded random height within the
-///    packing's filled height — V_rock / (π D_mould²/4 · φ), φ the packing's rock fraction
-///    (/packing/rock_fraction, or measured by a lattice over the middle half of its height) —
-///    centred on the mould axis when D equals the mould diameter, else at a random place
-///    inside it. The mould is pack's: /packing/mould_diameter about the z axis (x = y = 0),
+/// 1. truncation (unless !truncate): a D × H cylinder on the mould's axis at a seeded random
+///    height inside the bed's dense interior over the sample's disc (one mean rock size d̄
+///    above the bed's lower edge, one below its top, from the rock fraction by height:
+///    bed_profile.hpp), or centred on that interior when the bed is too short
+///    (window_in_dense false). The mould is pack's: /packing/mould_diameter about the z axis (x = y = 0),
 ///    floor at /packing/mould_floor_z; without them, the vertical axis through the points'
 ///    volume centroid and the rocks' largest radial extent. Rocks wholly inside keep their points; rocks cut by the cylinder keep their
 ///    inside part (exact intersection; cut faces on the cylinder) and are re-discretised as

@@ -120,6 +120,11 @@ struct PackReport {
   double region_bottom = 0;      ///< … and region_bottom ≤ z ≤ region_top [m]
   double region_top = 0;
   double coordination_number = 0;  ///< mean particle–particle contacts per particle
+  /// Rock fraction by radius: annuli of d̄/2 from the axis out to the wall, over the central
+  /// region's heights (the last annulus may be narrower), and by height: slabs of d̄/2 from the
+  /// floor up to the highest surface point, over the mould's cross-section (bed_profile.hpp, lattice
+  /// d̄/20). NaN where a bin is empty.
+  std::vector<double> fraction_by_radius, fraction_by_height;
   /// Largest depth of a surface vertex of one particle inside another, over d̄ [-].
   double max_penetration = 0;
   /// Largest distance of a surface vertex outside the mould (beyond the wall or below the
