@@ -39,8 +39,9 @@ SCHEDULER ?= local
 RANKS   ?= 1
 MPIRUN  ?= mpirun
 
-# --- particles (DESIGN.md §4: 70 particles of 14–20 mm) -----------------------------------
-ROCKS         ?= 70
+# --- particles (DESIGN.md §4: particles of 14–20 mm; the paper packs 70, we pack more in a
+# wider mould and cut the sample from the dense interior: docs/pipelines.md) ---------------
+ROCKS         ?= 100
 ROCK_SIZE     ?= 0.014:0.020
 # Lattice points at δ = 3h: the LPS is validated there and tet points cost ≈ 300× more per
 # sample (docs/performance.md). Rocks and cement share the spacing so the sample is uniform.
@@ -49,11 +50,21 @@ HORIZON       ?= 0.01
 ROCK_METHOD   ?= lattice
 ROCK_SPACING  ?= $(SPACING)
 
-# --- packing (paper §4.1: 70 particles in a mould of D 50 mm, μ 0.5) ----------------------
+# --- packing (paper §4.1: μ 0.5, an isotropic body force |f| = ρg) --------------------------
+# The paper's 70 particles in a mould as wide as the sample give samples of 0.32 rock: the
+# wall's loose layer fills most of a 50 mm cross-section of 17 mm rocks. 100 particles pulled
+# towards the axis of a mould 1.5 × D wide form a column ≈ 190 mm tall held off the floor (its
+# rocks barely touch the wall), and cement cuts the sample from its dense interior: 0.509–0.521 rock
+# over seeds 1–3 (docs/pipelines.md, docs/cement.md "Cut window").
 PACK_COUNT    ?= $(ROCKS)
-PACK_MOULD    ?= 0.05
+PACK_MOULD    ?= 0.075
 PACK_FRICTION ?= 0.5
 PACK_MODEL    ?= rigid
+PACK_BODY_FORCE ?= isotropic
+# Contact balls' spacing on the rocks [m]; 0: pack's default, the particles' surface-point
+# spacing (3.3 mm here, 0.19 d̄). The packing's density depends on it: the smoke's 2 mm points
+# on 8.8 mm rocks (0.23 d̄) packed to 0.47 rock, at 0.19 d̄ to 0.50–0.52 (docs/pipelines.md).
+PACK_BALL_SPACING ?= 0
 
 # --- samples (paper §4.3: D 50 × H 100 mm cut from the packing) ---------------------------
 DIAMETER      ?= 0.05
@@ -95,7 +106,7 @@ SOLVE_FLAGS   ?=
 MEASURED      ?= $(ROOT)/data/experiments/paper_measured.csv
 
 # --- smoke: the whole chain, half size and coarse (≤ 5 min on 2 cores) ---------------------
-SMOKE_VARS ?= ROCKS=40 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MOULD=0.025 \
+SMOKE_VARS ?= ROCKS=70 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MOULD=0.0375 PACK_BALL_SPACING=0.00165 \
               DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=2 QUICK_SAMPLES="bonds/0.1 clogs/0.165 clogs-defects/0.265"
 
 T := --threads $(THREADS)
@@ -165,7 +176,7 @@ $(OUT)/particles/particles.h5: $(OUT)/particles/rocks/rocks.csv
 $(OUT)/packings/seed%/packing.h5: $(OUT)/particles/particles.h5
 	@mkdir -p $(@D)
 	$(BIN)/pack $< -o $@ --count $(PACK_COUNT) --mould-diameter $(PACK_MOULD) \
-	  --friction $(PACK_FRICTION) --model $(PACK_MODEL) --seed $* $(T) -q
+	  --friction $(PACK_FRICTION) --model $(PACK_MODEL) --body-force $(PACK_BODY_FORCE) --ball-spacing $(PACK_BALL_SPACING) --seed $* $(T) -q
 
 # A sample SCHEME/FRACTION/seedK is cut from packing K with cement seed K.
 $(OUT)/samples/%/sample.h5: $(OUT)/packings/$$(call stem_word,$$*,3)/packing.h5

@@ -30,3 +30,19 @@ check_summary() {
         print "FAIL: " $1 ": UCS " u " Pa below " ucs_min " Pa: does the platen reach the skeleton?"; bad = 1 } }
     END { exit bad }' "$rep/summary.csv" || failures=$((failures + 1))
 }
+
+# check_rock_fraction SAMPLES_DIR LO HI: every SAMPLES_DIR/*/*/seed*/sample.h5 holds rock
+# between LO and HI by volume (/sample@rock_fraction, cement's exact volumes of the cut rocks),
+# and there is at least one.
+check_rock_fraction() {
+  local dir="$1" lo="$2" hi="$3" n=0 f phi
+  for f in "$dir"/*/*/seed*/sample.h5; do
+    [ -f "$f" ] || continue
+    n=$((n + 1))
+    phi="$(h5dump -a /sample/rock_fraction "$f" 2>/dev/null | sed -n 's/.*(0): *//p')"
+    echo "rock fraction ${f#"$dir"/}: ${phi:-missing}"
+    awk -v p="$phi" -v lo="$lo" -v hi="$hi" 'BEGIN { exit !(p != "" && p + 0 >= lo + 0 && p + 0 <= hi + 0) }' ||
+      fail "${f#"$dir"/}: rock fraction ${phi:-missing} outside $lo..$hi (the paper's samples: 0.48-0.52; docs/cement.md, \"Cut window\")"
+  done
+  [ "$n" -gt 0 ] || fail "no sample.h5 under $dir"
+}

@@ -13,6 +13,9 @@ check_report() { check_summary "$1/smoke/quickstart/report"; }
 make -C "$root/pipelines" smoke OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 > "$work/local.log" 2>&1 ||
   fail "make smoke exited $?: $(tail -5 "$work/local.log")"
 check_report "$work/local"
+# The smoke's rocks (7-10 mm) reach the paper's band too once the contact balls are as fine
+# relative to them as the quickstart's (PACK_BALL_SPACING; 0.503-0.521 over seeds 1-3).
+check_rock_fraction "$work/local/smoke/samples" 0.48 0.54
 cat "$work/local/smoke/quickstart/report/summary.csv" 2>/dev/null | cut -d, -f1-6
 
 if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
