@@ -14,6 +14,9 @@ make -C "$root/pipelines" smoke OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 >
   fail "make smoke exited $?: $(tail -5 "$work/local.log")"
 check_report "$work/local"
 check_cylinders "$work/local/smoke/cylinder/report"
+# The smoke's rocks (7-10 mm) reach the paper's band too once the contact balls are as fine
+# relative to them as the quickstart's (PACK_BALL_SPACING; 0.503-0.521 over seeds 1-3).
+check_rock_fraction "$work/local/smoke/samples" 0.48 0.54
 cat "$work/local/smoke/quickstart/report/summary.csv" 2>/dev/null | cut -d, -f1-6
 
 if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
