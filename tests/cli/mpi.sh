@@ -70,9 +70,11 @@ run "$bindir/rockgen" -n 12 --size 0.008:0.010 --seed 1 -o rocks -q
 run "$bindir/mesh2points" rocks/*.stl --method lattice --spacing 0.002 --horizon 0.006 -o particles.h5 -q
 run "$bindir/pack" particles.h5 -o packing.h5 --count 24 --mould-diameter 0.02 --friction 0.5 --model rigid \
   --seed 1 -q
+# (--interface-factor 1: interface bonds as strong as the cement's, so that the run lasts past
+# the 2-rank checkpoint at step 500; the default 0.5 reaches its post-peak stop before it.)
 run "$bindir/cement" packing.h5 -o cgm.h5 --scheme clogs --cement-fraction 0.165 --diameter 0.02 --height 0.02 \
   --spacing 0.002 --cement-method lattice --rock-method lattice --cement-horizon 0.006 --platens body \
-  --min-point-distance 0.5 --platen-thickness 0.004 -q
+  --min-point-distance 0.5 --platen-thickness 0.004 --interface-factor 1 -q
 cgm=("$bin" cgm.h5 --strain-rate 20 --max-strain 0.01 --history-every 10 --output-every 200 --threads 1 -q)
 run "${cgm[@]}" -o cgm_serial.h5
 stop="$(h5dump -a /history/stop_reason cgm_serial.h5 | grep -o 'post-peak')"
@@ -99,12 +101,13 @@ grep -q "ghost layer's margin" err.txt || fail "the run that outgrew its ghosts 
 [ ! -e burst.h5 ] || fail "the stopped run left burst.h5"
 
 # Mass scaling with a cap that binds (the cap is spent in ascending point order whatever the
-# rank count): 3 ranks and a 2-rank checkpoint continued on 3 ranks give the serial run.
+# rank count): 3 ranks and a 2-rank checkpoint (step 200: the run stops post-peak at 440)
+# continued on 3 ranks give the serial run.
 scaled=("${cgm[@]}" --mass-scaling bonds --max-added-mass 0.05)
 run "${scaled[@]}" -o ms_serial.h5
 run mpi 3 "${scaled[@]}" -o ms3.h5
 same ms_serial.h5 ms3.h5 "mass-scaled CGM sample, 3 ranks"
-run mpi 2 "${scaled[@]}" -o ms2.h5 --checkpoint-every 500 --keep-checkpoint --checkpoint ms_ck2.h5
+run mpi 2 "${scaled[@]}" -o ms2.h5 --checkpoint-every 200 --keep-checkpoint --checkpoint ms_ck2.h5
 run mpi 3 "$bin" --restart ms_ck2.h5 -o ms_restart3.h5 --threads 1 -q
 same ms_serial.h5 ms_restart3.h5 "mass-scaled 2-rank checkpoint restarted on 3 ranks"
 awk -v f="$(h5dump -a /history/added_mass_fraction ms3.h5 | grep -o '0\.[0-9e-]*' | head -1)" \
