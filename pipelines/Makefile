@@ -201,7 +201,7 @@ print-%-files:
 scheme1_RESULT_FILES = $(SCHEME1_RESULTS)
 scheme2_RESULT_FILES = $(SCHEME2_RESULTS)
 scheme3_RESULT_FILES = $(SCHEME3_RESULTS)
-quickstart_RESULT_FILES = $(quick_results) $(CYLINDER_RESULT)
+quickstart_RESULT_FILES = $(quick_results) $(CYLINDER_RESULT) $(GRANITE_RESULT)
 paper_RESULT_FILES   = $(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3_RESULTS) $(CYLINDER_RESULT)
 PACKING_FILES        = $(foreach k,$(seeds),$(OUT)/packings/seed$(k)/packing.h5)
 
