@@ -70,8 +70,8 @@ run "$bindir/rockgen" -n 12 --size 0.008:0.010 --seed 1 -o rocks -q
 run "$bindir/mesh2points" rocks/*.stl --method lattice --spacing 0.002 --horizon 0.006 -o particles.h5 -q
 run "$bindir/pack" particles.h5 -o packing.h5 --count 24 --mould-diameter 0.02 --friction 0.5 --model rigid \
   --seed 1 -q
-# (--interface-factor 1: interface bonds as strong as the cement's, so that the run lasts past
-# the 2-rank checkpoint at step 500; the default 0.5 reaches its post-peak stop before it.)
+# (--interface-factor 1: interface bonds as strong as the cement's, 1e-4, as before the factor
+# existed. The run stops post-peak at step 435, so the checkpoints below are at step 200.)
 run "$bindir/cement" packing.h5 -o cgm.h5 --scheme clogs --cement-fraction 0.165 --diameter 0.02 --height 0.02 \
   --spacing 0.002 --cement-method lattice --rock-method lattice --cement-horizon 0.006 --platens body \
   --min-point-distance 0.5 --platen-thickness 0.004 --interface-factor 1 -q
@@ -82,14 +82,14 @@ stop="$(h5dump -a /history/stop_reason cgm_serial.h5 | grep -o 'post-peak')"
 awk -v c="$(h5dump -d /history/contacting_points cgm_serial.h5 | grep -o '[0-9]*' | sort -n | tail -1)" \
   'BEGIN { exit !(c + 0 > 0) }' || fail "no sample point touched a platen in the CGM run: contact untested"
 run mpi 1 "${cgm[@]}" -o cgm1.h5
-run mpi 2 "${cgm[@]}" -o cgm2.h5 --checkpoint-every 500 --keep-checkpoint --checkpoint cgm_ck2.h5
+run mpi 2 "${cgm[@]}" -o cgm2.h5 --checkpoint-every 200 --keep-checkpoint --checkpoint cgm_ck2.h5
 run mpi 3 "${cgm[@]}" -o cgm3.h5
 for np in 1 2 3; do same cgm_serial.h5 "cgm$np.h5" "CGM sample with contact, $np ranks"; done
 run mpi 3 "$bin" --restart cgm_ck2.h5 -o cgm_restart3.h5 --threads 1 -q
 same cgm_serial.h5 cgm_restart3.h5 "CGM 2-rank checkpoint restarted on 3 ranks"
 run "$bin" --restart cgm_ck2.h5 -o cgm_restart1.h5 --threads 1 -q
 same cgm_serial.h5 cgm_restart1.h5 "CGM 2-rank checkpoint restarted on one process"
-run "${cgm[@]}" -o cgm_s.h5 --checkpoint-every 500 --keep-checkpoint --checkpoint cgm_ck1.h5
+run "${cgm[@]}" -o cgm_s.h5 --checkpoint-every 200 --keep-checkpoint --checkpoint cgm_ck1.h5
 run mpi 2 "$bin" --restart cgm_ck1.h5 -o cgm_restart12.h5 --threads 1 -q
 same cgm_serial.h5 cgm_restart12.h5 "CGM serial checkpoint restarted on 2 ranks"
 
