@@ -20,6 +20,8 @@
 #               the paper's sweeps: SCHEMEn_FRACTIONS × REPLICATES samples → $(OUT)/schemeN/report/
 #   paper       the three sweeps and the cylinder in one report → $(OUT)/paper/report/
 #   rate-study  the cylinder at RATES strain rates → $(OUT)/rate-study/rate_study.csv
+#   convergence the quickstart's samples at CONV_SPACINGS, recalibrated at each
+#               → $(OUT)/convergence/convergence.{csv,png}
 #   clean       remove $(OUT)
 #
 # SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke) to Slurm as job arrays
@@ -92,8 +94,11 @@ SCHEME2_FRACTIONS ?= 0.065 0.115 0.165 0.215 0.265 0.365
 SCHEME3_FRACTIONS ?= 0.165 0.215 0.265 0.365 0.415
 BOND_RADIUS_0.3   ?= 0.75
 BOND_RADIUS_0.5   ?= 3
-# Samples per fraction: packings (and cement seeds) 1..REPLICATES.
+# Samples per fraction: packings (and cement seeds) 1..REPLICATES. PACKING_SEED=K cuts every
+# sample from packing K instead (cement seeds still 1..REPLICATES), from PACKINGS_DIR.
 REPLICATES        ?= 1
+PACKING_SEED      ?=
+PACKINGS_DIR      ?= $(OUT)/packings
 QUICK_SAMPLES     ?= bonds/0.15 clogs/0.265 clogs-defects/0.265
 
 # --- the calibration cylinders (paper §3, §4.2: D 5 × H 10 cm of cement, and of granite) ----
@@ -168,7 +173,7 @@ CYLINDER_RESULT = $(OUT)/cylinder/pure-cement.h5
 GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
-        rate-study clean
+        rate-study convergence quick-sweep clean
 .DELETE_ON_ERROR:
 .SECONDARY:
 .SECONDEXPANSION:
@@ -230,7 +235,7 @@ $(OUT)/packings/seed%/packing.h5: $(OUT)/particles/particles.h5
 	  --friction $(PACK_FRICTION) --model $(PACK_MODEL) --body-force $(PACK_BODY_FORCE) --ball-spacing $(PACK_BALL_SPACING) --seed $* $(T) -q
 
 # A sample SCHEME/FRACTION/seedK is cut from packing K with cement seed K.
-$(OUT)/samples/%/sample.h5: $(OUT)/packings/$$(call stem_word,$$*,3)/packing.h5 $(CALIBRATIONS)
+$(OUT)/samples/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
 	@mkdir -p $(@D)
 	$(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
 	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(DIAMETER) --height $(HEIGHT) \
@@ -286,9 +291,11 @@ $(OUT)/paper/report/summary.csv: $(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3
 
 calibrate_vars = BIN=$(BIN) STRAIN_RATE=$(STRAIN_RATE) CYL_SPACING=$(CYL_SPACING) CYL_SIZE=$(CYL_SIZE) \
   CYL_METHOD=$(CYL_METHOD) HORIZON=$(HORIZON) KEY=$(CAL_KEY) THREADS=$(THREADS)
+# CAL_START_cement / CAL_START_rock: a first guess of s_c (calibrate.sh START), e.g. the value
+# at a neighbouring resolution; empty: the script's bracket.
 $(OUT)/calibration/%-$(CAL_KEY).mk:
 	@mkdir -p $(@D)
-	$(calibrate_vars) MATERIAL=$* $(ROOT)/pipelines/calibrate.sh $@
+	$(calibrate_vars) START=$(CAL_START_$*) MATERIAL=$* $(ROOT)/pipelines/calibrate.sh $@
 
 # Both materials afresh at this resolution → OUT/calibration/ (copy the .mk and .csv files to
 # data/calibration/ to commit them).
@@ -296,6 +303,40 @@ calibrate:
 	@mkdir -p $(OUT)/calibration
 	$(calibrate_vars) MATERIAL=cement $(ROOT)/pipelines/calibrate.sh $(OUT)/calibration/cement-$(CAL_KEY).mk
 	$(calibrate_vars) MATERIAL=rock $(ROOT)/pipelines/calibrate.sh $(OUT)/calibration/rock-$(CAL_KEY).mk
+
+# --- resolution convergence (docs/validation.md §5) ---------------------------------------
+# The quickstart's samples (QUICK_SAMPLES), all cut from packing CONV_PACKING (made at this
+# run's resolution), at each spacing of CONV_SPACINGS (coarse to fine) with δ = CONV_RATIO × h
+# (this run's HORIZON/SPACING); both materials are recalibrated at every (h, δ), starting from
+# this resolution's values. CONV_SEEDS cement seeds at the CONV_COARSE coarsest spacings, one at
+# the finer. → $(OUT)/convergence/convergence.{csv,png} (pipelines/convergence.sh)
+CONV_SPACINGS ?= 0.0033 0.0022 0.00165
+CONV_RATIO    ?= $(shell awk 'BEGIN{printf "%.6g", $(HORIZON) / $(SPACING)}')
+CONV_SEEDS    ?= 3
+CONV_COARSE   ?= 2
+CONV_PACKING  ?= 1
+conv_horizon   = $(shell awk 'BEGIN{printf "%.4g", $(1) * $(CONV_RATIO)}')
+conv_seeds     = $(if $(filter $(1),$(wordlist 1,$(CONV_COARSE),$(CONV_SPACINGS))),$(CONV_SEEDS),1)
+CONV_POINTS    = $(foreach h,$(CONV_SPACINGS),$(OUT)/convergence/h$(h)/quick-sweep/report/summary.csv)
+
+convergence: $(OUT)/convergence/convergence.csv
+$(OUT)/convergence/convergence.csv: $(CONV_POINTS)
+	$(ROOT)/pipelines/convergence.sh $(OUT)/convergence $(CONV_SPACINGS)
+# One spacing: a make of its own, whose calibration key is that (h, δ).
+$(OUT)/convergence/h%/quick-sweep/report/summary.csv: $(PACKINGS_DIR)/seed$(CONV_PACKING)/packing.h5
+	$(MAKE) -f $(abspath $(firstword $(MAKEFILE_LIST))) quick-sweep OUT=$(OUT)/convergence/h$* \
+	  SPACING=$* HORIZON=$(call conv_horizon,$*) PACKINGS_DIR=$(abspath $(PACKINGS_DIR)) \
+	  PACKING_SEED=$(CONV_PACKING) REPLICATES=$(call conv_seeds,$*) \
+	  CAL_START_cement=$(CEMENT_SC) CAL_START_rock=$(ROCK_SC)
+
+# QUICK_SAMPLES × REPLICATES and the calibration they used → $(OUT)/quick-sweep/
+QUICK_SWEEP_RESULTS = $(foreach s,$(QUICK_SAMPLES),$(foreach k,$(seeds),$(OUT)/samples/$(s)/seed$(k)/result.h5))
+quick-sweep: $(OUT)/quick-sweep/report/summary.csv
+$(OUT)/quick-sweep/report/summary.csv: $$(QUICK_SWEEP_RESULTS)
+	$(call report,$^)
+	printf '%s\n%s\n' spacing_m,horizon_m,cement_sc,cement_ucs_pa,cement_youngs_modulus_pa,rock_sc,rock_ucs_pa,rock_youngs_modulus_pa \
+	  $(SPACING),$(HORIZON),$(CEMENT_SC),$(CEMENT_SC_UCS),$(CEMENT_SC_E),$(ROCK_SC),$(ROCK_SC_UCS),$(ROCK_SC_E) \
+	  > $(OUT)/quick-sweep/calibration.csv
 
 rate-study: $(OUT)/cylinder/sample.h5
 	BIN=$(BIN) THREADS=$(THREADS) MAX_STRAIN=$(MAX_STRAIN) \

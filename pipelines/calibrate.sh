@@ -7,7 +7,8 @@
 # The UCS of a brittle PD solid grows monotonically with s_c (close to linearly), so the root
 # is bracketed in [LO, HI] (the bracket is widened, ×2 per try, when it does not hold the
 # target) and found by regula falsi with the Illinois modification: bisection's guarantee in far
-# fewer runs.
+# fewer runs. START (e.g. the s_c of a neighbouring resolution) replaces the bracket's first pair
+# by START and START × target / UCS(START): two runs when UCS ∝ s_c holds to within TOL.
 #
 # A calibration belongs to its resolution: the lattice spacing, the horizon, the strain rate,
 # the cylinder's size and point method. They are written into the result, with KEY (the
@@ -65,9 +66,26 @@ ucs() {
 }
 
 f() { awk -v u="$1" -v t="$target" 'BEGIN{printf "%.17g", u - t}'; }
-fl="$(f "$(ucs "$lo")")"
-fh="$(f "$(ucs "$hi")")"
-for ((w = 0; w < 4; ++w)); do
+within() { awk -v r="$1" -v t="$tol" 'BEGIN{exit !(r < t && r > -t)}'; }
+if [ -n "${START:-}" ]; then
+  # A guess (e.g. this material's s_c at a neighbouring resolution): UCS ∝ s_c is nearly exact,
+  # so START and START × target / UCS(START) make the first pair, often already within TOL.
+  u0="$(ucs "$START")"
+  s1="$(awk -v s="$START" -v u="$u0" -v t="$target" 'BEGIN{printf "%.6g", s * t / u}')"
+  within "$(f "$u0")" && s1="$START"
+  u1="$(ucs "$s1")"
+  if awk -v a="$START" -v b="$s1" 'BEGIN{exit !(a < b)}'; then
+    lo="$START"; fl="$(f "$u0")"; hi="$s1"; fh="$(f "$u1")"
+  else
+    lo="$s1"; fl="$(f "$u1")"; hi="$START"; fh="$(f "$u0")"
+  fi
+else
+  fl="$(f "$(ucs "$lo")")"
+  fh="$(f "$(ucs "$hi")")"
+fi
+best=""
+if within "$fh"; then best="$hi"; elif within "$fl"; then best="$lo"; fi
+for ((w = 0; w < 4 && ${#best} == 0; ++w)); do
   awk -v a="$fl" -v b="$fh" 'BEGIN{exit !(a * b > 0)}' || break
   # Both ends on one side of the target: move the bracket towards it (UCS rises with s_c).
   if awk -v a="$fl" 'BEGIN{exit !(a > 0)}'; then
@@ -76,17 +94,16 @@ for ((w = 0; w < 4; ++w)); do
     lo="$hi"; fl="$fh"; hi="$(awk -v x="$hi" 'BEGIN{printf "%.6g", x * 2}')"; fh="$(f "$(ucs "$hi")")"
   fi
 done
-if awk -v a="$fl" -v b="$fh" 'BEGIN{exit !(a * b > 0)}'; then
+if [ -z "$best" ] && awk -v a="$fl" -v b="$fh" 'BEGIN{exit !(a * b > 0)}'; then
   echo "calibrate: UCS(LO=$lo) and UCS(HI=$hi) lie on the same side of $target Pa: set LO/HI" >&2
   exit 1
 fi
 side=0
-best=""
-for ((k = 0; k < max_iter; ++k)); do
+for ((k = 0; k < max_iter && ${#best} == 0; ++k)); do
   # Regula falsi point; Illinois: halve the stale end's residual when one end repeats.
   s="$(awk -v a="$lo" -v b="$hi" -v fa="$fl" -v fb="$fh" 'BEGIN{printf "%.6g", b - fb * (b - a) / (fb - fa)}')"
   fs="$(f "$(ucs "$s")")"
-  if awk -v r="$fs" -v t="$tol" 'BEGIN{exit !(r < t && r > -t)}'; then
+  if within "$fs"; then
     best="$s"
     break
   fi

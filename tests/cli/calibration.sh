@@ -38,5 +38,43 @@ sed "s/^CEMENT_SC_KEY := .*/CEMENT_SC_KEY := h0.005-d0.01-r1-s0.05x0.1-lattice/"
 "${mk[@]}" -n cylinder > "$work/stale.log" 2>&1 && fail "a stale calibration was used"
 grep -q "is a calibration for 'h0.005-d0.01-r1-s0.05x0.1-lattice', not for this run's $key" "$work/stale.log" ||
   fail "the stale calibration's message: $(tail -2 "$work/stale.log")"
+# The search itself, on tools whose cylinder has UCS = 1.2e11 × s_c + OFFSET (a known root):
+# START and its proportional step find a law through the origin in two runs; with an offset
+# the bracket is widened and regula falsi (exact on a line) finishes it.
+law="$work/law-bin"
+mkdir -p "$law"
+cat > "$law/rockgen" <<'TOOL'
+#!/bin/sh
+while [ $# -gt 0 ]; do [ "$1" = -o ] && touch "$2"; shift; done
+TOOL
+cat > "$law/mesh2points" <<'TOOL'
+#!/bin/sh
+while [ $# -gt 0 ]; do case "$1" in --critical-stretch) s="$2" ;; -o) o="$2" ;; esac; shift; done
+echo "$s" > "$o"
+TOOL
+for t in cement pdsolve; do cat > "$law/$t" <<'TOOL'
+#!/bin/sh
+i="$1"; while [ $# -gt 0 ]; do [ "$1" = -o ] && o="$2"; shift; done
+cp "$i" "$o"
+TOOL
+done
+cat > "$law/postproc" <<'TOOL'
+#!/bin/sh
+i="$1"; while [ $# -gt 0 ]; do [ "$1" = -o ] && o="$2"; shift; done
+mkdir -p "$o"
+awk -v off="${LAW_OFFSET:-0}" '{ printf "file,scheme,cement_fraction,ucs_pa,youngs_modulus_pa\nc,none,0,%.10g,2e10\n", 1.2e11 * $1 + off }' "$i" > "$o/summary.csv"
+TOOL
+chmod +x "$law"/*
+cal() { BIN="$law" MATERIAL=cement KEY=k "$root/pipelines/calibrate.sh" "$1" 2> "$1.log"; }
+START=1e-3 cal "$work/prop.mk" || fail "calibrate.sh with START failed: $(tail -2 "$work/prop.mk.log")"
+[ "$(($(wc -l < "$work/prop.csv") - 1))" -eq 2 ] || fail "START on a proportional law took $(($(wc -l < "$work/prop.csv") - 1)) runs, expected 2"
+grep -q "^CEMENT_SC := 0.000708333$" "$work/prop.mk" || fail "START: $(grep '^CEMENT_SC :=' "$work/prop.mk"), expected 85e6/1.2e11"
+LAW_OFFSET=5e6 START=1e-3 cal "$work/off.mk" || fail "calibrate.sh with an offset failed: $(tail -2 "$work/off.mk.log")"
+awk '/^CEMENT_SC :=/ { s = $3; exit !(s > 6.5833e-4 && s < 6.75e-4) }' "$work/off.mk" ||
+  fail "with an offset: $(grep '^CEMENT_SC :=' "$work/off.mk"), expected (85 ± 1) MPa → 6.667e-4 ± 8.3e-6"
+LAW_OFFSET=5e6 cal "$work/bracket.mk" || fail "calibrate.sh from its bracket failed: $(tail -2 "$work/bracket.mk.log")"
+awk '/^CEMENT_SC :=/ { s = $3; exit !(s > 6.5833e-4 && s < 6.75e-4) }' "$work/bracket.mk" ||
+  fail "from the bracket: $(grep '^CEMENT_SC :=' "$work/bracket.mk"), expected 6.667e-4 ± 8.3e-6"
+
 [ "$failures" -eq 0 ] && echo "calibration: all checks passed"
 exit "$failures"

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# Resolution convergence (docs/validation.md §5): gathers the quick-sweep reports that
+# `make -C pipelines convergence` made at each lattice spacing, and writes
+#   DIR/convergence.csv              per spacing and sample: n, mean and sample std of UCS and of
+#                                    E (platen and extensometer strain), the change of each mean
+#                                    against the finest spacing
+#   DIR/convergence_calibration.csv  per spacing: both calibrated s_c and their cylinders' UCS, E
+#   DIR/convergence.png (.dat, .gp)  UCS, E platen and E extensometer against h, ± 1 std
+#   DIR/convergence.txt              per sample: the coarsest spacing whose UCS and E means are
+#                                    within TOL (default 5 %) of the finest spacing's
+#
+# usage: convergence.sh DIR SPACING...   (coarse to fine; reads DIR/h<SPACING>/quick-sweep/)
+set -euo pipefail
+dir="${1:?usage: convergence.sh DIR SPACING...}"
+shift
+[ $# -ge 2 ] || { echo "convergence: give at least two spacings" >&2; exit 2; }
+tol="${TOL:-0.05}"
+gnuplot_bin="${GNUPLOT:-gnuplot}"
+
+rows="$dir/convergence.rows.tmp"
+: > "$rows"
+cal="$dir/convergence_calibration.csv"
+head -1 "$dir/h$1/quick-sweep/calibration.csv" > "$cal.tmp"
+for h in "$@"; do
+  sweep="$dir/h$h/quick-sweep"
+  for f in "$sweep/report/summary.csv" "$sweep/calibration.csv"; do
+    [ -f "$f" ] || { echo "convergence: $f is missing: run make -C pipelines convergence" >&2; exit 1; }
+  done
+  sed -n 2p "$sweep/calibration.csv" >> "$cal.tmp"
+  horizon="$(sed -n 2p "$sweep/calibration.csv" | cut -d, -f2)"
+  # summary.csv: columns found by name (later columns are appended over time).
+  awk -F, -v h="$h" -v d="$horizon" '
+    NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+    { print h "," d "," $c["scheme"] "," $c["cement_fraction"] "," $c["ucs_pa"] "," \
+            $c["youngs_modulus_pa"] "," $c["youngs_modulus_extensometer_pa"] }' \
+    "$sweep/report/summary.csv" >> "$rows"
+done
+mv "$cal.tmp" "$cal"
+
+# Per (spacing, sample): mean and sample std; changes against the finest (last) spacing.
+awk -F, -v finest="${!#}" -v order="$*" '
+  BEGIN { ns = split(order, hs, " ") }
+  {
+    k = $1 SUBSEP $3 SUBSEP $4
+    if (!(($3 SUBSEP $4) in seen)) { seen[$3 SUBSEP $4] = 1; samples[++m] = $3 SUBSEP $4 }
+    horizon[$1] = $2
+    n[k]++
+    for (q = 1; q <= 3; ++q) { s[k, q] += $(4 + q); ss[k, q] += $(4 + q) * $(4 + q) }
+  }
+  END {
+    print "spacing_m,horizon_m,scheme,cement_fraction,n,ucs_mean_pa,ucs_std_pa,youngs_modulus_mean_pa," \
+          "youngs_modulus_std_pa,youngs_modulus_extensometer_mean_pa,youngs_modulus_extensometer_std_pa," \
+          "ucs_change,youngs_modulus_change,youngs_modulus_extensometer_change"
+    for (j = 1; j <= m; ++j) {
+      split(samples[j], p, SUBSEP)
+      f = finest SUBSEP samples[j]
+      for (i = 1; i <= ns; ++i) {
+        k = hs[i] SUBSEP samples[j]
+        if (!(k in n)) continue
+        line = hs[i] "," horizon[hs[i]] "," p[1] "," p[2] "," n[k]
+        for (q = 1; q <= 3; ++q) {
+          mean[q] = s[k, q] / n[k]
+          var = n[k] > 1 ? (ss[k, q] - n[k] * mean[q] * mean[q]) / (n[k] - 1) : 0
+          line = line "," sprintf("%.6g", mean[q]) "," sprintf("%.4g", var > 0 ? sqrt(var) : 0)
+        }
+        for (q = 1; q <= 3; ++q)
+          line = line "," sprintf("%.4f", (f in n) ? mean[q] / (s[f, q] / n[f]) - 1 : 0)
+        print line
+      }
+    }
+  }' "$rows" > "$dir/convergence.csv.tmp"
+rm -f "$rows"
+mv "$dir/convergence.csv.tmp" "$dir/convergence.csv"
+
+# The coarsest spacing from which every finer spacing is within tol of the finest (rows are
+# coarse to fine per sample; the finest is within by definition).
+awk -F, -v tol="$tol" -v finest="${!#}" '
+  NR == 1 { next }
+  {
+    key = $3 " " $4 * 100 " %"
+    if (!(key in cand)) { keys[++m] = key; cand[key] = "" }
+    within = 1
+    for (q = 12; q <= 14; ++q) if ($q >= tol || $q <= -tol) within = 0
+    if (!within) cand[key] = ""
+    else if (cand[key] == "") cand[key] = $1
+  }
+  END {
+    printf "coarsest spacing with UCS and both E within %g %% of the finest (%s m):\n", tol * 100, finest
+    for (j = 1; j <= m; ++j)
+      printf "  %-28s %s\n", keys[j], cand[keys[j]] == finest ? "none coarser than the finest" : cand[keys[j]] " m"
+  }' "$dir/convergence.csv" > "$dir/convergence.txt.tmp"
+mv "$dir/convergence.txt.tmp" "$dir/convergence.txt"
+
+# The plot: one block per sample in the .dat (gnuplot index), h in mm, MPa and GPa.
+dat="$dir/convergence.dat"
+awk -F, '
+  NR == 1 { next }
+  { key = $3 " " $4 * 100 " %"; if (!(key in b)) { b[key] = ++m; name[m] = key }
+    line[b[key]] = line[b[key]] sprintf("%g %g %g %g %g %g %g\n", $1 * 1e3, $6 / 1e6, $7 / 1e6,
+                                         $8 / 1e9, $9 / 1e9, $10 / 1e9, $11 / 1e9) }
+  END { for (j = 1; j <= m; ++j) printf "# %s\n%s\n\n", name[j], line[j] }' \
+  "$dir/convergence.csv" > "$dat"
+titles="$(awk -F, 'NR > 1 { key = $3 " " $4 * 100 " %"; if (!(key in s)) { s[key] = 1; printf "%s\"%s\"", n++ ? " " : "", key } }' \
+  "$dir/convergence.csv")"
+cat > "$dir/convergence.gp" <<EOF
+# gnuplot convergence.gp (in this folder) redraws convergence.png from convergence.dat
+if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
+  set terminal pngcairo size 1800,600 font "DejaVu Sans,16"
+} else {
+  set terminal png size 1800,600
+}
+set output "convergence.png"
+array T[$(echo "$titles" | grep -o '"' | wc -l | awk '{print $1 / 2}')] = [$(echo "$titles" | sed 's/" "/", "/g')]
+set multiplot layout 1,3 title "Resolution convergence (δ = $(awk -F, 'NR == 2 { printf "%.3g", $2 / $1 }' "$cal") h, both materials recalibrated at each h; mean ± std over cement seeds)"
+set xlabel "lattice spacing h [mm]"
+set xrange [0:*]
+set yrange [0:*]
+set grid
+set key bottom right
+set ylabel "UCS [MPa]"
+plot for [i=0:|T|-1] "convergence.dat" index i using 1:2:3 with yerrorlines lw 2 pt 7 title T[i+1]
+set ylabel "E, platen strain [GPa]"
+plot for [i=0:|T|-1] "convergence.dat" index i using 1:4:5 with yerrorlines lw 2 pt 7 title T[i+1]
+set ylabel "E, extensometer strain [GPa]"
+plot for [i=0:|T|-1] "convergence.dat" index i using 1:6:7 with yerrorlines lw 2 pt 7 title T[i+1]
+unset multiplot
+EOF
+(cd "$dir" && "$gnuplot_bin" convergence.gp)
+column -s, -t "$dir/convergence.csv" | cut -c1-200 >&2 || true
+cat "$dir/convergence.txt" >&2
