@@ -3,11 +3,13 @@
 # `make -C pipelines convergence` made at each lattice spacing, and writes
 #   DIR/convergence.csv              per spacing and sample: n, mean and sample std of UCS and of
 #                                    E (platen and extensometer strain), the change of each mean
-#                                    against the finest spacing
+#                                    against the finest spacing, and the cost: mean points and
+#                                    mean pdsolve loop wall time [s] of one sample
 #   DIR/convergence_calibration.csv  per spacing: both calibrated s_c and their cylinders' UCS, E
 #   DIR/convergence.png (.dat, .gp)  UCS, E platen and E extensometer against h, ± 1 std
 #   DIR/convergence.txt              per sample: the coarsest spacing whose UCS and E means are
-#                                    within TOL (default 5 %) of the finest spacing's
+#                                    within TOL (default 5 %) of the finest spacing's; per
+#                                    spacing: what one sample costs
 #
 # usage: convergence.sh DIR SPACING...   (coarse to fine; reads DIR/h<SPACING>/quick-sweep/)
 set -euo pipefail
@@ -28,11 +30,20 @@ for h in "$@"; do
   done
   sed -n 2p "$sweep/calibration.csv" >> "$cal.tmp"
   horizon="$(sed -n 2p "$sweep/calibration.csv" | cut -d, -f2)"
-  # summary.csv: columns found by name (later columns are appended over time).
-  awk -F, -v h="$h" -v d="$horizon" '
-    NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+  # summary.csv: columns found by name (later columns are appended over time; the loop's
+  # wall time was written unitless before it became loop_wall_time_s).
+  awk -F, -v h="$h" -v d="$horizon" -v f="$sweep/report/summary.csv" '
+    BEGIN { split("scheme cement_fraction ucs_pa youngs_modulus_pa youngs_modulus_extensometer_pa points loop_wall_time_s", w, " ")
+            for (i in w) want[w[i]] = 1 }
+    NR == 1 {
+      for (i = 1; i <= NF; ++i) c[$i] = i
+      if (!("loop_wall_time_s" in c)) c["loop_wall_time_s"] = c["loop_wall_time"]
+      for (k in want) if (!c[k]) { print "convergence: " f " has no column " k > "/dev/stderr"; exit 1 }
+      next
+    }
     { print h "," d "," $c["scheme"] "," $c["cement_fraction"] "," $c["ucs_pa"] "," \
-            $c["youngs_modulus_pa"] "," $c["youngs_modulus_extensometer_pa"] }' \
+            $c["youngs_modulus_pa"] "," $c["youngs_modulus_extensometer_pa"] "," $c["points"] "," \
+            $c["loop_wall_time_s"] }' \
     "$sweep/report/summary.csv" >> "$rows"
 done
 mv "$cal.tmp" "$cal"
@@ -46,11 +57,13 @@ awk -F, -v finest="${!#}" -v order="$*" '
     horizon[$1] = $2
     n[k]++
     for (q = 1; q <= 3; ++q) { s[k, q] += $(4 + q); ss[k, q] += $(4 + q) * $(4 + q) }
+    points[k] += $8; loop[k] += $9
   }
   END {
     print "spacing_m,horizon_m,scheme,cement_fraction,n,ucs_mean_pa,ucs_std_pa,youngs_modulus_mean_pa," \
           "youngs_modulus_std_pa,youngs_modulus_extensometer_mean_pa,youngs_modulus_extensometer_std_pa," \
-          "ucs_change,youngs_modulus_change,youngs_modulus_extensometer_change"
+          "ucs_change,youngs_modulus_change,youngs_modulus_extensometer_change,points_mean," \
+          "loop_wall_time_mean_s"
     for (j = 1; j <= m; ++j) {
       split(samples[j], p, SUBSEP)
       f = finest SUBSEP samples[j]
@@ -65,7 +78,7 @@ awk -F, -v finest="${!#}" -v order="$*" '
         }
         for (q = 1; q <= 3; ++q)
           line = line "," sprintf("%.4f", (f in n) ? mean[q] / (s[f, q] / n[f]) - 1 : 0)
-        print line
+        print line "," sprintf("%.0f", points[k] / n[k]) "," sprintf("%.4g", loop[k] / n[k])
       }
     }
   }' "$rows" > "$dir/convergence.csv.tmp"
@@ -83,11 +96,16 @@ awk -F, -v tol="$tol" -v finest="${!#}" '
     for (q = 12; q <= 14; ++q) if ($q >= tol || $q <= -tol) within = 0
     if (!within) cand[key] = ""
     else if (cand[key] == "") cand[key] = $1
+    if (!($1 in pts)) hs[++nh] = $1
+    pts[$1] += $15; loop[$1] += $16; cnt[$1]++
   }
   END {
     printf "coarsest spacing with UCS and both E within %g %% of the finest (%s m):\n", tol * 100, finest
     for (j = 1; j <= m; ++j)
       printf "  %-28s %s\n", keys[j], cand[keys[j]] == finest ? "none coarser than the finest" : cand[keys[j]] " m"
+    print "what one sample costs (mean over the samples; pdsolve loop only, as run):"
+    for (j = 1; j <= nh; ++j)
+      printf "  h %-8s m  %8.0f points  %8.1f s\n", hs[j], pts[hs[j]] / cnt[hs[j]], loop[hs[j]] / cnt[hs[j]]
   }' "$dir/convergence.csv" > "$dir/convergence.txt.tmp"
 mv "$dir/convergence.txt.tmp" "$dir/convergence.txt"
 

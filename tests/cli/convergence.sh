@@ -11,9 +11,12 @@ sweep() {
   mkdir -p "$s/report"
   printf '%s\n%s\n' spacing_m,horizon_m,cement_sc,cement_ucs_pa,cement_youngs_modulus_pa,rock_sc,rock_ucs_pa,rock_youngs_modulus_pa \
     "$1,$2,1.2e-3,85e6,21e9,7.9e-4,150e6,59e9" > "$s/calibration.csv"
-  echo "file,scheme,cement_fraction,ucs_pa,youngs_modulus_pa,strain_at_peak,youngs_modulus_extensometer_pa" > "$s/report/summary.csv"
+  echo "file,scheme,cement_fraction,ucs_pa,youngs_modulus_pa,strain_at_peak,youngs_modulus_extensometer_pa,points,loop_wall_time" > "$s/report/summary.csv"
+  # points ∝ h⁻³ (1000 at 4 mm), loop wall time 10 ms per point
+  local pts
+  pts="$(awk -v h="$1" 'BEGIN { printf "%d", 1000 * (0.004 / h) ^ 3 }')"
   shift 2
-  for u in "$@"; do echo "r.h5,bonds,0.15,${u}e6,10e9,0.002,8e9" >> "$s/report/summary.csv"; done
+  for u in "$@"; do echo "r.h5,bonds,0.15,${u}e6,10e9,0.002,8e9,$pts,$((pts / 100))" >> "$s/report/summary.csv"; done
 }
 sweep 0.004 0.012 9 10 11    # mean 10, std 1: 22 % below the finest
 sweep 0.002 0.006 12 12.4 12.8  # mean 12.4: 3.1 % below
@@ -27,6 +30,9 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
   $1 == "0.001" { if ($c["n"] != 1 || $c["ucs_std_pa"] != 0 || $c["ucs_change"] != "0.0000") bad = 1; ++m }
   END { exit bad || m != 3 }' "$d/convergence.csv" || fail "convergence.csv: $(cat "$d/convergence.csv")"
 grep -q "bonds 15 % *0.002 m" "$d/convergence.txt" || fail "convergence.txt: $(cat "$d/convergence.txt")"
+grep -Eq "h 0.001 +m +64000 points +640.0 s" "$d/convergence.txt" || fail "cost in convergence.txt: $(cat "$d/convergence.txt")"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next } $1 == "0.002" && ($c["points_mean"] != 8000 || $c["loop_wall_time_mean_s"] != 80) { bad = 1 }
+  END { exit bad }' "$d/convergence.csv" || fail "cost in convergence.csv: $(cat "$d/convergence.csv")"
 [ "$(($(wc -l < "$d/convergence_calibration.csv") - 1))" -eq 3 ] || fail "convergence_calibration.csv has not 3 rows"
 if command -v gnuplot > /dev/null; then [ -s "$d/convergence.png" ] || fail "no convergence.png"; fi
 # A missing spacing is named.
