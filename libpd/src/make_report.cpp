@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <string>
+#include <utility>
 
 #include "geom/error.hpp"
 #include "pd/report_csv.hpp"
+#include "pd/report_names.hpp"
 #include "pd/result_file.hpp"
 #include "pd/xdmf.hpp"
 
@@ -17,45 +21,37 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string percent(double fraction) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g %%", 100.0 * fraction);
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string format(const char* fmt, double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, fmt, v);
   return buf;
 }
 
-/// Label of a curve: its sweep point, or the file stem for an uncemented body.
-std::string label_of(const ResultRow& r) {
-  if (r.scheme == "none") return fs::path(r.file).stem().string();
+std::string percent(double fraction) { return format("%.4g %%", 100.0 * fraction); }
+
+/// Label of a curve: its sweep point, or the result's name for an uncemented body.
+std::string label_of(const ResultRow& r, const std::string& name) {
+  if (r.scheme == "none") return name;
   return r.scheme + ", φ = " + percent(r.cement_fraction);
 }
 
-/// Index of the frame whose time is nearest `t`.
-std::size_t nearest_frame(const std::vector<double>& times, double t) {
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < times.size(); ++k)
-    if (std::abs(times[k] - t) < std::abs(times[best] - t)) best = k;
-  return best;
-}
-
-void write_snapshot(const std::string& xmf, const std::string& h5_rel, std::size_t n,
-                    std::size_t k, const std::string& name) {
-  XdmfDescription d;
-  d.h5_file = h5_rel;
-  d.num_points = n;
-  d.connectivity = "/points/index";
-  d.name = name;
-  const std::string g = "/frames/" + std::to_string(k);
-  d.static_attributes = {{"damage", g + "/damage", 1, XdmfNumber::f8},
-                         {"u", g + "/u", 3, XdmfNumber::f8},
-                         {"body", "/points/body", 1, XdmfNumber::i4}};
-  write_xdmf(xmf, d);
+/// The cement fraction a row is grouped by: the sweep's nominal (target) one. An uncemented
+/// body (scheme "none") has no target: the cement share of its material, exactly 1 for the
+/// pure-cement cylinder and 0 for the granite one, whose achieved fraction (point volume over
+/// the cylinder's, e.g. 0.988) would be a group of its own.
+double nominal_cement_fraction(const SampleInfo& s) {
+  if (s.scheme != "none") return s.target_cement_fraction;
+  const double material = s.cement_fraction + s.rock_fraction;
+  return material > 0 ? s.cement_fraction / material : kNaN;
 }
 
 /// Young's moduli and the strain at the peak from the extensometer strain.
 struct ExtensometerCurve {
-  double youngs_modulus = std::numeric_limits<double>::quiet_NaN();  ///< window fit [Pa]
-  double tangent_modulus = std::numeric_limits<double>::quiet_NaN(); ///< tangent at 0.5 σ_c [Pa]
-  double strain_at_peak = std::numeric_limits<double>::quiet_NaN();  ///< [-]
+  double youngs_modulus = kNaN;   ///< window fit [Pa]
+  double tangent_modulus = kNaN;  ///< tangent at 0.5 σ_c [Pa]
+  double strain_at_peak = kNaN;   ///< [-]
 };
 
 /// The curve analysis of /history/strain_extensometer against the stress: NaN values for a
@@ -81,6 +77,178 @@ ExtensometerCurve extensometer_analysis(const History& h, const std::vector<doub
   return out;
 }
 
+/// The summary.csv row of one result (docs/postproc.md lists every column).
+/// @param[in] rel  the result file relative to the report folder
+ResultRow summary_row(const ResultData& d, const CurveAnalysis& a, const ExtensometerCurve& ext,
+                      const std::string& rel) {
+  ResultRow row;
+  row.file = rel;
+  const SampleInfo s = d.model.sample.value_or(SampleInfo{});
+  row.scheme = s.scheme;
+  row.cement_fraction = nominal_cement_fraction(s);
+  row.ucs = a.ucs;
+  row.youngs_modulus = a.youngs_modulus;
+  row.strain_at_peak = a.strain_at_peak;
+  row.extra = {{"achieved_cement_fraction", s.cement_fraction},
+               {"rock_fraction", s.rock_fraction},
+               {"void_fraction", s.void_fraction},
+               {"r_squared", a.r_squared},
+               {"fit_points", static_cast<double>(a.fit_points)},
+               {"final_to_peak", a.final_ratio}};
+  // The run's summary (/history attributes), named as pdsolve names them (scripts read
+  // `loop_wall_time` by name; docs/postproc.md gives the units).
+  for (const char* key : {"points", "bonds", "steps", "loop_wall_time", "bond_updates_per_second",
+                          "peak_memory"}) {
+    auto it = d.summary.numbers.find(key);
+    if (it != d.summary.numbers.end()) row.extra.emplace_back(key, it->second);
+  }
+  // Ē both ways (the 0.4–0.6 σ_c window fit, the tangent at 0.5 σ_c) from both strains
+  // (platen, extensometer), appended after the older columns, whose positions scripts read.
+  row.extra.insert(row.extra.end(), {{"youngs_modulus_tangent50_pa", a.tangent_modulus},
+                                     {"youngs_modulus_extensometer_pa", ext.youngs_modulus},
+                                     {"youngs_modulus_tangent50_extensometer_pa", ext.tangent_modulus},
+                                     {"strain_at_peak_extensometer", ext.strain_at_peak}});
+  return row;
+}
+
+/// A history column at time `time`: linear in t between the rows around it, exact at a row
+/// (pdsolve writes its frames at history rows), the end rows' values outside them.
+double history_at(const History& h, const std::string& column, double time) {
+  const std::vector<double>& t = h.at("t");
+  const std::vector<double>& v = h.at(column);
+  const auto hi = std::lower_bound(t.begin(), t.end(), time);
+  if (hi == t.begin()) return v.front();
+  if (hi == t.end()) return v.back();
+  const std::size_t k = static_cast<std::size_t>(hi - t.begin());
+  if (t[k] == time) return v[k];
+  const double w = (time - t[k - 1]) / (t[k] - t[k - 1]);
+  return v[k - 1] + w * (v[k] - v[k - 1]);
+}
+
+/// One state of a run as a snapshot shows it.
+struct State {
+  std::string step;  ///< "step 1234", or "row R" for a history without steps
+  double t = 0;      ///< [s]
+  double strain = 0; ///< platen strain [-]
+  double stress = 0; ///< [Pa]
+
+  std::string text() const {
+    return step + ", ε = " + percent(strain) + ", σ = " + format("%.4g MPa", 1e-6 * stress);
+  }
+  void describe(std::vector<std::pair<std::string, std::string>>& info, const std::string& prefix) const {
+    info.insert(info.end(), {{prefix + "step", step},
+                             {prefix + "time_s", format("%.10g", t)},
+                             {prefix + "strain", format("%.10g", strain)},
+                             {prefix + "stress_pa", format("%.10g", stress)}});
+  }
+};
+
+/// The peak row of the history.
+State peak_state(const History& h, std::size_t row) {
+  const bool steps = std::find(h.columns.begin(), h.columns.end(), "step") != h.columns.end();
+  State s;
+  s.step = steps ? format("step %.0f", h.at("step")[row]) : "row " + std::to_string(row);
+  s.t = h.at("t")[row];
+  s.strain = h.at("strain")[row];
+  s.stress = h.at("stress")[row];
+  return s;
+}
+
+/// What the snapshots of one result need: its history and frame list, not its model.
+struct Frames {
+  std::size_t points = 0;                 ///< N
+  History history;
+  std::vector<std::int64_t> frame_steps;  ///< #F
+  std::vector<double> frame_times;        ///< #F [s]
+};
+
+/// Frame k of a result.
+State frame_state(const Frames& d, std::size_t k) {
+  State s;
+  s.step = "step " + std::to_string(d.frame_steps[k]);
+  s.t = d.frame_times[k];
+  s.strain = history_at(d.history, "strain", s.t);
+  s.stress = history_at(d.history, "stress", s.t);
+  return s;
+}
+
+/// The frame at the peak row's time, else the nearest one.
+std::size_t peak_frame(const std::vector<double>& times, double t_peak) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < times.size(); ++k)
+    if (std::abs(times[k] - t_peak) < std::abs(times[best] - t_peak)) best = k;
+  return best;
+}
+
+void write_snapshot(const std::string& xmf, const std::string& h5_rel, std::size_t n, std::size_t k,
+                    const State& shown, const std::string& title,
+                    std::vector<std::pair<std::string, std::string>> info) {
+  XdmfDescription d;
+  d.h5_file = h5_rel;
+  d.num_points = n;
+  d.connectivity = "/points/index";
+  d.name = title;
+  d.time = shown.t;
+  info.insert(info.begin(), {{"result", h5_rel}, {"frame", std::to_string(k)}});
+  shown.describe(info, "");
+  d.information = std::move(info);
+  const std::string g = "/frames/" + std::to_string(k);
+  d.static_attributes = {{"damage", g + "/damage", 1, XdmfNumber::f8},
+                         {"u", g + "/u", 3, XdmfNumber::f8},
+                         {"body", "/points/body", 1, XdmfNumber::i4}};
+  write_xdmf(xmf, d);
+}
+
+/// Writes <name>_peak.xmf (the frame at the peak row; where the result has none there, the
+/// nearest frame, titled as such) and <name>_end.xmf (the last frame) into `dir`; adds them
+/// to rep.files and, for a peak without its frame, a warning to rep.warnings.
+void write_snapshots(const Frames& d, std::size_t peak_row, const std::string& file,
+                     const std::string& h5_rel, const std::string& name, const fs::path& dir,
+                     Report& rep) {
+  const std::size_t n = d.points;
+  const State peak = peak_state(d.history, peak_row);
+  const std::size_t kp = peak_frame(d.frame_times, peak.t);
+  const State at_kp = frame_state(d, kp);
+  const bool exact = d.frame_times[kp] == peak.t;
+  std::vector<std::pair<std::string, std::string>> info{{"shows", exact ? "peak" : "frame nearest the peak"}};
+  std::string title = name + " at the peak: " + peak.text();
+  if (!exact) {
+    peak.describe(info, "peak_");
+    title = name + ", frame nearest the peak: " + at_kp.text() + " (peak: " + peak.text() + ")";
+    rep.warnings.push_back(file + ": no frame at the peak (" + peak.text() + "); " + name +
+                           "_peak.xmf shows the nearest, " + at_kp.text() +
+                           " (for a frame at every /history row, rerun pdsolve with --output-every "
+                           "equal to its --history-every)");
+  }
+  write_snapshot((dir / (name + "_peak.xmf")).string(), h5_rel, n, kp, at_kp, title, info);
+
+  const std::size_t ke = d.frame_times.size() - 1;
+  const State end = frame_state(d, ke);
+  info = {{"shows", "end"}};
+  peak.describe(info, "peak_");
+  write_snapshot((dir / (name + "_end.xmf")).string(), h5_rel, n, ke, end,
+                 name + " at the end: " + end.text() + " (" + format("%.3g", end.stress / peak.stress) +
+                     " σ_c)",
+                 info);
+  rep.files.push_back(name + "_peak.xmf");
+  rep.files.push_back(name + "_end.xmf");
+}
+
+/// Keeps of each group's extra statistics those groups.csv reports: the samples' physics
+/// beside UCS, E and the strain at the peak. The runs' cost (wall time, memory, bond rates)
+/// and the fits' bookkeeping stay in summary.csv, per result.
+void keep_physics(std::vector<GroupRow>& groups) {
+  static const std::vector<std::string> physics{"achieved_cement_fraction",
+                                                "youngs_modulus_extensometer_pa"};
+  for (GroupRow& g : groups) {
+    std::vector<std::pair<std::string, Statistic>> kept;
+    for (const std::string& name : physics)
+      for (auto& e : g.extra)
+        if (e.first == name) kept.push_back(std::move(e));
+    g.extra = std::move(kept);
+  }
+}
+
 }  // namespace
 
 Report make_report(const std::vector<std::string>& results, const std::string& dir,
@@ -94,6 +262,10 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
       opt.measured.empty() ? std::vector<MeasuredPoint>{} : read_measured_csv(opt.measured);
 
   Report rep;
+  std::vector<SampleInfo> samples;
+  std::vector<Frames> frames;
+  std::vector<CurveAnalysis> analyses;
+  std::vector<std::string> rel;  // each result relative to the report folder
   std::vector<CurveSeries> curves;
   for (const std::string& file : results) {
     ResultData d = read_result(file);
@@ -103,55 +275,25 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
     co.stress_name = "/history/stress";
     const auto& strain = d.history.at("strain");
     const auto& stress = d.history.at("stress");
-    CurveAnalysis a = analyse_curve(strain, stress, co);
-
-    ResultRow row;
-    row.file = file;
-    const SampleInfo s = d.model.sample.value_or(SampleInfo{});
-    row.scheme = s.scheme;
-    // Sweeps group by the nominal fraction; an uncemented wrap ("none") has only its achieved
-    // one (e.g. 1 for the pure-cement calibration cylinder).
-    row.cement_fraction = s.scheme == "none" ? s.cement_fraction : s.target_cement_fraction;
-    row.ucs = a.ucs;
-    row.youngs_modulus = a.youngs_modulus;
-    row.strain_at_peak = a.strain_at_peak;
-    row.extra = {{"achieved_cement_fraction", s.cement_fraction},
-                 {"rock_fraction", s.rock_fraction},
-                 {"void_fraction", s.void_fraction},
-                 {"r_squared", a.r_squared},
-                 {"fit_points", static_cast<double>(a.fit_points)},
-                 {"final_to_peak", a.final_ratio}};
-    for (const char* key : {"points", "bonds", "steps", "loop_wall_time", "bond_updates_per_second",
-                            "peak_memory"}) {
-      auto it = d.summary.numbers.find(key);
-      if (it != d.summary.numbers.end()) row.extra.emplace_back(key, it->second);
-    }
-    // Ē both ways (the 0.4–0.6 σ_c window fit, the tangent at 0.5 σ_c) from both strains
-    // (platen, extensometer), appended after the older columns, whose positions scripts read.
-    const ExtensometerCurve ext = extensometer_analysis(d.history, stress, co);
-    row.extra.insert(row.extra.end(), {{"youngs_modulus_tangent50_pa", a.tangent_modulus},
-                                       {"youngs_modulus_extensometer_pa", ext.youngs_modulus},
-                                       {"youngs_modulus_tangent50_extensometer_pa", ext.tangent_modulus},
-                                       {"strain_at_peak_extensometer", ext.strain_at_peak}});
-    rep.rows.push_back(row);
-    curves.push_back({label_of(row), strain, stress});
-
-    if (!d.frame_times.empty()) {
-      const std::string stem = fs::path(file).stem().string();
-      const std::string rel = fs::relative(fs::absolute(file), fs::absolute(dir)).string();
-      if (rel.find(':') != std::string::npos)
-        throw geom::InputError(file + ": its path holds ':', which XDMF cannot refer to; rename it");
-      const double t_peak = d.history.at("t")[a.peak_index];
-      const std::size_t n = d.model.points.size();
-      write_snapshot((fs::path(dir) / (stem + "_peak.xmf")).string(), rel, n,
-                     nearest_frame(d.frame_times, t_peak), stem + " at peak");
-      write_snapshot((fs::path(dir) / (stem + "_end.xmf")).string(), rel, n,
-                     d.frame_times.size() - 1, stem + " at end");
-      rep.files.push_back(stem + "_peak.xmf");
-      rep.files.push_back(stem + "_end.xmf");
-    }
+    analyses.push_back(analyse_curve(strain, stress, co));
+    rel.push_back(fs::relative(fs::absolute(file), fs::absolute(dir)).string());
+    if (!d.frame_times.empty() && rel.back().find(':') != std::string::npos)
+      throw geom::InputError(file + ": its path holds ':', which XDMF cannot refer to; rename it");
+    rep.rows.push_back(summary_row(d, analyses.back(), extensometer_analysis(d.history, stress, co), rel.back()));
+    curves.push_back({"", strain, stress});
+    samples.push_back(d.model.sample.value_or(SampleInfo{}));
+    frames.push_back({d.model.points.size(), std::move(d.history), std::move(d.frame_steps),
+                      std::move(d.frame_times)});
+  }
+  // Names once all are known: a name must differ from every other result's.
+  rep.names = result_names(results, samples);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    curves[i].label = label_of(rep.rows[i], rep.names[i]);
+    if (!frames[i].frame_times.empty())
+      write_snapshots(frames[i], analyses[i].peak_index, results[i], rel[i], rep.names[i], fs::path(dir), rep);
   }
   rep.groups = group_results(rep.rows, opt.group_by);
+  keep_physics(rep.groups);
   const fs::path out(dir);
   write_summary_csv((out / "summary.csv").string(), rep.rows);
   write_groups_csv((out / "groups.csv").string(), opt.group_by, rep.groups);

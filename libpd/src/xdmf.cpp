@@ -86,11 +86,19 @@ class Writer {
       << ind << "</Attribute>\n";
   }
 
-  /// One Uniform grid: topology, geometry, optional time, static and frame attributes.
-  void grid(std::ostringstream& x, const std::string& name, const XdmfFrame* frame,
-            const std::string& ind) const {
+  /// The description's Information elements.
+  void information(std::ostringstream& x, const std::string& ind) const {
+    for (const auto& [name, value] : d_.information)
+      x << ind << "<Information Name=\"" << esc(name) << "\" Value=\"" << esc(value) << "\"/>\n";
+  }
+
+  /// One Uniform grid: topology, geometry, optional time (NaN: none), information (the top
+  /// grid), static and frame attributes.
+  void grid(std::ostringstream& x, const std::string& name, const XdmfFrame* frame, double time,
+            bool top, const std::string& ind) const {
     x << ind << "<Grid Name=\"" << esc(name) << "\" GridType=\"Uniform\">\n";
-    if (frame) x << ind << "  <Time Value=\"" << g17(frame->time) << "\"/>\n";
+    if (top) information(x, ind + "  ");
+    if (std::isfinite(time)) x << ind << "  <Time Value=\"" << g17(time) << "\"/>\n";
     // Polyvertex: every point its own vertex cell (DESIGN §2: points, no mesh).
     if (d_.connectivity.empty()) {
       x << ind << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n_
@@ -137,6 +145,9 @@ void write_xdmf(const std::string& xmf_path, const XdmfDescription& d) {
     std::set<std::string> names;
     check_attributes(d.static_attributes, names, "the static attributes");
   }
+  for (const auto& [name, value] : d.information)
+    if (name.empty())
+      throw geom::InputError(what + ": an XDMF information entry (value '" + value + "') has no name");
   for (std::size_t k = 0; k < d.frames.size(); ++k) {
     const auto& f = d.frames[k];
     if (!std::isfinite(f.time))
@@ -159,12 +170,13 @@ void write_xdmf(const std::string& xmf_path, const XdmfDescription& d) {
     << "<Xdmf Version=\"2.0\">\n"
     << "  <Domain>\n";
   if (d.frames.empty()) {
-    w.grid(x, d.name, nullptr, "    ");
+    w.grid(x, d.name, nullptr, d.time, true, "    ");
   } else {
     x << "    <Grid Name=\"" << esc(d.name)
       << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    w.information(x, "      ");
     for (std::size_t k = 0; k < d.frames.size(); ++k)
-      w.grid(x, d.name + " " + std::to_string(k), &d.frames[k], "      ");
+      w.grid(x, d.name + " " + std::to_string(k), &d.frames[k], d.frames[k].time, false, "      ");
     x << "    </Grid>\n";
   }
   x << "  </Domain>\n"

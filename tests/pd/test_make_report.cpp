@@ -9,6 +9,7 @@
 
 #include "geom/error.hpp"
 #include "pd/make_report.hpp"
+#include "pd/report_csv.hpp"
 #include "pd/plot.hpp"
 #include "pd/result_file.hpp"
 #include "test_support.hpp"
@@ -19,9 +20,11 @@ namespace {
 
 /// A result file with a synthetic curve: σ = E ε up to the UCS, then a linear drop to 60 %.
 /// ext > 0: also /history/strain_extensometer = ext · ε (the middle half strained ext times as
-/// much as the whole); 0: none, as in a file written before pdsolve measured it.
+/// much as the whole); 0: none, as in a file written before pdsolve measured it. A frame every
+/// `frame_every` rows (the peak is row 100); `seed` goes to /sample.
 void synthetic_result(const std::string& path, double E, double ucs, const std::string& scheme,
-                      double fraction, bool nan = false, double ext = 0) {
+                      double fraction, bool nan = false, double ext = 0, int frame_every = 50,
+                      std::uint64_t seed = 0) {
   pd::Model m;
   m.info.stage = pd::Stage::sample;
   m.materials = {pd::default_material("rock")};
@@ -40,6 +43,7 @@ void synthetic_result(const std::string& path, double E, double ucs, const std::
   s.scheme = scheme;
   s.target_cement_fraction = fraction;
   s.cement_fraction = fraction + 0.001;
+  s.seed = seed;
   m.sample = s;
   pd::ResultWriter w(path, m, "test");
   pd::History h;
@@ -48,10 +52,10 @@ void synthetic_result(const std::string& path, double E, double ucs, const std::
     double eps = eps_peak * k / 100.0;
     double sig = k <= 100 ? E * eps : ucs * (1.0 - 0.4 * (k - 100) / 50.0);
     if (nan && k == 42) sig = std::nan("");
-    std::vector<std::pair<std::string, double>> row = {{"t", 1e-3 * k}, {"strain", eps}, {"stress", sig}};
+    std::vector<std::pair<std::string, double>> row = {{"step", double(k)}, {"t", 1e-3 * k}, {"strain", eps}, {"stress", sig}};
     if (ext > 0) row.emplace_back("strain_extensometer", ext * eps);
     h.append(row);
-    if (k % 50 == 0) {
+    if (k % frame_every == 0) {
       pd::Frame f;
       f.step = k;
       f.t = 1e-3 * k;
@@ -167,4 +171,94 @@ TEST(MakeReport, ReportsModuliFromPlatenAndExtensometerStrain) {
   ASSERT_EQ(old_row.size(), head.size());
   for (std::size_t k = head.size() - 3; k < head.size(); ++k) EXPECT_EQ(old_row[k], "") << head[k];
   EXPECT_NE(csv_line(csv, 1)[head.size() - 3], "");
+}
+
+namespace {
+
+/// The whole text of a file.
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+// The pipelines' samples are all samples/<scheme>/<fraction>/seed<k>/result.h5: each gets
+// snapshots of its own (named from /sample), none overwriting another's, and summary.csv
+// names each file relative to the report folder.
+TEST(MakeReport, SnapshotsOfResultsWithOneFileNameDoNotOverwriteEachOther) {
+  auto dir = test::scratch_dir("make_report_names");
+  std::vector<std::string> files;
+  for (int seed : {1, 2}) {
+    const fs::path f = dir / "samples" / "bonds" / "0.05" / ("seed" + std::to_string(seed)) / "result.h5";
+    fs::create_directories(f.parent_path());
+    synthetic_result(f.string(), 20e9 + 1e9 * seed, 60e6, "bonds", 0.05, false, 0, 50, seed);
+    files.push_back(f.string());
+  }
+  pd::ReportOptions opt;
+  opt.plots = false;
+  const auto rep = pd::make_report(files, (dir / "report").string(), opt);
+  ASSERT_EQ(rep.names, (std::vector<std::string>{"bonds-0.05-seed1", "bonds-0.05-seed2"}));
+  EXPECT_EQ(rep.rows[0].file, "../samples/bonds/0.05/seed1/result.h5");
+  for (const auto& name : rep.names)
+    for (const char* end : {"_peak.xmf", "_end.xmf"}) {
+      const fs::path xmf = dir / "report" / (name + end);
+      ASSERT_TRUE(fs::exists(xmf)) << xmf;
+      // Each refers to its own result.
+      const std::string seed = name.substr(name.size() - 5);
+      EXPECT_NE(slurp(xmf).find("../samples/bonds/0.05/" + seed + "/result.h5:"), std::string::npos) << xmf;
+    }
+  EXPECT_EQ(pd::read_summary_csv((dir / "report" / "summary.csv").string())[1].file,
+            "../samples/bonds/0.05/seed2/result.h5");
+}
+
+// _peak.xmf shows the frame at the peak row of /history (row 100) where there is one; where
+// there is none (frames every 30 rows: 90 and 120 around it) the nearest, titled so, and the
+// report warns. Each file says its step, strain and stress.
+TEST(MakeReport, PeakSnapshotIsTheFrameAtThePeakRowOrSaysItIsNot) {
+  auto dir = test::scratch_dir("make_report_peak");
+  synthetic_result((dir / "at.h5").string(), 20e9, 60e6, "bonds", 0.05, false, 0, 50);
+  synthetic_result((dir / "near.h5").string(), 20e9, 60e6, "bonds", 0.05, false, 0, 30);
+  pd::ReportOptions opt;
+  opt.plots = false;
+  const auto rep = pd::make_report({(dir / "at.h5").string(), (dir / "near.h5").string()},
+                                   (dir / "report").string(), opt);
+  const std::string at = slurp(dir / "report" / "at_peak.xmf");
+  EXPECT_NE(at.find("at at the peak: step 100, ε = 0.3 %, σ = 60 MPa"), std::string::npos) << at;
+  EXPECT_NE(at.find("/frames/2/damage"), std::string::npos) << at;
+  EXPECT_NE(at.find("<Information Name=\"shows\" Value=\"peak\"/>"), std::string::npos) << at;
+  EXPECT_NE(at.find("<Time Value=\"0.1"), std::string::npos) << at;
+  const std::string near = slurp(dir / "report" / "near_peak.xmf");
+  EXPECT_NE(near.find("near, frame nearest the peak: step 90"), std::string::npos) << near;
+  EXPECT_NE(near.find("(peak: step 100,"), std::string::npos) << near;
+  EXPECT_NE(near.find("/frames/3/damage"), std::string::npos) << near;  // frames 0, 30, 60, 90, …
+  ASSERT_EQ(rep.warnings.size(), 1u);
+  EXPECT_NE(rep.warnings[0].find("near.h5: no frame at the peak"), std::string::npos) << rep.warnings[0];
+  const std::string end = slurp(dir / "report" / "near_end.xmf");
+  EXPECT_NE(end.find("near at the end: step 150"), std::string::npos) << end;
+}
+
+// Groups by the target fraction; the pure-cement cylinder (scheme none, 98.8 % of its
+// cylinder filled) by its material's cement share, 1. groups.csv holds the physics only.
+TEST(MakeReport, GroupsByTheTargetFractionAndReportsThePhysics) {
+  auto dir = test::scratch_dir("make_report_groups");
+  synthetic_result((dir / "pure-cement.h5").string(), 20e9, 85e6, "none", 0.987);
+  synthetic_result((dir / "a.h5").string(), 20e9, 6e6, "bonds", 0.15);
+  pd::ReportOptions opt;
+  opt.plots = false;
+  const auto rep = pd::make_report({(dir / "pure-cement.h5").string(), (dir / "a.h5").string()},
+                                   (dir / "report").string(), opt);
+  EXPECT_DOUBLE_EQ(rep.rows[0].cement_fraction, 1.0);
+  EXPECT_NEAR(extra_of(rep.rows[0], "achieved_cement_fraction"), 0.988, 1e-12);
+  EXPECT_DOUBLE_EQ(rep.rows[1].cement_fraction, 0.15);
+  const std::vector<std::string> head = csv_line(dir / "report" / "groups.csv", 0);
+  EXPECT_EQ(head, (std::vector<std::string>{
+                      "scheme", "cement_fraction", "n", "ucs_mean_pa", "ucs_std_pa",
+                      "youngs_modulus_mean_pa", "youngs_modulus_std_pa", "strain_at_peak_mean",
+                      "strain_at_peak_std", "achieved_cement_fraction_mean",
+                      "achieved_cement_fraction_std", "youngs_modulus_extensometer_pa_mean",
+                      "youngs_modulus_extensometer_pa_std"}));
+  EXPECT_EQ(csv_line(dir / "report" / "groups.csv", 2)[1], "1");
 }

@@ -128,15 +128,20 @@ TEST(ReportPlot, DrawsThreePngsWithDataAndScripts) {
   // UCS data: bonds at 15 %: mean 25.5 MPa of (0.95, 1, 1.05)·25.5, sample std 0.05·25.5.
   const std::string udat = slurp(dir / "ucs_vs_cement.dat");
   EXPECT_TRUE(has(udat, "\n15 25.5 1.275 3\n")) << udat;
-  EXPECT_TRUE(has(udat, "\n16.5 9 0 1\n")) << udat;           // group of one: no bar
+  EXPECT_TRUE(has(udat, "\n16.5 9 NaN 1\n")) << udat;         // group of one: no bar
   EXPECT_TRUE(has(udat, "# measured\n")) << udat;
-  EXPECT_TRUE(has(udat, "\n100 85 0\n")) << udat;             // pure cement
+  // Pure cement (85 MPa against CGM's 9–45) is named above the axes, not drawn on them.
+  EXPECT_FALSE(has(udat, "\n100 ")) << udat;
+  const std::string ugp = slurp(dir / "ucs_vs_cement.gp");
+  EXPECT_TRUE(has(ugp, "Pure materials, off these axes:\\nmeasured (φ = 100 %): 85 MPa")) << ugp;
+  EXPECT_TRUE(has(ugp, "title 'scheme 1: bonds (n = 3)'")) << ugp;
+  EXPECT_TRUE(has(ugp, "set key below")) << ugp;
   // Modulus in GPa; the 30 % measured point has no modulus and is left out.
   const std::string edat = slurp(dir / "modulus_vs_cement.dat");
   ASSERT_NE(edat.find("# measured"), std::string::npos);
   const std::string emeas = edat.substr(edat.find("# measured"));
   EXPECT_TRUE(has(emeas, "\n15 5 0.5\n")) << emeas;
-  EXPECT_TRUE(has(emeas, "\n100 20 0\n")) << emeas;
+  EXPECT_TRUE(has(slurp(dir / "modulus_vs_cement.gp"), "measured (φ = 100 %): 20 GPa")) << edat;
   EXPECT_FALSE(has(emeas, "\n30 ")) << emeas;
 }
 

@@ -279,6 +279,16 @@ pd::XdmfDescription result_description(int frames) {
 
 bool xmllint_available() { return std::system("xmllint --version > /dev/null 2>&1") == 0; }
 
+/// A description of the result file `name` in `dir`, written first with `frames` frames:
+/// its kN points, no attributes yet.
+pd::XdmfDescription description_of(const fs::path& dir, const std::string& name, int frames) {
+  write_result_h5(dir / name, frames);
+  pd::XdmfDescription d;
+  d.h5_file = name;
+  d.num_points = kN;
+  return d;
+}
+
 }  // namespace
 
 TEST(Xdmf, TemporalCollectionMatchesTheHdf5File) {
@@ -347,10 +357,7 @@ TEST(Xdmf, TemporalCollectionMatchesTheHdf5File) {
 
 TEST(Xdmf, SnapshotIsOneUniformGridWithoutTime) {
   const auto dir = test::scratch_dir("xdmf_snapshot");
-  write_result_h5(dir / "peak.h5", 0);
-  pd::XdmfDescription d;
-  d.h5_file = "peak.h5";
-  d.num_points = kN;
+  pd::XdmfDescription d = description_of(dir, "peak.h5", 0);
   d.name = "damage at peak";
   d.connectivity = "/points/index";
   d.static_attributes = {{"damage", "/peak/damage", 1}, {"body", "/points/body", 1, pd::XdmfNumber::i4}};
@@ -375,6 +382,29 @@ TEST(Xdmf, SnapshotIsOneUniformGridWithoutTime) {
   if (xmllint_available()) {
     EXPECT_EQ(std::system(("xmllint --noout '" + xmf.string() + "'").c_str()), 0);
   }
+}
+
+// The report's snapshots say what they show: the frame's time as the grid's Time (ParaView's
+// time display) and (name, value) Information elements before it (XDMF 2 order).
+TEST(Xdmf, SnapshotCarriesItsTimeAndInformation) {
+  const auto dir = test::scratch_dir("xdmf_snapshot_time");
+  pd::XdmfDescription d = description_of(dir, "r.h5", 1);
+  d.static_attributes = {{"damage", "/frames/0/damage", 1}};
+  d.time = 1.25e-4;
+  d.information = {{"step", "1234"}, {"strain", "0.00142 <peak>"}};
+  const auto xmf = dir / "r.xmf";
+  pd::write_xdmf(xmf.string(), d);
+  const auto root = parse_file(xmf);
+  const Node& g = *root->children("Domain")[0]->children("Grid")[0];
+  ASSERT_EQ(g.children("Time").size(), 1u);
+  EXPECT_EQ(std::stod(g.children("Time")[0]->attr("Value")), 1.25e-4);
+  const auto info = g.children("Information");
+  ASSERT_EQ(info.size(), 2u);
+  EXPECT_EQ(info[0]->attr("Name"), "step");
+  EXPECT_EQ(info[0]->attr("Value"), "1234");
+  EXPECT_EQ(info[1]->attr("Value"), "0.00142 <peak>");  // escaped and read back
+  d.information = {{"", "x"}};
+  EXPECT_THROW(pd::write_xdmf(xmf.string(), d), geom::InputError);
 }
 
 TEST(Xdmf, NamesAreEscaped) {

@@ -34,12 +34,16 @@ int main(int argc, char** argv) {
     std::stringstream ss(group_by);
     for (std::string key; std::getline(ss, key, ',');) opt.group_by.push_back(key);
     pd::Report rep = pd::make_report(inputs, output, opt);
+    // Warnings are not progress: --quiet keeps them.
+    for (const auto& w : rep.warnings) std::cerr << "postproc: warning: " << w << "\n";
     if (common.quiet) return;
-    std::printf("%-40s %-14s %8s %10s %10s %10s\n", "file", "scheme", "cement", "UCS [MPa]",
+    std::printf("%-40s %-14s %8s %10s %10s %10s\n", "name", "scheme", "cement", "UCS [MPa]",
                 "E [GPa]", "eps_peak");
-    for (const auto& r : rep.rows)
-      std::printf("%-40s %-14s %7.2f%% %10.3f %10.3f %10.3e\n", r.file.c_str(), r.scheme.c_str(),
+    for (std::size_t i = 0; i < rep.rows.size(); ++i) {
+      const pd::ResultRow& r = rep.rows[i];
+      std::printf("%-40s %-14s %7.2f%% %10.3f %10.3f %10.3e\n", rep.names[i].c_str(), r.scheme.c_str(),
                   100 * r.cement_fraction, r.ucs / 1e6, r.youngs_modulus / 1e9, r.strain_at_peak);
+    }
     std::cerr << "postproc: wrote";
     for (const auto& f : rep.files) std::cerr << " " << f;
     std::cerr << " in " << output << "\n";

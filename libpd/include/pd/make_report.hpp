@@ -20,16 +20,27 @@ struct ReportOptions {
 
 /// What make_report found and wrote.
 struct Report {
-  std::vector<ResultRow> rows;      ///< one per result, in the order given
-  std::vector<GroupRow> groups;     ///< by ReportOptions::group_by
+  std::vector<ResultRow> rows;      ///< one per result, in the order given; file relative to the report folder
+  /// By ReportOptions::group_by; the extra statistics only those groups.csv reports
+  /// (achieved cement fraction, extensometer Ē), not the runs' cost or the fits' bookkeeping.
+  std::vector<GroupRow> groups;
+  std::vector<std::string> names;   ///< one per result: the stem of its .xmf files (result_names)
   std::vector<std::string> files;   ///< everything written, relative to the report folder
+  /// What a reader should know that did not stop the report, e.g. a result without a frame at
+  /// its peak, whose _peak.xmf shows the nearest frame.
+  std::vector<std::string> warnings;
 };
 
-/// Analyses result files and writes the report folder (DESIGN §6): summary.csv (file, scheme,
-/// cement fraction, UCS, E, strain at peak, …), groups.csv (mean, std, n per group),
-/// stress_strain.png, ucs_vs_cement.png, modulus_vs_cement.png (with their .dat/.gp), and
-/// per result <stem>_peak.xmf / <stem>_end.xmf: the damage and displacement fields of the
-/// frame nearest the peak and of the last frame, for ParaView.
+/// Analyses result files and writes the report folder (DESIGN §6, docs/postproc.md):
+/// summary.csv (file relative to the report folder, scheme, cement fraction, UCS, E, strain
+/// at peak, …; cement fraction the target one, for an uncemented body its material's cement
+/// share), groups.csv (n and mean, std of the physics per group), stress_strain.png, ucs_vs_cement.png,
+/// modulus_vs_cement.png (with their .dat/.gp), and per result <name>_peak.xmf /
+/// <name>_end.xmf, <name> from result_names (distinct: no result's files overwrite
+/// another's): the damage and displacement fields of the frame at the peak row of /history
+/// (where the result has no frame there, the nearest one, titled as such, and a warning) and
+/// of the last frame, for ParaView; each titled with its step, strain and stress, the grid's
+/// time the frame's.
 /// @param[in] results #R result.h5 files (pdsolve output)
 /// @param[in] dir     report folder, created if absent
 /// @param[in] opt     options

@@ -53,9 +53,12 @@ void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeri
 
 /// UCS (MPa) or Young's modulus (GPa) against cement volume fraction (%): per scheme the
 /// mean ± sample std of the rows of each cement fraction (error bars; none for a group of
-/// one), joined by lines, plus the measured points (black squares with their std) if given.
-/// Rows are grouped by scheme and cement_fraction whatever `--group-by` says; rows whose
-/// value is NaN are left out.
+/// one), joined by lines, plus the measured points (black squares with their std) if given;
+/// the legend below the axes, with each scheme's n. The axes fit the CGM points (x just
+/// past them, y from 0): pure materials (scheme "none" rows, measured points at fraction 0 or
+/// 1), an order of magnitude stronger, are listed with their values in a note above the axes
+/// instead, unless there is nothing else to draw. Rows are grouped by scheme and
+/// cement_fraction whatever `--group-by` says; rows whose value is NaN are left out.
 /// @param[in] png_path  output image, e.g. "report/ucs_vs_cement.png"
 /// @param[in] rows      #R analysed results
 /// @param[in] quantity  CementPlot::ucs or CementPlot::youngs_modulus

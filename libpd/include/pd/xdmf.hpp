@@ -11,7 +11,9 @@
 /// the "Point Gaussian" representation draws; XdmfDescription::connectivity names a dataset
 /// holding 0..N−1 for readers that need cells.
 #include <cstddef>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pd {
@@ -50,18 +52,25 @@ struct XdmfDescription {
   /// attributes only, e.g. damage at the peak stored as a dataset of its own).
   std::vector<XdmfFrame> frames;
   std::string name = "points";  ///< grid name shown in ParaView
+  /// A single snapshot's time t [s] (written as its grid's Time, which ParaView shows); NaN:
+  /// none. Ignored when there are frames (each has its own).
+  double time = std::numeric_limits<double>::quiet_NaN();
+  /// (name, value) pairs written as XDMF Information elements of the top grid, e.g.
+  /// {"step", "1234"}: what the file shows, for a reader of the .xmf.
+  std::vector<std::pair<std::string, std::string>> information;
 };
 
 /// Writes the XDMF file (to `xmf_path`.tmp, then renamed).
 ///
 /// Frames become a temporal collection of Uniform grids (Polyvertex topology, XYZ geometry),
-/// each with the static attributes and its own; no frames give one Uniform grid.
+/// each with the static attributes and its own; no frames give one Uniform grid, with a Time
+/// where XdmfDescription::time is finite.
 /// @param[in] xmf_path  output, e.g. "report/result.xmf"
 /// @param[in] d         what to describe
 /// @throws geom::InputError for N = 0, an empty or ':'-holding h5_file, a dataset path not
 ///   starting with '/', an attribute without a name, with components other than 1 or 3, or
-///   named twice in one grid, non-finite or non-increasing frame times, or a file that
-///   cannot be written
+///   named twice in one grid, non-finite or non-increasing frame times, an information entry
+///   without a name, or a file that cannot be written
 void write_xdmf(const std::string& xmf_path, const XdmfDescription& d);
 
 }  // namespace pd

@@ -1,0 +1,84 @@
+#include "pd/report_names.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "geom/error.hpp"
+
+namespace pd {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// "bonds-0.15-seed1": what a pipeline's samples/<scheme>/<fraction>/seed<k>/ folder says,
+/// read from the sample itself (cement --seed is the packing's seed k in pipelines/Makefile).
+std::string sample_name(const SampleInfo& s) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "-%g-seed", s.target_cement_fraction);
+  return s.scheme + buf + std::to_string(s.seed);
+}
+
+/// The folders of a file's absolute, normalised path, outermost first.
+std::vector<std::string> folders_of(const std::string& file) {
+  std::vector<std::string> out;
+  for (const fs::path& c : fs::absolute(file).lexically_normal().parent_path().relative_path())
+    out.push_back(c.string());
+  return out;
+}
+
+/// The indices of the names that more than one result has, grouped by name.
+std::vector<std::vector<std::size_t>> repeated(const std::vector<std::string>& names) {
+  std::map<std::string, std::vector<std::size_t>> by_name;
+  for (std::size_t i = 0; i < names.size(); ++i) by_name[names[i]].push_back(i);
+  std::vector<std::vector<std::size_t>> out;
+  for (auto& [name, members] : by_name)
+    if (members.size() > 1) out.push_back(std::move(members));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> result_names(const std::vector<std::string>& files,
+                                      const std::vector<SampleInfo>& samples) {
+  if (files.size() != samples.size())
+    throw geom::InputError("result_names: " + std::to_string(files.size()) + " files but " +
+                           std::to_string(samples.size()) + " sample descriptions");
+  std::vector<std::string> names;
+  for (const auto& f : files) names.push_back(fs::path(f).stem().string());
+  // 1. The sample's own description where file names repeat.
+  for (const auto& group : repeated(names))
+    for (std::size_t i : group)
+      if (samples[i].scheme != "none") names[i] = sample_name(samples[i]);
+  // 2. The first folder in which the paths of a still repeated name differ.
+  for (const auto& group : repeated(names)) {
+    std::vector<std::vector<std::string>> dirs;
+    for (std::size_t i : group) dirs.push_back(folders_of(files[i]));
+    // dirs[0] is checked first, so dirs[0][c] exists when the others are compared with it.
+    auto shared = [&](std::size_t c) {
+      for (const auto& d : dirs)
+        if (c >= d.size() || d[c] != dirs[0][c]) return false;
+      return true;
+    };
+    std::size_t common = 0;
+    while (shared(common)) ++common;
+    for (std::size_t k = 0; k < group.size(); ++k)
+      if (dirs[k].size() > common) names[group[k]] = dirs[k][common] + "-" + names[group[k]];
+  }
+  // 3. A numbered suffix for what still repeats (e.g. the same file twice): never a name
+  //    that another result has.
+  const std::set<std::string> all(names.begin(), names.end());
+  std::set<std::string> used;
+  for (auto& name : names) {
+    if (used.insert(name).second) continue;
+    std::string candidate;
+    for (int k = 2; candidate.empty() || all.count(candidate) || used.count(candidate); ++k)
+      candidate = name + "-" + std::to_string(k);
+    name = candidate;
+    used.insert(name);
+  }
+  return names;
+}
+
+}  // namespace pd
