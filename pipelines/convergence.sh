@@ -30,8 +30,8 @@ for h in "$@"; do
   done
   sed -n 2p "$sweep/calibration.csv" >> "$cal.tmp"
   horizon="$(sed -n 2p "$sweep/calibration.csv" | cut -d, -f2)"
-  # summary.csv: columns found by name (later columns are appended over time; the loop's
-  # wall time was written unitless before it became loop_wall_time_s).
+  # summary.csv: columns found by name (later columns are appended over time; reports made
+  # before 2026-12-23 named the loop's wall time loop_wall_time).
   awk -F, -v h="$h" -v d="$horizon" -v f="$sweep/report/summary.csv" '
     BEGIN { split("scheme cement_fraction ucs_pa youngs_modulus_pa youngs_modulus_extensometer_pa points loop_wall_time_s", w, " ")
             for (i in w) want[w[i]] = 1 }

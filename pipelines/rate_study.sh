@@ -22,12 +22,12 @@ for r in "$@"; do
   results+=("$f")
 done
 "$bin/postproc" "${results[@]}" -o "$out/report" --group-by file -q
-# summary.csv columns: file, scheme, cement_fraction, ucs_pa, youngs_modulus_pa, ..., steps, loop_wall_time
+# summary.csv columns: file, scheme, cement_fraction, ucs_pa, youngs_modulus_pa, ..., steps, loop_wall_time_s
 awk -F, -v rates="$*" '
   BEGIN { n = split(rates, r, " ") }
   NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
   { ucs[NR - 1] = $col["ucs_pa"]; e[NR - 1] = $col["youngs_modulus_pa"];
-    steps[NR - 1] = $col["steps"]; wall[NR - 1] = $col["loop_wall_time"] }
+    steps[NR - 1] = $col["steps"]; wall[NR - 1] = $col["loop_wall_time_s"] }
   END {
     slow = 1
     for (k = 2; k <= n; ++k) if (r[k] + 0 < r[slow] + 0) slow = k

@@ -95,12 +95,18 @@ ResultRow summary_row(const ResultData& d, const CurveAnalysis& a, const Extenso
                {"r_squared", a.r_squared},
                {"fit_points", static_cast<double>(a.fit_points)},
                {"final_to_peak", a.final_ratio}};
-  // The run's summary (/history attributes), named as pdsolve names them (scripts read
-  // `loop_wall_time` by name; docs/postproc.md gives the units).
-  for (const char* key : {"points", "bonds", "steps", "loop_wall_time", "bond_updates_per_second",
-                          "peak_memory"}) {
+  // The run's summary (/history attributes); a column whose name does not say its unit gets
+  // one (docs/postproc.md lists every column).
+  const std::pair<const char*, const char*> summary_columns[] = {
+      {"points", "points"},
+      {"bonds", "bonds"},
+      {"steps", "steps"},
+      {"loop_wall_time", "loop_wall_time_s"},
+      {"bond_updates_per_second", "bond_updates_per_second"},
+      {"peak_memory", "peak_memory_bytes"}};
+  for (const auto& [key, column] : summary_columns) {
     auto it = d.summary.numbers.find(key);
-    if (it != d.summary.numbers.end()) row.extra.emplace_back(key, it->second);
+    if (it != d.summary.numbers.end()) row.extra.emplace_back(column, it->second);
   }
   // Ē both ways (the 0.4–0.6 σ_c window fit, the tangent at 0.5 σ_c) from both strains
   // (platen, extensometer), appended after the older columns, whose positions scripts read.

@@ -11,7 +11,7 @@ sweep() {
   mkdir -p "$s/report"
   printf '%s\n%s\n' spacing_m,horizon_m,cement_sc,cement_ucs_pa,cement_youngs_modulus_pa,rock_sc,rock_ucs_pa,rock_youngs_modulus_pa \
     "$1,$2,1.2e-3,85e6,21e9,7.9e-4,150e6,59e9" > "$s/calibration.csv"
-  echo "file,scheme,cement_fraction,ucs_pa,youngs_modulus_pa,strain_at_peak,youngs_modulus_extensometer_pa,points,loop_wall_time" > "$s/report/summary.csv"
+  echo "file,scheme,cement_fraction,ucs_pa,youngs_modulus_pa,strain_at_peak,youngs_modulus_extensometer_pa,points,loop_wall_time_s" > "$s/report/summary.csv"
   # points ∝ h⁻³ (1000 at 4 mm), loop wall time 10 ms per point
   local pts
   pts="$(awk -v h="$1" 'BEGIN { printf "%d", 1000 * (0.004 / h) ^ 3 }')"
