@@ -99,6 +99,9 @@ BOND_RADIUS_0.5   ?= 3
 REPLICATES        ?= 1
 PACKING_SEED      ?=
 PACKINGS_DIR      ?= $(OUT)/packings
+# 1: every rock of a sample gets new points at SPACING (cement --rediscretise-rocks), so a
+# packing made at another spacing serves; default: rocks wholly inside keep the packing's.
+REDISCRETISE_ROCKS ?= 0
 QUICK_SAMPLES     ?= bonds/0.15 clogs/0.265 clogs-defects/0.265
 
 # --- the calibration cylinders (paper §3, §4.2: D 5 × H 10 cm of cement, and of granite) ----
@@ -242,7 +245,8 @@ $(OUT)/samples/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_
 	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
 	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
 	  --interface-factor $(INTERFACE_FACTOR) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
-	  $(if $(BOND_RADIUS_$(call stem_word,$*,2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$*,2))) $(T) -q
+	  $(if $(BOND_RADIUS_$(call stem_word,$*,2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$*,2))) \
+	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
 
 $(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5
 	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
@@ -307,7 +311,8 @@ calibrate:
 # --- resolution convergence (docs/validation.md §5) ---------------------------------------
 # The quickstart's samples (QUICK_SAMPLES), all cut from packing CONV_PACKING (made at this
 # run's resolution), at each spacing of CONV_SPACINGS (coarse to fine) with δ = CONV_RATIO × h
-# (this run's HORIZON/SPACING); both materials are recalibrated at every (h, δ), starting from
+# (this run's HORIZON/SPACING); every rock gets new points at h (REDISCRETISE_ROCKS=1: the
+# packing's points are this run's h); both materials are recalibrated at every (h, δ), starting from
 # this resolution's values. CONV_SEEDS cement seeds at the CONV_COARSE coarsest spacings, one at
 # the finer. → $(OUT)/convergence/convergence.{csv,png} (pipelines/convergence.sh)
 CONV_SPACINGS ?= 0.0033 0.0022 0.00165
@@ -326,7 +331,7 @@ $(OUT)/convergence/convergence.csv: $(CONV_POINTS)
 $(OUT)/convergence/h%/quick-sweep/report/summary.csv: $(PACKINGS_DIR)/seed$(CONV_PACKING)/packing.h5
 	$(MAKE) -f $(abspath $(firstword $(MAKEFILE_LIST))) quick-sweep OUT=$(OUT)/convergence/h$* \
 	  SPACING=$* HORIZON=$(call conv_horizon,$*) PACKINGS_DIR=$(abspath $(PACKINGS_DIR)) \
-	  PACKING_SEED=$(CONV_PACKING) REPLICATES=$(call conv_seeds,$*) \
+	  PACKING_SEED=$(CONV_PACKING) REDISCRETISE_ROCKS=1 REPLICATES=$(call conv_seeds,$*) \
 	  CAL_START_cement=$(CEMENT_SC) CAL_START_rock=$(ROCK_SC)
 
 # QUICK_SAMPLES × REPLICATES and the calibration they used → $(OUT)/quick-sweep/

@@ -50,7 +50,7 @@ struct RockBody {
   bool whole = true;
   geom::Mesh surface;
   std::string name;
-  geom::PointSample points;  // pieces only
+  geom::PointSample points;  // pieces, and every rock under rediscretise_rocks
 };
 
 Points to_points(const geom::PointSample& s) {
@@ -120,6 +120,15 @@ std::size_t clip_above(geom::PointSample& s, double ztop) {
   return removed;
 }
 
+/// The input with its rock bodies' materials at `horizon` [m], before anything (the platens'
+/// horizon among them) is derived from the materials.
+Model with_rock_horizon(Model m, double horizon) {
+  for (std::size_t b = 0; b < m.bodies.size(); ++b)
+    if (m.bodies.kind[b] == static_cast<int>(BodyKind::rock))
+      m.materials[static_cast<std::size_t>(m.bodies.material[b])].horizon = horizon;
+  return m;
+}
+
 /// The sample's material rules: the rock bodies' s_c when one is given, and the rock–cement
 /// bonds' s_c from the cement's (CementSampleOptions).
 Model with_material_rules(Model m, const CementSampleOptions& opt) {
@@ -170,6 +179,13 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
                          "(default 0.5)").str());
   if (!std::isfinite(opt.rock_critical_stretch))
     throw InputError("--rock-critical-stretch must be a finite number (≥ 0; 0 = unbreakable)");
+  if (!std::isfinite(opt.rock_horizon))
+    throw InputError("--rock-horizon must be a finite length in metres (> 0; 0: the packing's)");
+  if (opt.rediscretise_rocks && opt.scheme == "none")
+    throw InputError("--rediscretise-rocks re-points the rocks of a cemented sample; --scheme none keeps its "
+                     "input's points: drop the option or choose a scheme");
+  if (opt.rock_horizon > 0)
+    return with_material_rules(cement_geometry_sample(with_rock_horizon(in, opt.rock_horizon), opt, summary), opt);
   return with_material_rules(cement_geometry_sample(in, opt, summary), opt);
 }
 
@@ -305,6 +321,8 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
     subtract.push_back(in.bodies.surface[b]);
   }
   if (rocks.empty()) throw InputError("no rock lies in the sample cylinder: check the packing's coordinates");
+  // Bodies that get new points here: the cut pieces, and with rediscretise_rocks every rock.
+  auto repointed = [&opt](const RockBody& r) { return !r.whole || opt.rediscretise_rocks; };
   ParticleOptions po;
   po.spacing = opt.spacing;
   po.method = opt.rock_method;
@@ -316,12 +334,13 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   error.assign(rocks.size(), nullptr);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < rocks.size(); ++k) {
-    if (rocks[k].whole) continue;
+    if (!repointed(rocks[k])) continue;
     try {
       try {
         geom::validate_surface(rocks[k].surface, rocks[k].name);
       } catch (const InputError& e) {
         // Only a near-degenerate cut (the cylinder grazing a rock's vertex) can do this.
+        if (rocks[k].whole) throw;
         throw InputError(std::string(e.what()) + " (the sample cylinder cut it badly: another --seed moves the sample)");
       }
       rocks[k].points = points_for(rocks[k].surface, po, nullptr);
@@ -341,9 +360,15 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
     std::vector<RockBody> left;
     std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
     for (auto& r : rocks) {
+      if (repointed(r)) {
+        sum.points_above_top += clip_above(r.points, grid_top);
+        if (r.whole && r.points.size() == 0) {
+          --sum.rocks_inside, ++sum.rocks_dropped;
+          continue;
+        }
+      }
       if (!r.whole) {
         ++pieces_before[r.source];
-        sum.points_above_top += clip_above(r.points, grid_top);
         if (r.points.size() == 0) {
           --sum.rock_pieces;
           continue;
@@ -498,7 +523,7 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   const double z_bottom = cyl.z0 - 1e-9 * opt.spacing;
   for (const auto& r : rocks) {
     rock_total += geom::enclosed_volume(r.surface);
-    if (r.whole) {
+    if (!repointed(r)) {
       // A rock left without points would leave its hole in the cement: kept as it is (one
       // thinner than a spacing has no lattice points anyway).
       std::size_t outside = 0;

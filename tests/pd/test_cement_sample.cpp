@@ -433,6 +433,37 @@ TEST(CementSample, NoTruncateKeepsEveryRock) {
   EXPECT_TRUE(std::equal(small.points.x.begin(), small.points.x.end(), m.points.x.begin()));
 }
 
+// rediscretise_rocks (the convergence study's samples at any h from one packing): every rock
+// point, whole rocks' too, lies on this sample's lattice (radius h/2, exact for lattice
+// points) rather than the packing's points; rock_horizon reaches every rock material and the
+// platens' (which take the largest horizon), so the solver sees one horizon.
+TEST(CementSample, RediscretiseRocksGivesEveryRockTheSampleSpacing) {
+  const double h = 0.004, delta = 0.012;
+  auto o = options("bonds", 0.1);
+  o.spacing = h;
+  o.cement_method = o.rock_method = "lattice";
+  o.cement_material.horizon = delta;
+  o.rock_horizon = delta;
+  pd::CementSummary kept_summary;
+  const pd::Model kept = pd::cement_sample(packing(), o, &kept_summary);
+  ASSERT_GT(kept_summary.rocks_inside, 0) << "no whole rock in this sample: the test needs one";
+  o.rediscretise_rocks = true;
+  pd::CementSummary s;
+  const pd::Model m = pd::cement_sample(packing(), o, &s);
+  EXPECT_EQ(s.rocks_inside + s.rocks_cut, kept_summary.rocks_inside + kept_summary.rocks_cut);
+  auto off_lattice = [h](const pd::Model& model) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < model.points.size(); ++i)
+      n += model.bodies.kind[model.points.body[i]] == 0 && std::abs(model.points.radius[i] - h / 2) > 1e-12;
+    return n;
+  };
+  EXPECT_GT(off_lattice(kept), 0u) << "the packing's points already have radius h/2: pick another h";
+  EXPECT_EQ(off_lattice(m), 0u);
+  for (const auto& mat : m.materials) EXPECT_DOUBLE_EQ(mat.horizon, delta) << mat.name;
+  o.scheme = "none";
+  EXPECT_THROW(pd::cement_sample(packing(), o), geom::InputError);
+}
+
 TEST(CementSample, NamedErrors) {
   auto expect_error = [](const pd::CementSampleOptions& o, const std::string& words) {
     try {

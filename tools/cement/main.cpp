@@ -115,6 +115,13 @@ int main(int argc, char** argv) {
   app.add_option("--rock-critical-stretch", opt.rock_critical_stretch,
                  "s_c of the rock bodies' material [-] (< 0: the packing's; pipelines: the calibrated granite)")
       ->capture_default_str();
+  app.add_option("--rock-horizon", opt.rock_horizon,
+                 "PD horizon of the rock bodies' material [m] (0: the packing's; set it with --rediscretise-rocks "
+                 "at another spacing than the packing's points)")
+      ->capture_default_str();
+  app.add_flag("--rediscretise-rocks", opt.rediscretise_rocks,
+               "new points at --spacing for every rock, whole ones too (default: whole rocks keep the packing's "
+               "points); one packing then gives samples of any resolution");
   app.add_option("--platens", wrap.platen_mode, "body: PD discs of the platen material (10x rock E); rigid: planes")
       ->check(CLI::IsMember({"body", "rigid"}))
       ->capture_default_str();

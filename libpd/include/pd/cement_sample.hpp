@@ -49,6 +49,15 @@ struct CementSampleOptions {
   /// ≥ 0: the s_c of the materials of the rock bodies (a calibrated granite, DESIGN §4);
   /// < 0: the input's.
   double rock_critical_stretch = -1;
+  /// > 0: the horizon of the rock bodies' materials [m]; ≤ 0: the input's. With
+  /// rediscretise_rocks, a sample at another spacing than its packing's points needs the
+  /// horizon of that spacing (the solver takes one horizon for all materials).
+  double rock_horizon = 0;
+  /// true: every rock, whole ones too, gets new points at `spacing` by `rock_method` on the
+  /// sample's grid, as cut rocks do; false: rocks wholly inside keep the packing's points.
+  /// true makes one packing (made at any spacing) the sample of any resolution: the
+  /// convergence study of docs/validation.md §5 holds the packing fixed while h changes.
+  bool rediscretise_rocks = false;
   WrapOptions wrap;              ///< platens
   std::uint64_t seed = 1;        ///< sample position, bonds' jitter, clogs, band
   /// Called with a short line at each stage ("truncating 70 rocks", …), may be empty.
