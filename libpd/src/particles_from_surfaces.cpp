@@ -5,6 +5,7 @@
 #include <exception>
 #include <filesystem>
 #include <random>
+#include <sstream>
 
 #include "geom/error.hpp"
 #include "geom/lattice_points.hpp"
@@ -32,6 +33,14 @@ void check_options(const ParticleOptions& o) {
   if (!(o.facet_distance_ratio > 0)) throw InputError("facet distance ratio must be positive");
 }
 
+// The largest side of the surface's bounding box [m].
+double largest_extent(const geom::Mesh& mesh) {
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (std::size_t i = 0; i + 2 < mesh.V.size(); i += 3)
+    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], mesh.V[i + d]), hi[d] = std::max(hi[d], mesh.V[i + d]);
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
+}
+
 struct Sampled {
   geom::Mesh mesh;
   geom::PointSample points;
@@ -41,6 +50,16 @@ struct Sampled {
 Sampled sample_one(const std::string& file, const ParticleOptions& opt) {
   Sampled s;
   s.mesh = geom::read_surface(file, opt.unit);
+  // A particle of a metre or more is a millimetre file read as metres (the tools' lengths stay
+  // under 1 m: tools/common/cli.hpp, max_length).
+  const double extent = largest_extent(s.mesh);
+  if (extent >= 1.0) {
+    std::ostringstream msg;
+    msg << file << ": the surface is " << extent << " m across (its coordinates x " << opt.unit
+        << " m), and pdcgm's particles are under 1 m: "
+        << (opt.unit == 1.0 ? "is the file in millimetres? give --unit mm" : "check the file's unit");
+    throw InputError(msg.str());
+  }
   geom::SurfaceReport rep = geom::validate_surface(s.mesh, file);
   s.points = surface_points(s.mesh, opt);
   if (s.points.size() == 0)
@@ -99,7 +118,9 @@ Model particles_from_surfaces(const std::vector<std::string>& files, const Parti
       sampled[k] = sample_one(files[k], opt);
     } catch (...) {
       errors[k] = std::current_exception();
+      continue;
     }
+    // Only surfaces that succeeded count: a run that fails never reports 100 %.
 #pragma omp critical(pdcgm_progress)
     {
       ++done;

@@ -27,7 +27,15 @@ expect 1 "sample height 0.5 m exceeds the packing's" -- "$packing" --scheme bond
 expect 1 "exceeds the void fraction" -- "$packing" --scheme clogs --cement-fraction 0.8 --height 0.04
 expect 1 "bonds reach at most" -- "$packing" --scheme bonds --cement-fraction 0.4 --height 0.04
 expect 2 "" -- "$packing" --scheme glue
-expect 2 "" -- missing.h5 --scheme bonds
+expect 1 "missing.h5: no such file" -- missing.h5 --scheme bonds
+# Invalid lengths are refused whatever the scheme; so are options the scheme ignores.
+expect 1 "positive length" -- "$packing" --scheme none --diameter -0.05 --height 0
+expect 1 "did you mean 0.05 " -- "$packing" --scheme bonds --diameter 50
+expect 1 "--diameter has no effect with --scheme none" -- "$packing" --scheme none --diameter 0.05
+expect 1 "--cement-fraction has no effect with --scheme none" -- "$packing" --scheme none --cement-fraction 0.1
+expect 1 "--band-width has no effect with --scheme bonds" -- "$packing" --scheme bonds --band-width 0.004
+expect 1 "--clogs has no effect with --scheme bonds" -- "$packing" --scheme bonds --clogs 5
+expect 1 "--height has no effect with --no-truncate" -- "$packing" --scheme bonds --no-truncate --height 0.04
 
 "$bin" "$packing" -o s.h5 --scheme bonds --cement-fraction 0.05 --height 0.04 --spacing 0.005 \
   --platens rigid --threads 2 2>run.txt || fail "cement --scheme bonds exited $? ($(cat run.txt))"

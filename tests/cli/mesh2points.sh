@@ -57,7 +57,18 @@ expect 1 "intersects itself" -- folded.off --spacing 0.002
 expect 1 "malformed" -- truncated.off
 expect 1 "empty" -- empty.stl
 expect 1 "" -- random.stl
-expect 2 "" -- missing.stl
+expect 1 "missing.stl: no such file" -- missing.stl
+# Lengths are metres: 2 (mm meant) is refused with the metre value suggested; a surface in mm
+# read as metres (10 m across) is refused with --unit mm suggested.
+expect 1 "did you mean 0.002" -- tet.off --spacing 2
+expect 1 "did you mean 0.006" -- tet.off --horizon 6
+sed 's/0\.01/10/g' tet.off > tet_mm.off
+expect 1 "give --unit mm" -- tet_mm.off
+"$bin" tet_mm.off --unit mm --method lattice --spacing 0.002 -o mm.h5 -q || fail "mesh2points --unit mm exited $?"
+# A run that fails reports no surface done: no "100 %" before the error.
+"$bin" open.off --spacing 0.002 -o out.h5 2>err.txt
+grep -q "100 %" err.txt && fail "mesh2points reported 100 % before its error: $(cat err.txt)"
+expect 1 "scale-range" -- tet.off --scale-range 0.9:x
 expect 1 "spacing" -- tet.off --spacing -0.001
 expect 2 "" -- tet.off --method voxels
 

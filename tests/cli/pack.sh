@@ -28,7 +28,10 @@ expect 1 "text.h5" -- text.h5
 "$bin" particles.h5 -o p.h5 --count 6 --max-time 0.05 -q 2>run.txt || fail "pack exited $? ($(cat run.txt))"
 expect 1 "stage is 'packing'" -- p.h5
 expect 2 "" -- particles.h5 --model soft
-expect 2 "" -- missing.h5
+expect 1 "missing.h5: no such file" -- missing.h5
+expect 1 "did you mean 0.05 " -- particles.h5 --mould-diameter 50
+expect 1 "positive length" -- particles.h5 --skin -0.001
+grep -q "particle friction" help.txt || fail "--help does not say --friction is the particle friction"
 expect 1 "scale-range" -- particles.h5 --scale-range 1.1
 
 if command -v h5dump >/dev/null; then

@@ -72,6 +72,11 @@ expect 1 "must be positive" -- --size 0:0.02 -o bad
 expect 1 "MIN:MAX" -- --size "" -o bad
 expect 1 "not a number" -- --size 0.01:abc -o bad
 expect 1 "level" -- --level 12 -o bad
+# Lengths are metres: mm typed where m are meant is refused with the unit spelled out.
+expect 1 "14–20 m rocks.*did you mean 0.014:0.02" -- --size 14:20 -o bad
+expect 1 "did you mean 0.05:0.1" -- --cylinder 50:100 -o bad.stl
+expect 1 "did you mean 0.01 " -- --sphere 10 -o bad.stl
+expect 1 "positive length" -- --sphere 0 -o bad.stl
 [ -e bad ] && fail "bad input left 'bad' behind"
 touch plainfile
 expect 1 "not a folder" -- -n 1 -o plainfile

@@ -1,11 +1,13 @@
 // cement: cuts a test sample out of a packing, builds its cement phase by one of the paper's
 // three schemes, adds the platens (DESIGN.md §1, §6; docs/cement.md). This front end parses
 // options and calls the library.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "cli.hpp"
+#include "geom/error.hpp"
 #include "geom/write_stl.hpp"
 #include "pd/cement_sample.hpp"
 #include "pd/read_model.hpp"
@@ -33,6 +35,50 @@ void warn_fractions(const pd::CementSummary& s, const pd::CementSampleOptions& o
                     : "");
 }
 
+// The schemes an option acts in: the library ignores it in the others, so giving it there is a
+// mistake the user should hear of (a `none` sample is the input as it is, plus platens).
+struct SchemeOption {
+  const char* name;
+  std::vector<std::string> schemes;
+};
+const std::vector<std::string> cemented = {"bonds", "clogs", "clogs-defects"};
+const std::vector<std::string> clogged = {"clogs", "clogs-defects"};
+const std::vector<SchemeOption> scheme_options = {
+    {"--cement-fraction", cemented},       {"--diameter", cemented},
+    {"--height", cemented},                {"--no-truncate", cemented},
+    {"--bond-gap", cemented},              {"--spacing", cemented},
+    {"--cement-method", cemented},         {"--rock-method", cemented},
+    {"--min-point-distance", cemented},    {"--seed", cemented},
+    {"--max-bond-radius", cemented},       {"--bond-depth", cemented},
+    {"--bond-segments", cemented},         {"--lattice-spacing", cemented},
+    {"--cylinder-segments", cemented},     {"--cement-density", cemented},
+    {"--cement-youngs-modulus", cemented}, {"--cement-poisson-ratio", cemented},
+    {"--cement-critical-stretch", cemented}, {"--cement-horizon", cemented},
+    {"--interface-factor", cemented},      {"--initial-bond-fraction", clogged},
+    {"--clogs", clogged},                  {"--clog-void", clogged},
+    {"--clog-level", clogged},             {"--band-width", {"clogs-defects"}},
+    {"--band-max-tilt", {"clogs-defects"}}, {"--defect-fraction", {"clogs-defects"}},
+};
+
+// Refuses an option given (on the command line or in --config) that has no effect with this
+// --scheme, or --diameter/--height with --no-truncate (the sample is then the whole packing).
+void refuse_idle_options(const CLI::App& app, const std::string& scheme, bool no_truncate) {
+  for (const auto& o : scheme_options) {
+    if (!app.get_option(o.name)->count()) continue;
+    if (std::find(o.schemes.begin(), o.schemes.end(), scheme) != o.schemes.end()) continue;
+    std::string where;
+    for (const auto& s : o.schemes) where += (where.empty() ? "" : ", ") + s;
+    throw geom::InputError(std::string(o.name) + " has no effect with --scheme " + scheme +
+                           (scheme == "none" ? " (the input as it is, plus platens)" : "") +
+                           ": it acts in --scheme " + where + " only; leave it out or change the scheme");
+  }
+  if (no_truncate)
+    for (const char* name : {"--diameter", "--height"})
+      if (app.get_option(name)->count())
+        throw geom::InputError(std::string(name) + " has no effect with --no-truncate (the sample is the whole "
+                               "packing: D the mould's, H the rocks' extent); leave one of them out");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,7 +92,7 @@ int main(int argc, char** argv) {
   pd::WrapOptions& wrap = opt.wrap;
   bool no_truncate = false;
   pd::Material props;
-  app.add_option("input", input, "packing.h5 (or particles.h5)")->required()->check(CLI::ExistingFile);
+  cli::input_file(common, app.add_option("input", input, "packing.h5 (or particles.h5)")->required());
   app.add_option("-o,--output", output, "output sample.h5")->required();
   app.add_option("--scheme", opt.scheme,
                  "none: only platens (any body can then be loaded); bonds: cement cylinders between "
@@ -56,13 +102,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--cement-fraction", c.cement_fraction, "target cement volume / sample cylinder volume [-]")
       ->capture_default_str();
-  app.add_option("--diameter", opt.diameter, "sample diameter D [m]")->capture_default_str();
-  app.add_option("--height", opt.height, "sample height H [m]")->capture_default_str();
+  cli::length(common, app.add_option("--diameter", opt.diameter, "sample diameter D [m]")->capture_default_str(),
+              opt.diameter);
+  cli::length(common, app.add_option("--height", opt.height, "sample height H [m]")->capture_default_str(),
+              opt.height);
   app.add_flag("--no-truncate", no_truncate,
                "keep the whole packing (D: mould diameter, H: rock extent) instead of cutting a D x H cylinder");
-  app.add_option("--bond-gap", c.bond_gap, "rocks closer than this get a bond [m]")->capture_default_str();
-  app.add_option("--spacing", opt.spacing, "point spacing of cut rocks and of the cement (as mesh2points) [m]")
-      ->capture_default_str();
+  cli::length(common, app.add_option("--bond-gap", c.bond_gap, "rocks closer than this get a bond [m]")
+                          ->capture_default_str(),
+              c.bond_gap);
+  cli::length(common,
+              app.add_option("--spacing", opt.spacing, "point spacing of cut rocks and of the cement (as mesh2points) [m]")
+                  ->capture_default_str(),
+              opt.spacing);
   app.add_option("--cement-method", opt.cement_method,
                  "cement points: tet (one per Mesh_3 tetrahedron, as mesh2points) or lattice")
       ->check(CLI::IsMember({"tet", "lattice"}))
@@ -91,23 +143,29 @@ int main(int argc, char** argv) {
   app.add_option("--clog-void", c.clog_void_per_burgeon, "void volume per clog burgeon [m^3]")->capture_default_str();
   app.add_option("--clog-level", c.clog_level, "icosphere level of a burgeon mesh (3: 1,280 faces)")
       ->capture_default_str();
-  app.add_option("--band-width", c.band_width, "clogs-defects: width of the clog-free band [m]")->capture_default_str();
+  cli::length(common,
+              app.add_option("--band-width", c.band_width, "clogs-defects: width of the clog-free band [m]")
+                  ->capture_default_str(),
+              c.band_width);
   app.add_option("--band-max-tilt", c.band_max_tilt,
                  "clogs-defects: largest angle of the band's normal from the axis [deg]")
       ->capture_default_str();
   app.add_option("--defect-fraction", c.defect_fraction,
                  "clogs-defects: share of the bonds meeting the band left out [-] (spanning ones always)")
       ->capture_default_str();
-  app.add_option("--lattice-spacing", c.lattice_spacing,
-                 "spacing of the void lattice that sets the growth factors and checks the volume [m]")
-      ->capture_default_str();
+  cli::length(common,
+              app.add_option("--lattice-spacing", c.lattice_spacing,
+                             "spacing of the void lattice that sets the growth factors and checks the volume [m]")
+                  ->capture_default_str(),
+              c.lattice_spacing);
   app.add_option("--cylinder-segments", opt.cylinder_segments, "polygon sides of the sample cylinder mesh")
       ->capture_default_str();
   auto* density = app.add_option("--cement-density", props.density, "cement density [kg/m^3] (default: paper's 2300)");
   auto* ym = app.add_option("--cement-youngs-modulus", props.youngs_modulus, "cement Young's modulus [Pa] (20e9)");
   auto* nu = app.add_option("--cement-poisson-ratio", props.poisson_ratio, "cement Poisson's ratio [-] (0.2)");
   auto* sc = app.add_option("--cement-critical-stretch", props.critical_stretch, "cement critical stretch [-] (1e-4)");
-  auto* horizon = app.add_option("--cement-horizon", props.horizon, "cement PD horizon [m] (0.01)");
+  auto* horizon =
+      cli::length(common, app.add_option("--cement-horizon", props.horizon, "cement PD horizon [m] (0.01)"), props.horizon);
   app.add_option("--interface-factor", opt.interface_factor,
                  "s_c of the rock-cement bonds = this x the cement's s_c [-] (0.5: the interfacial zone is "
                  "weaker than the paste; DESIGN.md §3.3)")
@@ -118,15 +176,23 @@ int main(int argc, char** argv) {
   app.add_option("--platens", wrap.platen_mode, "body: PD discs of the platen material (10x rock E); rigid: planes")
       ->check(CLI::IsMember({"body", "rigid"}))
       ->capture_default_str();
-  app.add_option("--platen-thickness", wrap.platen_thickness, "platen disc thickness [m]")->capture_default_str();
-  app.add_option("--platen-diameter", wrap.platen_diameter, "platen diameter [m] (0 = 1.2 x sample diameter)")
-      ->capture_default_str();
-  app.add_option("--platen-spacing", wrap.spacing, "platen point spacing [m] (0 = median spacing of the sample)")
-      ->capture_default_str();
+  cli::length(common,
+              app.add_option("--platen-thickness", wrap.platen_thickness, "platen disc thickness [m]")
+                  ->capture_default_str(),
+              wrap.platen_thickness);
+  cli::length(common,
+              app.add_option("--platen-diameter", wrap.platen_diameter, "platen diameter [m] (0 = 1.2 x sample diameter)")
+                  ->capture_default_str(),
+              wrap.platen_diameter, true);
+  cli::length(common,
+              app.add_option("--platen-spacing", wrap.spacing, "platen point spacing [m] (0 = median spacing of the sample)")
+                  ->capture_default_str(),
+              wrap.spacing, true);
   app.add_option("--platen-youngs-modulus", wrap.platen.youngs_modulus, "platen E [Pa]")->capture_default_str();
   app.add_option("--stl", stl_dir, "also write every rock and cement surface as STL into this folder");
   cli::add_common(app, common);
   return cli::run(app, common, argc, argv, [&] {
+    refuse_idle_options(app, opt.scheme, no_truncate);
     opt.truncate = !no_truncate;
     pd::Material& m = opt.cement_material;
     if (*density) m.density = props.density;

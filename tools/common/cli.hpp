@@ -1,25 +1,74 @@
 #pragma once
 /// @file cli.hpp
 /// What every pdcgm tool shares (DESIGN.md §6): --config, --threads, --quiet, the exit-status
-/// contract (0 ok, 1 bad input, 2 bad usage) and the `creator` string written to each file.
+/// contract and the `creator` string written to each file.
+///
+/// Exit status, the same in every tool:
+///   0  success;
+///   1  bad input: the command line reads, but what it names is wrong — an input file that is
+///      missing, unreadable or malformed, a value out of range (a length of 14 m where 14 mm
+///      were meant), an option that has no effect with the others given;
+///   2  bad usage: the command line (or its --config file) cannot be read — an unknown option
+///      or config key, a config line that is not KEY = VALUE, a missing required option, a
+///      value that is not a number or not one of the choices, options that exclude each other.
+/// Either way stderr says "<tool>: error: <message>" naming the option, file or value.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace cli {
+
+/// The largest value a length option takes [m]. pdcgm models laboratory samples (centimetres)
+/// of particles (millimetres); a length of 1 m or more is a millimetre value typed where the
+/// option wants metres.
+inline constexpr double max_length = 1.0;
 
 /// Options every tool has.
 struct Common {
   int threads = 0;       ///< OpenMP threads; 0 = OpenMP's default
   bool quiet = false;    ///< no progress output
   std::string creator;   ///< "<tool> <version>: <full command line>", set by run()
+
+  /// A length option run() checks after parsing (check_length).
+  struct Length {
+    const CLI::Option* option;
+    const double* value;
+    bool zero_means_auto;
+  };
+  std::vector<Length> lengths;                    ///< filled by length()
+  std::vector<const CLI::Option*> input_files;    ///< filled by input_file()
 };
 
-/// Adds --config (TOML, the command line wins), --quiet and, if `threads`, --threads.
+/// Adds --config (TOML, the command line wins; unknown keys are errors), --quiet and, if
+/// `threads`, --threads.
 void add_common(CLI::App& app, Common& common, bool threads = true);
 
-/// Parses argv into `app`, then calls `body`. Maps CLI11 usage errors to exit status 2 and
-/// every exception to status 1, printing "<tool>: error: <message>" on stderr.
+/// Marks `option` (a length in metres bound to `value`) for run()'s check_length, and returns it.
+/// `zero_means_auto`: 0 is allowed (the option's "automatic" value).
+/// Only a given option is checked: the defaults are plausible.
+CLI::Option* length(Common& common, CLI::Option* option, const double& value, bool zero_means_auto = false);
+
+/// Marks `option` as naming input files that must exist: run() refuses a missing one with exit
+/// status 1 (bad input) before the tool starts, instead of CLI11's usage error (2).
+CLI::Option* input_file(Common& common, CLI::Option* option);
+
+/// Throws geom::InputError unless `value` is a finite length in (0, max_length) metres (or 0
+/// when `zero_means_auto`); the message spells the unit out and suggests the metre value of a
+/// millimetre slip: "--spacing 2: lengths are in metres, so this is 2 m, …; did you mean 0.002?".
+void check_length(const std::string& option, double value, bool zero_means_auto = false);
+
+/// "A:B" of two positive numbers; every failure throws geom::InputError naming the option, the
+/// value and the expected `form`. `ordered`: A ≤ B (a MIN:MAX range). `lengths`: both are lengths
+/// in metres under max_length ("--size 14:20 is in metres: 14–20 m rocks; did you mean
+/// 0.014:0.02?"), `what` naming the thing measured ("rocks").
+std::array<double, 2> parse_pair(const std::string& text, const std::string& option, const std::string& form,
+                                 bool ordered, bool lengths = false, const std::string& what = "");
+
+/// Parses argv into `app`, then calls `body`, under the exit-status contract above: CLI11 usage
+/// errors → 2; a missing input_file(), a failed check_length() and every exception of `body`
+/// → 1; each printed as "<tool>: error: <message>" on stderr.
 /// @return the process exit status
 int run(CLI::App& app, Common& common, int argc, char** argv, const std::function<void()>& body);
 

@@ -5,7 +5,6 @@
 #include "cli.hpp"
 #include "geom/error.hpp"
 #include "pd/particles_from_surfaces.hpp"
-#include "pd/particles_from_surfaces.hpp"
 #include "pd/write_model.hpp"
 
 int main(int argc, char** argv) {
@@ -16,11 +15,10 @@ int main(int argc, char** argv) {
   std::string output, unit = "m", material = "rock", scale_range = "1:1";
   pd::ParticleOptions opt;
   pd::Material props;
-  app.add_option("surfaces", inputs, "closed surfaces, one particle each (STL, OBJ, PLY, OFF)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cli::input_file(common, app.add_option("surfaces", inputs, "closed surfaces, one particle each (STL, OBJ, PLY, OFF)")
+                              ->required());
   app.add_option("-o,--output", output, "output particles.h5")->required();
-  app.add_option("--unit", unit, "length unit of the surface files")
+  app.add_option("--unit", unit, "length unit of the surface files (every length option is in metres)")
       ->check(CLI::IsMember({"mm", "m"}))
       ->capture_default_str();
   app.add_option("--method", opt.method,
@@ -28,7 +26,8 @@ int main(int argc, char** argv) {
                  "lattice: cubic grid clipped by the surface")
       ->check(CLI::IsMember({"tet", "lattice"}))
       ->capture_default_str();
-  app.add_option("--spacing", opt.spacing, "target point spacing V^(1/3) [m]")->capture_default_str();
+  cli::length(common, app.add_option("--spacing", opt.spacing, "target point spacing V^(1/3) [m]")->capture_default_str(),
+              opt.spacing);
   app.add_option("--feature-angle", opt.feature_angle,
                  "tet: protect sharp edges deviating from flat by more than this [deg] (0 = none; "
                  "60 for boxes, cylinders)")
@@ -47,16 +46,15 @@ int main(int argc, char** argv) {
   auto* nu = app.add_option("--poisson-ratio", props.poisson_ratio, "Poisson's ratio [-]");
   auto* sc = app.add_option("--critical-stretch", props.critical_stretch,
                             "critical bond stretch s_c [-] (0 = unbreakable)");
-  auto* horizon = app.add_option("--horizon", props.horizon, "PD horizon delta [m]");
-  auto* rc = app.add_option("--contact-radius", props.contact_radius, "contact radius r_c [m]");
+  auto* horizon = cli::length(common, app.add_option("--horizon", props.horizon, "PD horizon delta [m]"), props.horizon);
+  auto* rc = cli::length(common, app.add_option("--contact-radius", props.contact_radius, "contact radius r_c [m]"),
+                         props.contact_radius);
   cli::add_common(app, common);
   return cli::run(app, common, argc, argv, [&] {
     opt.unit = unit == "mm" ? 1e-3 : 1.0;
-    auto colon = scale_range.find(':');
-    if (colon == std::string::npos)
-      throw geom::InputError("--scale-range '" + scale_range + "': expected MIN:MAX, e.g. 0.9:1.1");
-    opt.scale_min = std::stod(scale_range.substr(0, colon));
-    opt.scale_max = std::stod(scale_range.substr(colon + 1));
+    const auto scale = cli::parse_pair(scale_range, "--scale-range", "MIN:MAX, e.g. 0.9:1.1", true);
+    opt.scale_min = scale[0];
+    opt.scale_max = scale[1];
     pd::Material m = pd::default_material(material);
     if (*density) m.density = props.density;
     if (*ym) m.youngs_modulus = props.youngs_modulus;

@@ -17,18 +17,24 @@ int main(int argc, char** argv) {
   cli::Common common;
   std::string input, output, model = "rigid", body_force = "gravity", scale_range = "1:1";
   pd::PackOptions opt;
-  app.add_option("particles", input, "particles.h5 (stage particles: each body one particle)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cli::input_file(common, app.add_option("particles", input, "particles.h5 (stage particles: each body one particle)")
+                              ->required());
   app.add_option("-o,--output", output, "output packing.h5")->required();
   app.add_option("--count", opt.count, "number of particles, cycling through the input's bodies")
       ->capture_default_str();
-  app.add_option("--mould-diameter", opt.mould_diameter, "inner diameter of the mould [m]")->capture_default_str();
+  cli::length(common, app.add_option("--mould-diameter", opt.mould_diameter, "inner diameter of the mould [m]")
+                          ->capture_default_str(),
+              opt.mould_diameter);
   app.add_option("--model", model, "rigid: rigid bodies (fast); pd: deformable PD particles (the paper's)")
       ->check(CLI::IsMember({"rigid", "pd"}))
       ->capture_default_str();
-  app.add_option("--friction", opt.friction, "friction coefficient between particles")->capture_default_str();
-  app.add_option("--mould-friction", opt.mould_friction, "friction coefficient with the mould (< 0: --friction)")
+  // pdsolve's --friction is the platens' friction: say which one this is.
+  app.add_option("--friction", opt.friction,
+                 "particle friction: the friction coefficient between two particles while packing (not the "
+                 "platens' friction, which is pdsolve's --friction)")
+      ->capture_default_str();
+  app.add_option("--mould-friction", opt.mould_friction,
+                 "friction coefficient between a particle and the mould (< 0: the particle --friction)")
       ->capture_default_str();
   app.add_option("--body-force", body_force,
                  "gravity: down onto the floor; isotropic: towards the mould's axis and mid-height")
@@ -44,16 +50,25 @@ int main(int argc, char** argv) {
   app.add_option("--ball-radius", opt.ball_radius,
                  "rigid model: radius of the contact balls / median surface-point spacing")
       ->capture_default_str();
-  app.add_option("--ball-spacing", opt.ball_spacing,
-                 "rigid model: spacing of the contact balls on the surface meshes [m] (0: the surface points' median)")
-      ->capture_default_str();
+  cli::length(common,
+              app.add_option("--ball-spacing", opt.ball_spacing,
+                             "rigid model: spacing of the contact balls on the surface meshes [m] (0: the surface "
+                             "points' median)")
+                  ->capture_default_str(),
+              opt.ball_spacing, true);
   app.add_option("--overlap-ratio", opt.overlap_ratio,
                  "rigid model, automatic stiffness: overlap of one ball under one particle's weight / ball radius")
       ->capture_default_str();
   app.add_option("--damping", opt.damping_ratio, "contact damping ratio zeta")->capture_default_str();
-  app.add_option("--contact-radius", opt.contact_radius, "contact radius r_c [m] (0: rigid 2.2 x ball radius; pd 1.5 x point spacing)")
-      ->capture_default_str();
-  app.add_option("--skin", opt.skin, "Verlet skin of the contact search [m] (0: automatic)")->capture_default_str();
+  cli::length(common,
+              app.add_option("--contact-radius", opt.contact_radius,
+                             "contact radius r_c [m] (0: rigid 2.2 x ball radius; pd 1.5 x point spacing)")
+                  ->capture_default_str(),
+              opt.contact_radius, true);
+  cli::length(common,
+              app.add_option("--skin", opt.skin, "Verlet skin of the contact search [m] (0: automatic)")
+                  ->capture_default_str(),
+              opt.skin, true);
   app.add_option("--drag", opt.drag, "mass-proportional drag gamma [1/s] (f = -gamma m v)")->capture_default_str();
   app.add_option("--time-step", opt.time_step, "time step [s] (0: safety x stable estimate)")->capture_default_str();
   app.add_option("--safety-factor", opt.safety_factor, "fraction of the stable step estimate")->capture_default_str();
@@ -73,15 +88,9 @@ int main(int argc, char** argv) {
   return cli::run(app, common, argc, argv, [&] {
     opt.model = pd::pack_model_from_string(model);
     opt.body_force = pd::body_force_kind_from_string(body_force);
-    const auto colon = scale_range.find(':');
-    if (colon == std::string::npos)
-      throw geom::InputError("--scale-range '" + scale_range + "': expected MIN:MAX, e.g. 0.9:1.1");
-    try {
-      opt.scale_min = std::stod(scale_range.substr(0, colon));
-      opt.scale_max = std::stod(scale_range.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw geom::InputError("--scale-range '" + scale_range + "': expected two numbers MIN:MAX, e.g. 0.9:1.1");
-    }
+    const auto scale = cli::parse_pair(scale_range, "--scale-range", "MIN:MAX, e.g. 0.9:1.1", true);
+    opt.scale_min = scale[0];
+    opt.scale_max = scale[1];
     const pd::Model particles = pd::read_model(input, {pd::Stage::particles}, "pack");
     // The run ends at rest, usually well before --max-time: the ETA is an upper bound.
     cli::Progress bar("pack", "simulated s (ETA to --max-time at most)", opt.max_time, common.quiet);

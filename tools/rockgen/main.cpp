@@ -24,31 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// "A:B" of two positive lengths in metres; every failure names the option, the value and the
-// expected form. `ordered`: A ≤ B (a MIN:MAX range).
-std::array<double, 2> parse_pair(const std::string& text, const std::string& option,
-                                 const std::string& form, bool ordered) {
-  const auto fail = [&](const std::string& why) {
-    throw geom::InputError(option + " '" + text + "': " + why + "; give " + form);
-  };
-  const auto colon = text.find(':');
-  if (colon == std::string::npos) fail("no ':' between the two numbers");
-  std::array<double, 2> v{};
-  const std::string part[2] = {text.substr(0, colon), text.substr(colon + 1)};
-  for (int k = 0; k < 2; ++k) {
-    std::size_t used = 0;
-    try {
-      v[k] = std::stod(part[k], &used);
-    } catch (const std::exception&) {
-      fail("'" + part[k] + "' is not a number");
-    }
-    if (used != part[k].size()) fail("'" + part[k] + "' is not a number");
-    if (!(v[k] > 0) || !std::isfinite(v[k])) fail("sizes must be positive");
-  }
-  if (ordered && v[0] > v[1]) fail("MIN is larger than MAX");
-  return v;
-}
-
 // Text written to a file next to `path` and renamed onto it (DESIGN §6: no half files).
 void write_text_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -103,7 +78,9 @@ int main(int argc, char** argv) {
                  "with --from-sh: highest SH degree used (-1 = all in the file)")
       ->capture_default_str()
       ->needs(sh_opt);
-  app.add_option("--unit", unit, "with --from-sh: length unit of the file (mm or m); the STL is in metres")
+  app.add_option("--unit", unit,
+                 "with --from-sh: length unit of the file read (mm or m; mm: NIST's files are in millimetres); "
+                 "the STL and every length option are in metres")
       ->capture_default_str()
       ->check(CLI::IsMember({"mm", "m"}))
       ->needs(sh_opt);
@@ -112,9 +89,10 @@ int main(int argc, char** argv) {
   auto* cyl_opt = app.add_option("--cylinder", cylinder,
                                  "write one circular cylinder D:H [m] (axis z, 256 sides, base at z = 0) "
                                  "to the -o .stl file instead, e.g. the paper's 0.05:0.1 specimen");
-  auto* sph_opt = app.add_option("--sphere", sphere,
-                                 "write one sphere of this diameter [m] (icosphere of --level) to the "
-                                 "-o .stl file instead");
+  auto* sph_opt = cli::length(common, app.add_option("--sphere", sphere,
+                                                     "write one sphere of this diameter [m] (icosphere of --level) "
+                                                     "to the -o .stl file instead"),
+                              sphere);
   sh_opt->excludes(n_opt)->excludes(size_opt)->excludes(seed_opt);
   for (auto* o : {cyl_opt, sph_opt}) o->excludes(n_opt)->excludes(size_opt)->excludes(seed_opt)->excludes(sh_opt);
   cyl_opt->excludes(sph_opt);
@@ -127,11 +105,10 @@ int main(int argc, char** argv) {
         throw geom::InputError(output + " is a folder; with --cylinder or --sphere, -o names the .stl file");
       geom::Mesh mesh;
       if (!cylinder.empty()) {
-        const auto dh = parse_pair(cylinder, "--cylinder", "D:H in metres, e.g. --cylinder 0.05:0.1", false);
+        const auto dh = cli::parse_pair(cylinder, "--cylinder", "D:H in metres, e.g. --cylinder 0.05:0.1", false,
+                                        true, "cylinder (D x H)");
         mesh = geom::cylinder_mesh({0.0, 0.0, 0.0}, 0.5 * dh[0], dh[1], 256);
       } else {
-        if (!(sphere > 0) || !std::isfinite(sphere))
-          throw geom::InputError("--sphere " + std::to_string(sphere) + ": give a positive diameter in metres");
         mesh = geom::icosphere(opt.level);
         for (double& v : mesh.V) v *= 0.5 * sphere;
       }
@@ -165,7 +142,8 @@ int main(int argc, char** argv) {
 
     if (opt.count < 1)
       throw geom::InputError("-n " + std::to_string(opt.count) + ": the number of rocks must be at least 1");
-    const auto range = parse_pair(size, "--size", "the ESD range in metres as MIN:MAX, e.g. --size 0.014:0.020", true);
+    const auto range = cli::parse_pair(size, "--size", "the ESD range in metres as MIN:MAX, e.g. --size 0.014:0.020",
+                                       true, true, "rocks");
     opt.esd_min = range[0];
     opt.esd_max = range[1];
     geom::RockgenStats stats;
