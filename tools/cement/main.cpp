@@ -54,7 +54,8 @@ const std::vector<SchemeOption> scheme_options = {
     {"--cylinder-segments", cemented},     {"--cement-density", cemented},
     {"--cement-youngs-modulus", cemented}, {"--cement-poisson-ratio", cemented},
     {"--cement-critical-stretch", cemented}, {"--cement-horizon", cemented},
-    {"--interface-factor", cemented},      {"--initial-bond-fraction", clogged},
+    {"--interface-factor", cemented},      {"--rediscretise-rocks", cemented},
+    {"--initial-bond-fraction", clogged},
     {"--clogs", clogged},                  {"--clog-void", clogged},
     {"--clog-level", clogged},             {"--band-width", {"clogs-defects"}},
     {"--band-max-tilt", {"clogs-defects"}}, {"--defect-fraction", {"clogs-defects"}},
@@ -173,10 +174,12 @@ int main(int argc, char** argv) {
   app.add_option("--rock-critical-stretch", opt.rock_critical_stretch,
                  "s_c of the rock bodies' material [-] (< 0: the packing's; pipelines: the calibrated granite)")
       ->capture_default_str();
-  app.add_option("--rock-horizon", opt.rock_horizon,
-                 "PD horizon of the rock bodies' material [m] (0: the packing's; set it with --rediscretise-rocks "
-                 "at another spacing than the packing's points)")
-      ->capture_default_str();
+  cli::length(common,
+              app.add_option("--rock-horizon", opt.rock_horizon,
+                             "PD horizon of the rock bodies' material [m] (0: the packing's; set it with "
+                             "--rediscretise-rocks at another spacing than the packing's points)")
+                  ->capture_default_str(),
+              opt.rock_horizon, true);
   app.add_flag("--rediscretise-rocks", opt.rediscretise_rocks,
                "new points at --spacing for every rock, whole ones too (default: whole rocks keep the packing's "
                "points); one packing then gives samples of any resolution");
