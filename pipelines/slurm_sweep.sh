@@ -19,6 +19,9 @@
 # SLURM_CPUS CPUs: pdsolve runs under mpirun inside the allocation (docs/mpi.md).
 #   SBATCH_ARGS   extra sbatch arguments, e.g. "--partition=compute --time=12:00:00"
 #   SLURM_WAIT    1: wait until the report job has finished and return its status
+#   SLURM_STOP_LEAD  seconds before a task's time limit at which Slurm sends it SIGTERM
+#                 (default 120): pdsolve then checkpoints and stops, and the sweep submitted
+#                 again continues each stopped sample from its checkpoint (docs/pipelines.md)
 set -euo pipefail
 target="${1:?usage: slurm_sweep.sh TARGET OUT [VAR=VALUE...]}"
 out="${2:?usage: slurm_sweep.sh TARGET OUT [VAR=VALUE...]}"
@@ -52,15 +55,32 @@ n_res="$(list results "${target}_RESULT")"
 [ "$n_res" -gt 0 ] || { echo "slurm_sweep: target $target has no result files" >&2; exit 2; }
 
 # A job script that makes line SLURM_ARRAY_TASK_ID of a list (or a fixed target).
+# Slurm signals only this shell (--signal=B:...), and a recipe's shell need not pass a signal
+# on: make runs as a job of its own process group (set -m), which the shell's trap signals
+# whole, so that pdsolve (under mpirun: every rank) gets the SIGTERM and checkpoints; the
+# script then waits for the whole group, since Slurm kills what is left once it exits.
+# PDSOLVE_CONTINUE=1: a pdsolve whose checkpoint exists continues from it.
 script() {  # script NAME WHAT
   cat > "$jobs/$1.sh" <<JOB
 #!/usr/bin/env bash
 set -euo pipefail
 unset MAKEFLAGS MFLAGS MAKELEVEL
-export OMP_WAIT_POLICY=passive
+export OMP_WAIT_POLICY=passive PDSOLVE_CONTINUE=1
 what="$2"
 [ "\$what" = list ] && what="\$(sed -n "\${SLURM_ARRAY_TASK_ID}p" "$jobs/$1.txt")"
-exec make -f $(printf '%q' "$makefile") $quoted "\$what"
+set -m
+make -f $(printf '%q' "$makefile") $quoted "\$what" &
+child=\$!
+trap 'kill -TERM -- "-\$child" 2>/dev/null || true' TERM INT
+status=0
+wait "\$child" || status=\$?
+# A trapped signal ends the wait early: wait again for make's own status.
+while kill -0 "\$child" 2>/dev/null; do
+  status=0
+  wait "\$child" || status=\$?
+done
+while kill -0 -- "-\$child" 2>/dev/null; do sleep 1; done
+exit "\$status"
 JOB
   chmod +x "$jobs/$1.sh"
 }
@@ -80,7 +100,7 @@ submit() {  # submit NAME DEPENDENCY [sbatch args...]: prints the job id
 j1="$(submit particles "")"
 j2="$j1"
 [ "$n_pack" -gt 0 ] && j2="$(submit packings "$j1" --array=1-"$n_pack")"
-j3="$(submit results "$j2" --array=1-"$n_res" --ntasks="$ranks")"
+j3="$(submit results "$j2" --array=1-"$n_res" --ntasks="$ranks" --signal=B:TERM@"${SLURM_STOP_LEAD:-120}")"
 wait_arg=()
 [ "${SLURM_WAIT:-0}" = 1 ] && wait_arg=(--wait)
 echo "slurm_sweep: $target: jobs $j1 (particles), $j2 ($n_pack packings), $j3 ($n_res samples)," \

@@ -391,7 +391,8 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
 /// @param writer  the result file; null on the ranks other than 0 under MPI
 CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::int64_t last_frame,
                          double loop_time_before, const std::string& checkpoint,
-                         const std::function<void(const CompressionProgress&)>& progress) {
+                         const std::function<void(const CompressionProgress&)>& progress,
+                         const StopRequest& stop_requested) {
   Simulation& sim = *r.sim;
   const CompressionOptions& o = r.opt;
   detail::DistributedRun* dist = r.dist.get();
@@ -415,30 +416,24 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   std::uint64_t last_step = sim.state().step;
   const double directed = static_cast<double>(dist ? dist->global_bonds(sim) : sim.bonds().size());
   const bool adr = o.integrator == Integrator::adr;
+  bool interrupted = false;
+  auto write_checkpoint = [&] {
+    Summary s;
+    s.texts["run_options"] = encode(o);
+    const CheckpointState state = to_state(r, loop_time_before + seconds_since(t0));
+    if (writer) writer->write_checkpoint(checkpoint, history, s, state);
+    last_checkpoint = Clock::now();
+  };
+  // Wall-clock checkpoints are decided at the history rows, where the ranks meet anyway.
+  bool checkpoint_by_time = false;
   auto observer = [&](const Measurement& m) {
     updates += (directed - 2.0 * static_cast<double>(m.broken_bonds)) * static_cast<double>(m.step - last_step);
     last_step = m.step;
     append_row(history, m);
-    const auto t_out = Clock::now();
-    // Frames and checkpoints count steps, or load steps (adr: k = approach / increment).
-    const std::uint64_t clock =
-        adr ? static_cast<std::uint64_t>(std::llround(m.strain / o.relaxation.strain_increment)) : m.step;
-    if (clock % o.output_every == 0) {
-      write_frame();
-      last_frame = static_cast<std::int64_t>(m.step);
-    }
-    const bool by_steps = o.checkpoint_every > 0 && clock % o.checkpoint_every == 0;
-    bool by_time = o.checkpoint_minutes > 0 && seconds_since(last_checkpoint) >= 60.0 * o.checkpoint_minutes;
+    checkpoint_by_time =
+        o.checkpoint_minutes > 0 && seconds_since(last_checkpoint) >= 60.0 * o.checkpoint_minutes;
     // Rank 0's clock decides for all, so that every rank joins the checkpoint's gathers.
-    if (dist) by_time = dist->decide(by_time);
-    if (by_steps || by_time) {
-      Summary s;
-      s.texts["run_options"] = encode(o);
-      const CheckpointState state = to_state(r, loop_time_before + seconds_since(t0));
-      if (writer) writer->write_checkpoint(checkpoint, history, s, state);
-      last_checkpoint = Clock::now();
-    }
-    output_time += seconds_since(t_out);
+    if (dist) checkpoint_by_time = dist->decide(checkpoint_by_time);
     if (progress) {
       CompressionProgress p;
       p.m = m;
@@ -449,8 +444,29 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     }
     return true;
   };
+  // Frames and checkpoints count steps (adr: load steps) on their own, not only at history
+  // rows: an interval that is not a multiple of the history's would otherwise never fire.
+  auto after_step = [&](std::uint64_t clock) {
+    const auto t_out = Clock::now();
+    if (clock % o.output_every == 0) {
+      write_frame();
+      last_frame = static_cast<std::int64_t>(sim.state().step);
+    }
+    bool stop = stop_requested && stop_requested();
+    // Under MPI a signal may reach some ranks only, or at different steps: the ranks agree at
+    // the history rows (one reduction per row).
+    if (dist) stop = clock % o.history_every == 0 && dist->max(stop ? 1.0 : 0.0) > 0;
+    const bool by_steps = o.checkpoint_every > 0 && clock % o.checkpoint_every == 0;
+    if (by_steps || checkpoint_by_time || stop) write_checkpoint();
+    checkpoint_by_time = false;
+    output_time += seconds_since(t_out);
+    interrupted = stop;
+    return !stop;
+  };
   CompressionSummary out;
-  out.reason = adr ? r.test->run_relaxation(o.relaxation, observer) : r.test->run(observer);
+  out.reason = adr ? r.test->run_relaxation(o.relaxation, observer, after_step)
+                   : r.test->run(observer, after_step);
+  out.interrupted = interrupted;
   out.relaxation = r.test->relaxation_totals();
   const double loop = seconds_since(t0);
   {
@@ -470,7 +486,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     l.output = output_time;
     l.other = loop - l.bonds - l.energy - l.integration - l.contact - l.platens - l.output;
   }
-  if (last_frame != static_cast<std::int64_t>(sim.state().step)) write_frame();
+  if (!interrupted && last_frame != static_cast<std::int64_t>(sim.state().step)) write_frame();
 
   out.points = r.model.points.size();
   out.bonds = static_cast<std::size_t>(directed);
@@ -545,7 +561,9 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     s.numbers["mpi_ghost_bytes_per_step"] = p.ghost_bytes_per_step;
   }
   s.texts = {{"stop_reason", to_string(out.reason)}, {"run_options", encode(o)}};
-  if (writer) {
+  // Interrupted: the checkpoint is the run's only record; the caller drops the writer, which
+  // removes the temporary output.
+  if (writer && !interrupted) {
     writer->finish(history, s);
     if (!o.keep_checkpoint) std::filesystem::remove(checkpoint);
   }
@@ -556,11 +574,31 @@ std::string checkpoint_path(const CompressionOptions& o, const std::string& outp
   return o.checkpoint.empty() ? output + ".ckpt.h5" : o.checkpoint;
 }
 
+CompressionOptions checkpoint_options(const ResultData& d, const std::string& checkpoint) {
+  if (!d.has_state)
+    throw InputError(checkpoint + ": holds no /state — a finished result, not a checkpoint");
+  auto it = d.summary.texts.find("run_options");
+  if (it == d.summary.texts.end())
+    throw InputError(checkpoint + ": has no run options (not written by pdsolve?)");
+  return decode(it->second, checkpoint);
+}
+
+// The first line of `a` that `b` lacks, as "key=a's value, checkpoint: b's value"; "" if equal.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  for (std::string la, lb; std::getline(sa, la);) {
+    if (!std::getline(sb, lb)) lb.clear();
+    if (la != lb) return la + ", checkpoint: " + lb;
+  }
+  return "";
+}
+
 }  // namespace
 
 CompressionSummary run_compression(const std::string& sample_path, const std::string& output,
                                    const CompressionOptions& opt, const std::string& creator,
-                                   const std::function<void(const CompressionProgress&)>& progress) {
+                                   const std::function<void(const CompressionProgress&)>& progress,
+                                   const StopRequest& stop_requested) {
   check_options(opt);
   Run r;
   r.model = read_model(sample_path, {Stage::sample}, "pdsolve");
@@ -569,21 +607,17 @@ CompressionSummary run_compression(const std::string& sample_path, const std::st
   std::unique_ptr<ResultWriter> writer;
   if (r.root()) writer = std::make_unique<ResultWriter>(output, r.model, creator);
   History history;
-  return drive(r, writer.get(), history, -1, 0.0, checkpoint_path(opt, output), progress);
+  return drive(r, writer.get(), history, -1, 0.0, checkpoint_path(opt, output), progress, stop_requested);
 }
 
 CompressionSummary resume_compression(const std::string& checkpoint, const std::string& output,
                                       const ResumeOptions& resume, const std::string& creator,
-                                      const std::function<void(const CompressionProgress&)>& progress) {
+                                      const std::function<void(const CompressionProgress&)>& progress,
+                                      const StopRequest& stop_requested) {
   ResultData d = read_result(checkpoint);
-  if (!d.has_state)
-    throw InputError(checkpoint + ": holds no /state — a finished result, not a checkpoint");
-  auto it = d.summary.texts.find("run_options");
-  if (it == d.summary.texts.end())
-    throw InputError(checkpoint + ": has no run options (not written by pdsolve?)");
   Run r;
+  r.opt = checkpoint_options(d, checkpoint);
   r.model = std::move(d.model);
-  r.opt = decode(it->second, checkpoint);
   if (resume.max_strain) r.opt.max_strain = *resume.max_strain;
   if (resume.max_steps) r.opt.max_steps = *resume.max_steps;
   if (resume.stop_after_peak) r.opt.stop_after_peak = *resume.stop_after_peak;
@@ -605,7 +639,44 @@ CompressionSummary resume_compression(const std::string& checkpoint, const std::
   }
   const std::int64_t last_frame = d.frame_steps.empty() ? -1 : d.frame_steps.back();
   return drive(r, writer.get(), history, last_frame, loop_before, checkpoint_path(r.opt, output),
-               progress);
+               progress, stop_requested);
+}
+
+CompressionSummary continue_compression(const std::string& sample_path, const std::string& output,
+                                        const CompressionOptions& opt, const std::string& creator,
+                                        const std::function<void(const CompressionProgress&)>& progress,
+                                        const StopRequest& stop_requested) {
+  const std::string checkpoint = checkpoint_path(opt, output);
+  std::error_code ec;
+  const auto checkpoint_time = std::filesystem::last_write_time(checkpoint, ec);
+  // A sample rebuilt after the checkpoint is another run, whatever the options say.
+  if (ec || std::filesystem::last_write_time(sample_path) > checkpoint_time)
+    return run_compression(sample_path, output, opt, creator, progress, stop_requested);
+  check_options(opt);
+  const CompressionOptions stored = checkpoint_options(read_result(checkpoint), checkpoint);
+  // The physics must be this command line's; the stopping rules and outputs may differ (the
+  // history and frame intervals only where the command line leaves them to the run).
+  CompressionOptions wanted = opt;
+  wanted.max_strain = stored.max_strain;
+  wanted.max_steps = stored.max_steps;
+  wanted.stop_after_peak = stored.stop_after_peak;
+  if (opt.history_every == 0) wanted.history_every = stored.history_every;
+  if (opt.output_every == 0) wanted.output_every = stored.output_every;
+  const std::string differs = first_difference(encode(wanted), encode(stored));
+  if (!differs.empty())
+    throw InputError(checkpoint + ": written by a run with other options (" + differs +
+                     "): remove it to start over, or drop --continue");
+  ResumeOptions r;
+  r.max_strain = opt.max_strain;
+  r.max_steps = opt.max_steps;
+  r.stop_after_peak = opt.stop_after_peak;
+  r.checkpoint = opt.checkpoint;
+  r.checkpoint_every = opt.checkpoint_every;
+  r.checkpoint_minutes = opt.checkpoint_minutes;
+  r.keep_checkpoint = opt.keep_checkpoint;
+  CompressionSummary s = resume_compression(checkpoint, output, r, creator, progress, stop_requested);
+  s.resumed_from = checkpoint;
+  return s;
 }
 
 }  // namespace pd

@@ -81,7 +81,8 @@ bool UniaxialTest::stop_now(StopReason& reason, bool after_ramp) {
   return false;
 }
 
-StopReason UniaxialTest::run(const std::function<bool(const Measurement&)>& observer) {
+StopReason UniaxialTest::run(const std::function<bool(const Measurement&)>& observer,
+                             const std::function<bool(std::uint64_t)>& after_step) {
   for (;;) {
     sim_.step();
     const SolverState& s = sim_.state();
@@ -91,11 +92,13 @@ StopReason UniaxialTest::run(const std::function<bool(const Measurement&)>& obse
       if (!observer(measure(true)) && !stop) return StopReason::observer;
     }
     if (stop) return reason;
+    if (after_step && !after_step(s.step)) return StopReason::observer;
   }
 }
 
 StopReason UniaxialTest::run_relaxation(const RelaxationOptions& ro,
-                                        const std::function<bool(const Measurement&)>& observer) {
+                                        const std::function<bool(const Measurement&)>& observer,
+                                        const std::function<bool(std::uint64_t)>& after_step) {
   if (!(ro.strain_increment > 0) || !std::isfinite(ro.strain_increment))
     throw geom::InputError("relaxation: strain increment " + std::to_string(ro.strain_increment) +
                            " must be positive (default 5e-5)");
@@ -113,7 +116,6 @@ StopReason UniaxialTest::run_relaxation(const RelaxationOptions& ro,
   };
   // The load step of the current state (0 at the start; a restart continues after it).
   std::uint64_t k = static_cast<std::uint64_t>(std::llround(boundary_->approach(sim_.state().time) / dd));
-  std::uint64_t rows = 0;
   for (;;) {
     ++k;
     const double t = time_for(static_cast<double>(k) * dd);
@@ -141,10 +143,13 @@ StopReason UniaxialTest::run_relaxation(const RelaxationOptions& ro,
     ++totals_.load_steps;
     StopReason reason{};
     const bool stop = stop_now(reason, true);
-    if (observer && (stop || ++rows % options_.history_every == 0)) {
+    // Rows at multiples of the load step, not of the steps of this session, so that a restart
+    // from any load step keeps the uninterrupted run's rows.
+    if (observer && (stop || k % options_.history_every == 0)) {
       if (!observer(measure(true)) && !stop) return StopReason::observer;
     }
     if (stop) return reason;
+    if (after_step && !after_step(k)) return StopReason::observer;
   }
 }
 

@@ -1,5 +1,8 @@
 // pdsolve: explicit LPS peridynamics with damage; uniaxial compression of a sample between
 // platens (DESIGN.md §3, §6).
+#include <signal.h>
+
+#include <csignal>
 #include <cstdio>
 #include <map>
 
@@ -8,9 +11,38 @@
 #include "pd/compression_run.hpp"
 #include "pd/mpi_session.hpp"
 
+namespace {
+
+// Exit status of a run stopped by SIGTERM or SIGINT after writing its checkpoint (docs/pdsolve.md):
+// apart from 1 (failed) and from 128 + signal (killed before it could checkpoint).
+constexpr int stopped_status = 3;
+
+volatile std::sig_atomic_t stop_signal = 0;
+
+// Only records the signal: the step loop checks it, finishes the step and checkpoints. Later
+// signals change nothing: one stop often arrives twice (a signal to the process group that a
+// parent, make or mpirun, also forwards), and the second must not kill the checkpoint.
+extern "C" void on_stop_signal(int sig) {
+  if (stop_signal == 0) stop_signal = sig;
+}
+
+void install_stop_handlers() {
+  struct sigaction a {};
+  a.sa_handler = on_stop_signal;
+  sigemptyset(&a.sa_mask);
+  // Restart interrupted system calls, so that a signal during HDF5 I/O does not fail it.
+  a.sa_flags = SA_RESTART;
+  sigaction(SIGTERM, &a, nullptr);
+  sigaction(SIGINT, &a, nullptr);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   // Under mpirun every rank runs the same run on its share of the sample (docs/mpi.md).
   pd::MpiSession mpi(argc, argv);
+  // After MPI_Init, so that these handlers are the ones in place.
+  install_stop_handlers();
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
   std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
@@ -24,6 +56,12 @@ int main(int argc, char** argv) {
                             "continue the run saved in this checkpoint (its physics options are "
                             "used; stopping rules and checkpoint options may change)");
   in->excludes(rs);
+  bool continue_run = false;
+  app.add_flag("--continue", continue_run,
+               "when the run's checkpoint (--checkpoint, default OUTPUT.ckpt.h5) exists and is newer than the "
+               "sample, continue from it (it must have this command line's physics options); else start. "
+               "Also set by PDSOLVE_CONTINUE=1 (the Slurm sweep's jobs, docs/pipelines.md)")
+      ->envname("PDSOLVE_CONTINUE");
   app.add_option("--strain-rate", opt.strain_rate, "loading strain rate [1/s]")->capture_default_str();
   app.add_option("--integrator", integrator,
                  "verlet: explicit dynamics at the strain rate; adr: quasi-static load steps relaxed by "
@@ -128,6 +166,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-bond-filter", no_filter,
                "allow bonds whose segment crosses void (skips the Embree segment test)");
   cli::add_common(app, common);
+  bool interrupted = false;
   const int status = cli::run(app, common, argc, argv, [&] {
     if (mpi.size() > 1 && !pd::MpiSession::available())
       throw geom::InputError("launched as " + std::to_string(mpi.size()) +
@@ -178,9 +217,12 @@ int main(int argc, char** argv) {
                     p.m.broken_bonds);
       bar.update(100.0 * p.done, extra);
     };
+    auto stop_requested = [] { return stop_signal != 0; };
     pd::CompressionSummary s;
-    if (restart.empty()) {
-      s = pd::run_compression(input, output, opt, common.creator, progress);
+    if (restart.empty() && continue_run) {
+      s = pd::continue_compression(input, output, opt, common.creator, progress, stop_requested);
+    } else if (restart.empty()) {
+      s = pd::run_compression(input, output, opt, common.creator, progress, stop_requested);
     } else {
       pd::ResumeOptions r;
       if (app.count("--max-strain")) r.max_strain = opt.max_strain;
@@ -190,8 +232,24 @@ int main(int argc, char** argv) {
       r.checkpoint_every = opt.checkpoint_every;
       r.checkpoint_minutes = opt.checkpoint_minutes;
       r.keep_checkpoint = opt.keep_checkpoint;
-      s = pd::resume_compression(restart, output, r, common.creator, progress);
+      s = pd::resume_compression(restart, output, r, common.creator, progress, stop_requested);
     }
+    if (s.interrupted) {
+      interrupted = true;
+      // Even with --quiet: the run is not done, and this says how to finish it. The newline
+      // ends a progress line a terminal shows.
+      if (mpi.rank() == 0)
+        std::fprintf(stderr,
+                     "%spdsolve: stopped by %s after step %llu: checkpoint %s written, %s not; continue with\n"
+                     "  pdsolve --restart %s -o %s\n"
+                     "or the same command with --continue\n",
+                     quiet ? "" : "\n", stop_signal == SIGINT ? "SIGINT" : "SIGTERM",
+                     static_cast<unsigned long long>(s.steps),
+                     s.checkpoint.c_str(), output.c_str(), s.checkpoint.c_str(), output.c_str());
+      return;
+    }
+    if (!quiet && !s.resumed_from.empty())
+      std::fprintf(stderr, "pdsolve: continued from the checkpoint %s\n", s.resumed_from.c_str());
     char line[400];
     std::snprintf(line, sizeof line,
                   "%s: %zu points, %zu bonds, %llu steps of %.3g s, UCS %.3f MPa at strain %.4g "
@@ -244,6 +302,11 @@ int main(int argc, char** argv) {
                      static_cast<unsigned long long>(s.relaxation.break_cycles));
     }
   });
+  if (status == 0 && interrupted) {
+    // Every rank stopped at the same step and checkpointed together: no abort is needed.
+    mpi.finish(0);
+    return stopped_status;
+  }
   mpi.finish(status);
   return status;
 }

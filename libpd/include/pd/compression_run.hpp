@@ -107,8 +107,16 @@ struct CompressionSummary {
   StopReason reason = StopReason::max_strain;
   std::size_t frames = 0;
   std::string checkpoint;            ///< where checkpoints went
+  /// stop_requested() stopped the run: the checkpoint holds its last step and no result was
+  /// written (continue it with resume_compression)
+  bool interrupted = false;
+  std::string resumed_from;          ///< continue_compression: the checkpoint it went on from ("": none)
   ParallelSummary parallel;          ///< MPI ranks, load balance and communication
 };
+
+/// Asked after every step whether to stop early (pdsolve: a SIGTERM or SIGINT came). Under MPI
+/// the ranks' answers are combined at the history rows, so that all stop at the same step.
+using StopRequest = std::function<bool()>;
 
 /// Runs a uniaxial compression test of a sample and writes its result file.
 /// Under MPI (MpiSession started, docs/mpi.md) every rank calls it alike: the sample is split
@@ -121,11 +129,14 @@ struct CompressionSummary {
 /// @param[in] opt          the run
 /// @param[in] creator      tool, version, command line (root attribute `creator`)
 /// @param[in] progress     called at every history row (may be empty)
+/// @param[in] stop_requested  true: finish the step, write the checkpoint, remove the
+///                         temporary output and return with `interrupted` (may be empty)
 /// @throws geom::InputError for a file of the wrong stage, a sample without platens, bad
 ///         parameters (named), or I/O failures
 CompressionSummary run_compression(const std::string& sample_path, const std::string& output,
                                    const CompressionOptions& opt, const std::string& creator,
-                                   const std::function<void(const CompressionProgress&)>& progress = {});
+                                   const std::function<void(const CompressionProgress&)>& progress = {},
+                                   const StopRequest& stop_requested = {});
 
 /// What a restart may change; everything else comes from the checkpoint.
 struct ResumeOptions {
@@ -142,6 +153,16 @@ struct ResumeOptions {
 /// (when the stopping rules are unchanged).
 CompressionSummary resume_compression(const std::string& checkpoint, const std::string& output,
                                       const ResumeOptions& resume, const std::string& creator,
-                                      const std::function<void(const CompressionProgress&)>& progress = {});
+                                      const std::function<void(const CompressionProgress&)>& progress = {},
+                                      const StopRequest& stop_requested = {});
+
+/// pdsolve --continue: run_compression, or, when the run's checkpoint (opt.checkpoint, default
+/// "<output>.ckpt.h5") exists and is newer than the sample, resume_compression from it with
+/// opt's stopping rules and checkpoint options; `resumed_from` says which.
+/// @throws geom::InputError if that checkpoint was written with other physics options (named)
+CompressionSummary continue_compression(const std::string& sample_path, const std::string& output,
+                                        const CompressionOptions& opt, const std::string& creator,
+                                        const std::function<void(const CompressionProgress&)>& progress = {},
+                                        const StopRequest& stop_requested = {});
 
 }  // namespace pd

@@ -59,10 +59,14 @@ class UniaxialTest {
   UniaxialTest(Simulation& sim, std::shared_ptr<LoadingBoundary> boundary,
                const UniaxialOptions& options = {});
 
-  /// Steps until max strain, max steps, post-peak drop, or the observer returns false.
-  /// @param observer  called with the measurement every history_every steps and at the end
-  ///                  (it may save frames or checkpoints); empty: none
-  StopReason run(const std::function<bool(const Measurement&)>& observer = {});
+  /// Steps until max strain, max steps, post-peak drop, or a callback returns false.
+  /// @param observer    called with the measurement every history_every steps and at the end;
+  ///                    empty: none
+  /// @param after_step  called after every step that did not end the run, after the observer,
+  ///                    with the step count, so that frames and checkpoints can keep their own
+  ///                    intervals whatever the history's; empty: none
+  StopReason run(const std::function<bool(const Measurement&)>& observer = {},
+                 const std::function<bool(std::uint64_t)>& after_step = {});
 
   /// Quasi-static loading by load steps (pdsolve --integrator adr): step k moves the platens
   /// to the approach k · strain_increment · H₀ (the boundary's time for it, found by
@@ -70,10 +74,12 @@ class UniaxialTest {
   /// s_c and relaxes again until none breaks (at most max_break_cycles times), then measures.
   /// The stopping rules are those of run() (max_steps counts relaxation iterations; the
   /// post-peak rule needs a broken bond, not the ramp's end); the observer sees every
-  /// history_every-th load step and the last. Continues after the load step of the current
+  /// load step k that is a multiple of history_every, and the last; after_step sees every
+  /// load step that did not end the run, with k. Continues after the load step of the current
   /// state (a restart).
   StopReason run_relaxation(const RelaxationOptions& relaxation,
-                            const std::function<bool(const Measurement&)>& observer = {});
+                            const std::function<bool(const Measurement&)>& observer = {},
+                            const std::function<bool(std::uint64_t)>& after_step = {});
   /// Totals of run_relaxation so far (this object).
   const RelaxationTotals& relaxation_totals() const { return totals_; }
 
