@@ -249,7 +249,7 @@ $(OUT)/samples/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_
 	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
 
 $(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5
-	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
+	$(PDSOLVE) $< -o $@ --continue --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
 
 # The pure-cement cylinder, lattice points (exact flat ends), loaded between rigid platens.
 $(OUT)/cylinder/cylinder.stl:
@@ -264,7 +264,7 @@ $(OUT)/cylinder/sample.h5: $(OUT)/cylinder/cylinder.h5
 	$(BIN)/cement $< --scheme none --platens rigid -o $@ -q
 
 $(CYLINDER_RESULT): $(OUT)/cylinder/sample.h5
-	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
+	$(PDSOLVE) $< -o $@ --continue --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
 
 # The granite cylinder (paper §3: UCS 150 MPa, E 55 GPa), the same way.
 $(OUT)/cylinder/granite-points.h5: $(OUT)/cylinder/cylinder.stl $(ROCK_CALIBRATION)
@@ -275,7 +275,7 @@ $(OUT)/cylinder/granite-sample.h5: $(OUT)/cylinder/granite-points.h5
 	$(BIN)/cement $< --scheme none --platens rigid -o $@ -q
 
 $(GRANITE_RESULT): $(OUT)/cylinder/granite-sample.h5
-	$(PDSOLVE) $< -o $@ --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
+	$(PDSOLVE) $< -o $@ --continue --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
 
 # --- reports ------------------------------------------------------------------------------
 report = $(BIN)/postproc $(1) -o $(@D) --measured $(MEASURED) -q
