@@ -33,14 +33,6 @@ solve=("$bin" sample.h5 --no-contact --strain-rate 20 --max-strain 0.004 --histo
        --output-every 200 --threads 1 -q)
 run "${solve[@]}" -o serial.h5
 
-same() {  # same A B WHAT: /history columns and /frames of A and B identical
-  local c
-  for c in $(h5ls "$1/history" | awk '{print $1}'); do
-    h5diff "$1" "$2" "/history/$c" "/history/$c" >/dev/null || fail "$3: /history/$c differs"
-  done
-  h5diff "$1" "$2" /frames /frames >/dev/null || fail "$3: /frames differ"
-  h5diff "$1" "$2" /points /points >/dev/null || fail "$3: /points differ"
-}
 
 broken="$(h5dump -d /history/broken_bonds serial.h5 | grep -o '[0-9.e+]*' | tail -1)"
 awk -v b="$broken" 'BEGIN { exit !(b + 0 > 0) }' || fail "the serial run broke no bond (b = $broken): damage untested"

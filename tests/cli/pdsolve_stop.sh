@@ -26,13 +26,6 @@ solve=("$bin" sample.h5 --strain-rate 20 --max-strain 0.008 --stop-after-peak 0 
        --output-every 150 --threads 2 -q)
 run "${solve[@]}" -o ref.h5
 
-same() {  # same A B WHAT: /history columns and /frames of A and B identical
-  local c
-  for c in $(h5ls "$1/history" | awk '{print $1}'); do
-    h5diff "$1" "$2" "/history/$c" "/history/$c" >/dev/null || fail "$3: /history/$c differs"
-  done
-  h5diff "$1" "$2" /frames /frames >/dev/null || fail "$3: /frames differ"
-}
 frame_steps() {  # frame_steps FILE: the step of each frame, one a line
   local k
   for k in $(h5ls "$1/frames" | awk '{print $1}' | sort -n); do

@@ -1,6 +1,6 @@
 # Sourced by the command-line tests (tests/cli/*.sh) after they set `bin` to the tool under
 # test: a scratch folder (removed at exit) as the working directory, the failure counter,
-# fail, and expect.
+# fail, expect and same.
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -20,4 +20,15 @@ expect() {
   [ "$rc" -eq "$status" ] || fail "$name $* exited $rc, expected $status ($(cat err.txt))"
   grep -qi -- "$needle" err.txt || fail "$name $*: stderr lacks '$needle': $(cat err.txt)"
   [ ! -e out.h5 ] && [ ! -e out.h5.tmp ] || fail "$name $*: left an output file behind"
+}
+
+# same A B WHAT: pdsolve results A and B identical bit for bit in every /history column, their
+# /frames and /points (h5diff); a difference is a failure naming WHAT and the dataset.
+same() {
+  local c
+  for c in $(h5ls "$1/history" | awk '{print $1}'); do
+    h5diff "$1" "$2" "/history/$c" "/history/$c" >/dev/null || fail "$3: /history/$c differs"
+  done
+  h5diff "$1" "$2" /frames /frames >/dev/null || fail "$3: /frames differ"
+  h5diff "$1" "$2" /points /points >/dev/null || fail "$3: /points differ"
 }
