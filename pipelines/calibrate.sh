@@ -72,8 +72,8 @@ if [ -n "${START:-}" ]; then
   # so START and START × target / UCS(START) make the first pair, often already within TOL.
   u0="$(ucs "$START")"
   s1="$(awk -v s="$START" -v u="$u0" -v t="$target" 'BEGIN{printf "%.6g", s * t / u}')"
-  within "$(f "$u0")" && s1="$START"
-  u1="$(ucs "$s1")"
+  # START within TOL: the pair is START twice (one run, one row of the .csv).
+  if within "$(f "$u0")"; then s1="$START"; u1="$u0"; else u1="$(ucs "$s1")"; fi
   if awk -v a="$START" -v b="$s1" 'BEGIN{exit !(a < b)}'; then
     lo="$START"; fl="$(f "$u0")"; hi="$s1"; fh="$(f "$u1")"
   else

@@ -69,6 +69,10 @@ cal() { BIN="$law" MATERIAL=cement KEY=k "$root/pipelines/calibrate.sh" "$1" 2> 
 START=1e-3 cal "$work/prop.mk" || fail "calibrate.sh with START failed: $(tail -2 "$work/prop.mk.log")"
 [ "$(($(wc -l < "$work/prop.csv") - 1))" -eq 2 ] || fail "START on a proportional law took $(($(wc -l < "$work/prop.csv") - 1)) runs, expected 2"
 grep -q "^CEMENT_SC := 0.000708333$" "$work/prop.mk" || fail "START: $(grep '^CEMENT_SC :=' "$work/prop.mk"), expected 85e6/1.2e11"
+# A START already within TOL is the answer: one run, one row.
+START=7.1e-4 cal "$work/hit.mk" || fail "calibrate.sh with START at the answer failed: $(tail -2 "$work/hit.mk.log")"
+[ "$(($(wc -l < "$work/hit.csv") - 1))" -eq 1 ] || fail "START within TOL: $(($(wc -l < "$work/hit.csv") - 1)) rows, expected 1"
+grep -q "^CEMENT_SC := 7.1e-4$" "$work/hit.mk" || fail "START within TOL: $(grep '^CEMENT_SC :=' "$work/hit.mk"), expected 7.1e-4"
 LAW_OFFSET=5e6 START=1e-3 cal "$work/off.mk" || fail "calibrate.sh with an offset failed: $(tail -2 "$work/off.mk.log")"
 awk '/^CEMENT_SC :=/ { s = $3; exit !(s > 6.5833e-4 && s < 6.75e-4) }' "$work/off.mk" ||
   fail "with an offset: $(grep '^CEMENT_SC :=' "$work/off.mk"), expected (85 ± 1) MPa → 6.667e-4 ± 8.3e-6"
