@@ -4,11 +4,13 @@
 #   DIR/convergence.csv              per spacing and sample: n, mean and sample std of UCS and of
 #                                    E (platen and extensometer strain), the change of each mean
 #                                    against the finest spacing, and the cost: mean points and
-#                                    mean pdsolve loop wall time [s] of one sample
+#                                    mean pdsolve loop wall time [s] of one sample; and the same
+#                                    seed's change (the finest spacing's lowest seed, paired)
 #   DIR/convergence_calibration.csv  per spacing: both calibrated s_c and their cylinders' UCS, E
 #   DIR/convergence.png (.dat, .gp)  UCS, E platen and E extensometer against h, ± 1 std
-#   DIR/convergence.txt              per sample: the coarsest spacing whose UCS and E means are
-#                                    within TOL (default 5 %) of the finest spacing's; per
+#   DIR/convergence.txt              per sample: the coarsest spacing whose UCS and E are within
+#                                    TOL (default 5 %) of the finest spacing's, for the same seed
+#                                    and for the means over seeds; per
 #                                    spacing: what one sample costs
 #
 # usage: convergence.sh DIR SPACING...   (coarse to fine; reads DIR/h<SPACING>/quick-sweep/)
@@ -33,7 +35,7 @@ for h in "$@"; do
   # summary.csv: columns found by name (later columns are appended over time; reports made
   # before 2026-12-23 named the loop's wall time loop_wall_time).
   awk -F, -v h="$h" -v d="$horizon" -v f="$sweep/report/summary.csv" '
-    BEGIN { split("scheme cement_fraction ucs_pa youngs_modulus_pa youngs_modulus_extensometer_pa points loop_wall_time_s", w, " ")
+    BEGIN { split("file scheme cement_fraction ucs_pa youngs_modulus_pa youngs_modulus_extensometer_pa points loop_wall_time_s", w, " ")
             for (i in w) want[w[i]] = 1 }
     NR == 1 {
       for (i = 1; i <= NF; ++i) c[$i] = i
@@ -41,9 +43,15 @@ for h in "$@"; do
       for (k in want) if (!c[k]) { print "convergence: " f " has no column " k > "/dev/stderr"; exit 1 }
       next
     }
-    { print h "," d "," $c["scheme"] "," $c["cement_fraction"] "," $c["ucs_pa"] "," \
+    {
+      # The cement seed from the path of the pipelines (samples/SCHEME/FRACTION/seedK/);
+      # otherwise the order of the row within its sample.
+      key = $c["scheme"] SUBSEP $c["cement_fraction"]
+      seed = match($c["file"], /seed[0-9]+/) ? substr($c["file"], RSTART + 4, RLENGTH - 4) + 0 : ++order[key]
+      print h "," d "," $c["scheme"] "," $c["cement_fraction"] "," $c["ucs_pa"] "," \
             $c["youngs_modulus_pa"] "," $c["youngs_modulus_extensometer_pa"] "," $c["points"] "," \
-            $c["loop_wall_time_s"] }' \
+            $c["loop_wall_time_s"] "," seed
+    }' \
     "$sweep/report/summary.csv" >> "$rows"
 done
 mv "$cal.tmp" "$cal"
@@ -58,12 +66,15 @@ awk -F, -v finest="${!#}" -v order="$*" '
     n[k]++
     for (q = 1; q <= 3; ++q) { s[k, q] += $(4 + q); ss[k, q] += $(4 + q) * $(4 + q) }
     points[k] += $8; loop[k] += $9
+    for (q = 1; q <= 3; ++q) v[k, $10, q] = $(4 + q)
+    if ($1 == finest && (!((($3 SUBSEP $4) in paired)) || $10 < paired[$3 SUBSEP $4])) paired[$3 SUBSEP $4] = $10
   }
   END {
     print "spacing_m,horizon_m,scheme,cement_fraction,n,ucs_mean_pa,ucs_std_pa,youngs_modulus_mean_pa," \
           "youngs_modulus_std_pa,youngs_modulus_extensometer_mean_pa,youngs_modulus_extensometer_std_pa," \
           "ucs_change,youngs_modulus_change,youngs_modulus_extensometer_change,points_mean," \
-          "loop_wall_time_mean_s"
+          "loop_wall_time_mean_s,paired_seed,ucs_paired_change,youngs_modulus_paired_change," \
+          "youngs_modulus_extensometer_paired_change"
     for (j = 1; j <= m; ++j) {
       split(samples[j], p, SUBSEP)
       f = finest SUBSEP samples[j]
@@ -78,7 +89,14 @@ awk -F, -v finest="${!#}" -v order="$*" '
         }
         for (q = 1; q <= 3; ++q)
           line = line "," sprintf("%.4f", (f in n) ? mean[q] / (s[f, q] / n[f]) - 1 : 0)
-        print line "," sprintf("%.0f", points[k] / n[k]) "," sprintf("%.4g", loop[k] / n[k])
+        line = line "," sprintf("%.0f", points[k] / n[k]) "," sprintf("%.4g", loop[k] / n[k])
+        # The same sample (the lowest seed of the finest spacing) at this spacing against the
+        # finest: the effect of the resolution without the spread over seeds.
+        P = paired[samples[j]]
+        line = line "," P
+        for (q = 1; q <= 3; ++q)
+          line = line "," (((k, P, q) in v) ? sprintf("%.4f", v[k, P, q] / v[f, P, q] - 1) : "")
+        print line
       }
     }
   }' "$rows" > "$dir/convergence.csv.tmp"
@@ -86,23 +104,25 @@ rm -f "$rows"
 mv "$dir/convergence.csv.tmp" "$dir/convergence.csv"
 
 # The coarsest spacing from which every finer spacing is within tol of the finest (rows are
-# coarse to fine per sample; the finest is within by definition).
+# coarse to fine per sample; the finest is within by definition): for the same sample (seed)
+# and for the means over seeds.
 awk -F, -v tol="$tol" -v finest="${!#}" '
+  function inside(a, b,  q) { for (q = a; q <= b; ++q) if ($q == "" || $q >= tol || $q <= -tol) return 0; return 1 }
   NR == 1 { next }
   {
     key = $3 " " $4 * 100 " %"
-    if (!(key in cand)) { keys[++m] = key; cand[key] = "" }
-    within = 1
-    for (q = 12; q <= 14; ++q) if ($q >= tol || $q <= -tol) within = 0
-    if (!within) cand[key] = ""
-    else if (cand[key] == "") cand[key] = $1
+    if (!(key in mean)) { keys[++m] = key; mean[key] = ""; same[key] = ""; seed[key] = $17 }
+    if (!inside(12, 14)) mean[key] = ""; else if (mean[key] == "") mean[key] = $1
+    if (!inside(18, 20)) same[key] = ""; else if (same[key] == "") same[key] = $1
     if (!($1 in pts)) hs[++nh] = $1
     pts[$1] += $15; loop[$1] += $16; cnt[$1]++
   }
+  function verdict(h) { return h == finest ? "none coarser than the finest" : h " m" }
   END {
     printf "coarsest spacing with UCS and both E within %g %% of the finest (%s m):\n", tol * 100, finest
+    printf "  %-28s %-32s %s\n", "sample", "the same seed", "the means over seeds"
     for (j = 1; j <= m; ++j)
-      printf "  %-28s %s\n", keys[j], cand[keys[j]] == finest ? "none coarser than the finest" : cand[keys[j]] " m"
+      printf "  %-28s %-32s %s\n", keys[j], verdict(same[keys[j]]) " (seed " seed[keys[j]] ")", verdict(mean[keys[j]])
     print "what one sample costs (mean over the samples; pdsolve loop only, as run):"
     for (j = 1; j <= nh; ++j)
       printf "  h %-8s m  %8.0f points  %8.1f s\n", hs[j], pts[hs[j]] / cnt[hs[j]], loop[hs[j]] / cnt[hs[j]]

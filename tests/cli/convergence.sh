@@ -29,7 +29,13 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
   $1 == "0.002" { if ($c["ucs_change"] != "-0.0312" || $c["youngs_modulus_extensometer_mean_pa"] != 8e9) bad = 1; ++m }
   $1 == "0.001" { if ($c["n"] != 1 || $c["ucs_std_pa"] != 0 || $c["ucs_change"] != "0.0000") bad = 1; ++m }
   END { exit bad || m != 3 }' "$d/convergence.csv" || fail "convergence.csv: $(cat "$d/convergence.csv")"
-grep -q "bonds 15 % *0.002 m" "$d/convergence.txt" || fail "convergence.txt: $(cat "$d/convergence.txt")"
+# The same seed (1: 9 → 12 → 12.8) is 6.25 % off at 0.002; the means (10 → 12.4 → 12.8) 3.1 %.
+grep -Eq "bonds 15 % +none coarser than the finest \(seed 1\) +0.002 m" "$d/convergence.txt" ||
+  fail "convergence.txt: $(cat "$d/convergence.txt")"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+  { p[$1] = $c["ucs_paired_change"]; s[$1] = $c["paired_seed"] }
+  END { exit !(p["0.004"] == "-0.2969" && p["0.002"] == "-0.0625" && p["0.001"] == "0.0000" && s["0.004"] == 1) }' \
+  "$d/convergence.csv" || fail "paired changes: $(cat "$d/convergence.csv")"
 grep -Eq "h 0.001 +m +64000 points +640.0 s" "$d/convergence.txt" || fail "cost in convergence.txt: $(cat "$d/convergence.txt")"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next } $1 == "0.002" && ($c["points_mean"] != 8000 || $c["loop_wall_time_mean_s"] != 80) { bad = 1 }
   END { exit bad }' "$d/convergence.csv" || fail "cost in convergence.csv: $(cat "$d/convergence.csv")"
