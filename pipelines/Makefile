@@ -153,8 +153,9 @@ SOLVE_FLAGS   ?=
 MEASURED      ?= $(ROOT)/data/experiments/paper_measured.csv
 
 # --- smoke: the whole chain, half size and coarse (≤ 5 min on 2 cores) ---------------------
+SMOKE_SAMPLES ?= bonds/0.1 clogs/0.165 clogs-defects/0.265
 SMOKE_VARS ?= ROCKS=70 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MOULD=0.0375 PACK_BALL_SPACING=0.00165 \
-              DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=2 QUICK_SAMPLES="bonds/0.1 clogs/0.165 clogs-defects/0.265"
+              DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=2 QUICK_SAMPLES="$(SMOKE_SAMPLES)"
 
 T := --threads $(THREADS)
 PDSOLVE = $(if $(filter-out 1,$(strip $(RANKS))),$(MPIRUN) -np $(RANKS) )$(BIN)/pdsolve

@@ -19,4 +19,7 @@ if [ "$(id -u)" -eq 0 ] && [ -z "${PDCGM_NO_SLURM:-}" ] && command -v slurmd > /
     echo "test: no local Slurm (see $slurm_dir/log); the pipeline test runs the local sweep only" >&2
   fi
 fi
+# The `reference` label redoes the slow committed references (data/reference/README.md, ≈ 25 min
+# of CPU): on demand only, `scripts/test.sh -L reference`. Arguments replace the default filter.
+[ "$#" -gt 0 ] || set -- -LE reference
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" "$@"

@@ -7,7 +7,9 @@ set(PDCGM_TEST_ENV "OMP_WAIT_POLICY=passive")
 
 # One GoogleTest binary per folder: geom (libgeom), pd (libpd), physics (validation against
 # closed forms). Tests in physics/ and any test whose name contains "Validation" get the
-# `validation` label; CI runs every label.
+# `validation` label; tests whose name contains "Reference" redo a slow committed reference
+# (data/reference/README.md) and get the `reference` label, which scripts/test.sh (CI) leaves
+# out unless asked (`scripts/test.sh -L reference`).
 set(PDCGM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 foreach(_suite geom pd physics tools)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_suite}/*.cpp)
@@ -28,7 +30,7 @@ foreach(_suite geom pd physics tools)
       set(_label validation)
     endif()
     gtest_discover_tests(test_${_suite}
-      TEST_FILTER "-*Validation*"
+      TEST_FILTER "-*Validation*:*Reference*"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
       PROPERTIES LABELS ${_label} ENVIRONMENT "${PDCGM_TEST_ENV}"
       DISCOVERY_TIMEOUT 60)
@@ -36,6 +38,11 @@ foreach(_suite geom pd physics tools)
       TEST_FILTER "*Validation*"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
       PROPERTIES LABELS validation ENVIRONMENT PDCGM_VALIDATION=1
+      DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(test_${_suite}
+      TEST_FILTER "*Reference*"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+      PROPERTIES LABELS reference ENVIRONMENT PDCGM_VALIDATION=1
       DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
@@ -48,4 +55,15 @@ foreach(_script ${_cli})
   set_tests_properties(cli.${_name} PROPERTIES
     LABELS cli
     ENVIRONMENT "${PDCGM_TEST_ENV};PDCGM_BIN=${CMAKE_BINARY_DIR}/tools;PDCGM_SOURCE_DIR=${CMAKE_SOURCE_DIR};PDCGM_NIST_DIR=${PDCGM_NIST_DIR}")
+endforeach()
+# The longest tests start first (a fresh build tree has no ctest cost data, and these are
+# registered last): the short ones then fill the other core instead of leaving a long tail.
+# Measured seconds on one of 2 busy cores.
+foreach(_long cli.pipeline_quickstart:450 cli.pipeline_smoke:300 cli.mpi:160 cli.pdsolve:75)
+  string(REPLACE ":" ";" _pair ${_long})
+  list(GET _pair 0 _name)
+  list(GET _pair 1 _cost)
+  if(TEST ${_name})
+    set_tests_properties(${_name} PROPERTIES COST ${_cost})
+  endif()
 endforeach()

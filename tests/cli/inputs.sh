@@ -39,7 +39,7 @@ for tool in rockgen mesh2points pack cement pdsolve postproc; do
   # A valid config reaches the input check (the same missing file: 1).
   run_tool 1 "missing" "$tool" "${missing[@]}" --config good.toml
 done
-[ ! -e report ] || [ -z "$(ls -A report)" ] || fail "postproc left files in report/ on bad input"
+[ ! -e report ] || fail "postproc left a report/ folder on bad input"
 
 # A misspelt key gets the option it is near.
 printf 'cuont = 3\n' > misspelt.toml

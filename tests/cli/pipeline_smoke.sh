@@ -2,10 +2,11 @@
 # The smoke pipeline end to end (issue 7): generated rocks → mesh2points → pack → cement (one
 # sample per scheme) → pdsolve → postproc, and the pure-cement cylinder. Asserts a finite,
 # positive UCS and Young's modulus for every sample, one row per sample, and the PNGs.
-# With SLURM_CONF set (a running Slurm, scripts/slurm-local.sh), the same sweep goes through
-# sbatch job arrays into a second folder and must give the same summary.csv; where pdsolve
-# has MPI, each sample's task there runs it on 2 MPI ranks (RANKS=2), which must not change a
-# digit.
+# With SLURM_CONF set (a running Slurm, scripts/slurm-local.sh), the clogs sample of the same
+# sweep goes through sbatch job arrays into a second folder and must give the same row of
+# summary.csv; where pdsolve has MPI, its task there runs it on 2 MPI ranks (RANKS=2), which
+# must not change a digit (one sample: the path is what is tested here; cli.mpi runs every
+# kind of sample on 1-3 ranks).
 # shellcheck source=pipeline_common.bash
 source "$(dirname "${BASH_SOURCE[0]}")/pipeline_common.bash"
 check_report() { check_summary "$1/smoke/quickstart/report"; }
@@ -20,27 +21,29 @@ check_rock_fraction "$work/local/smoke/samples" 0.48 0.54
 cat "$work/local/smoke/quickstart/report/summary.csv" 2>/dev/null | cut -d, -f1-6
 
 if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
-  # The particles and packing are deterministic: reuse them, so the array tasks redo only the
-  # samples (cement → pdsolve) and the report.
+  # The particles and packing are deterministic: reuse them, and the calibration cylinders
+  # (their times kept, so make finds them up to date; cli.mpi runs a cylinder on 2 and 3
+  # ranks), so the array tasks redo only the samples (cement → pdsolve) and the report.
   mkdir -p "$work/slurm/smoke"
-  cp -r "$work/local/smoke/particles" "$work/local/smoke/packings" "$work/slurm/smoke/"
+  cp -rp "$work/local/smoke/particles" "$work/local/smoke/packings" "$work/local/smoke/cylinder" "$work/slurm/smoke/"
   ranks=1
   if command -v mpirun > /dev/null && ldd "$bindir/pdsolve" | grep -q libmpi; then
     ranks=2
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   fi
   SLURM_WAIT=1 SLURM_CPUS=1 make -C "$root/pipelines" smoke SCHEDULER=slurm RANKS="$ranks" OUT="$work/slurm" \
-    BIN="$bindir" > "$work/slurm.log" 2>&1 ||
+    BIN="$bindir" SMOKE_SAMPLES=clogs/0.165 > "$work/slurm.log" 2>&1 ||
     fail "make smoke SCHEDULER=slurm RANKS=$ranks exited $?: $(tail -5 "$work/slurm.log")"
   if [ "$ranks" -gt 1 ]; then
     for r in "$work"/slurm/smoke/samples/*/*/seed1/result.h5; do
       h5dump -a /history/mpi_ranks "$r" 2>/dev/null | grep -q "(0): 2" || fail "$r did not run on 2 MPI ranks"
     done
   fi
-  check_report "$work/slurm"
-  # Same numbers (the file column names the folder, so compare the rest).
-  diff <(cut -d, -f2- "$work/local/smoke/quickstart/report/summary.csv" | cut -d, -f1-12) \
-       <(cut -d, -f2- "$work/slurm/smoke/quickstart/report/summary.csv" | cut -d, -f1-12) ||
+  # Same numbers: the local report's rows of the clogs sample and the cylinder.
+  slurm_csv="$work/slurm/smoke/quickstart/report/summary.csv"
+  [ -f "$slurm_csv" ] || fail "no $slurm_csv"
+  diff <(grep -E '^file,|/clogs/0\.165/|/pure-cement\.h5,' "$work/local/smoke/quickstart/report/summary.csv" | cut -d, -f1-13) \
+       <(cut -d, -f1-13 "$slurm_csv") ||
     fail "the Slurm sweep's summary.csv differs from the local one"
   grep -q "samples" "$work/slurm.log" || fail "no job arrays were submitted: $(tail -3 "$work/slurm.log")"
 fi

@@ -1,16 +1,19 @@
 // cement_sample on a paper-sized test packing (tests/pd/test_cement_packing.hpp: 70 rockgen
 // rocks of 14–20 mm deposited in a 50 mm mould; honest about what it is there). One sample
-// per scheme at one of the paper's fractions (the fast path); every fraction of the paper's
-// lists in CementValidation (run with PDCGM_VALIDATION=1).
+// per scheme at one of the paper's fractions (the fast path); the largest fraction of each
+// scheme's list in CementValidation, every fraction in CementReference (on demand).
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "geom/cement_geometry.hpp"
 #include "geom/enclosed_volume.hpp"
@@ -49,6 +52,17 @@ pd::CementSampleOptions options(const std::string& scheme, double fraction) {
 struct Checked {
   double min_cross_distance = 0;  // closest rock and cement points / spacing
 };
+
+// The signed distances of a cement body's vertices from scheme 3's band plane: {lowest, highest}.
+std::pair<double, double> band_extent(const geom::Mesh& solid, const geom::CementGeometry& g) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t v = 0; v < solid.num_vertices(); ++v) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += (solid.V[3 * v + k] - g.band_point[k]) * g.band_normal[k];
+    lo = std::min(lo, d), hi = std::max(hi, d);
+  }
+  return {lo, hi};
+}
 
 // What every scheme must give (see the checks' comments for the tolerances).
 Checked check_sample(const pd::Model& m, const pd::CementSummary& s, const pd::CementSampleOptions& o) {
@@ -304,12 +318,7 @@ TEST(CementSample, DefectsScheme) {
   const double half = 0.5 * g.band_width, tol = 1e-9;
   int below = 0, above = 0;
   for (const auto& solid : g.solids) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (std::size_t v = 0; v < solid.num_vertices(); ++v) {
-      double d = 0;
-      for (int k = 0; k < 3; ++k) d += (solid.V[3 * v + k] - g.band_point[k]) * g.band_normal[k];
-      lo = std::min(lo, d), hi = std::max(hi, d);
-    }
+    const auto [lo, hi] = band_extent(solid, g);
     EXPECT_FALSE(lo < -half - tol && hi > half + tol) << "a cement body spans the band: " << lo << " .. " << hi;
     below += lo < -half - tol;
     above += hi > half + tol;
@@ -490,11 +499,8 @@ TEST(CementSample, NamedErrors) {
   expect_error(o, "--interface-factor 0");
 }
 
-// Every fraction of the paper's lists (DESIGN §4), geometry only (no points): within
-// ±0.5 % absolute, exact and lattice volumes within 1 %, scheme 3's band crossed by no
-// cement body; bonds-only 30 % and 50 % are out of reach in this sample and say so. Slow (≈ 17 × 15 s): PDCGM_VALIDATION=1 runs it.
-TEST(CementValidation, PaperFractions) {
-  if (!std::getenv("PDCGM_VALIDATION")) GTEST_SKIP() << "set PDCGM_VALIDATION=1 to run (≈ 4 min)";
+// The cut rocks of the fixture's sample cylinder (D 50 × H 100 mm in its dense interior).
+geom::CementInput paper_input() {
   const pd::Model& m = packing();
   geom::CementInput in;
   in.cylinder.radius = 0.025, in.cylinder.height = 0.1, in.cylinder.z0 = 0.05, in.cylinder.phase = 0.01;
@@ -504,42 +510,77 @@ TEST(CementValidation, PaperFractions) {
     for (const auto& p : r.pieces) in.rocks.push_back(p);
     in.subtract.push_back(s);
   }
+  return in;
+}
+
+// One fraction of the paper's lists (DESIGN §4), geometry only (no points): within ±0.5 %
+// absolute, exact and lattice volumes within 1 %, scheme 3's band crossed by no cement body;
+// bonds-only 30 % and 50 % are out of reach in this sample and say so. Returns the achieved
+// fraction, or −1 when out of reach.
+double expect_paper_fraction(const geom::CementInput& in, const std::string& scheme, double f) {
+  geom::CementOptions o;
+  o.scheme = scheme;
+  o.cement_fraction = f;
+  try {
+    const geom::CementGeometry g = geom::cement_geometry(in, o);
+    EXPECT_NEAR(g.cement_fraction, f, 0.005) << scheme << " " << f;
+    EXPECT_NEAR(g.lattice_fraction, g.cement_fraction, 0.01 * g.cement_fraction) << scheme << " " << f;
+    if (scheme == "clogs-defects") {  // the band separates the cement at every fraction
+      const double half = 0.5 * g.band_width, tol = 1e-9;
+      int below = 0, above = 0, spanning = 0;
+      for (const auto& solid : g.solids) {
+        const auto [lo, hi] = band_extent(solid, g);
+        spanning += lo < -half - tol && hi > half + tol;
+        below += lo < -half - tol, above += hi > half + tol;
+      }
+      EXPECT_EQ(spanning, 0) << f;
+      EXPECT_GE(below, 1) << f;
+      EXPECT_GE(above, 1) << f;
+    }
+    std::printf("%-14s target %.3f achieved %.5f lattice %.5f bonds %zu solids %zu Booleans %.1f s\n", scheme.c_str(),
+                f, g.cement_fraction, g.lattice_fraction, g.bond_gap.size(), g.solids.size(), g.seconds_booleans);
+    return g.cement_fraction;
+  } catch (const geom::InputError& e) {
+    EXPECT_TRUE(scheme == "bonds" && f >= 0.30) << scheme << " " << f << ": " << e.what();
+    std::printf("%-14s target %.3f: %s\n", scheme.c_str(), f, e.what());
+    return -1;
+  }
+}
+
+// In every run: the largest fraction of each scheme's list that the fixture reaches and the
+// first that bonds cannot (≈ 15 s each). CementReference below does all seventeen.
+TEST(CementValidation, PaperFractionsLargestOfEachScheme) {
+  const geom::CementInput in = paper_input();
+  EXPECT_GT(expect_paper_fraction(in, "bonds", 0.15), 0);
+  EXPECT_LT(expect_paper_fraction(in, "bonds", 0.30), 0);
+  EXPECT_GT(expect_paper_fraction(in, "clogs", 0.365), 0);
+  EXPECT_GT(expect_paper_fraction(in, "clogs-defects", 0.415), 0);
+}
+
+// Every fraction of the paper's lists (≈ 17 × 15 s; ctest label `reference`). The achieved
+// fractions are kept in data/reference/cement-paper-fractions.csv (PDCGM_WRITE_REFERENCE=1
+// rewrites it); a remake must reach each within 0.2 % absolute of the committed value (the
+// fixture's packing, and so the geometry, may differ on another CPU under -march=native).
+TEST(CementReference, EveryPaperFraction) {
+  const geom::CementInput in = paper_input();
   const std::vector<std::pair<std::string, std::vector<double>>> lists = {
       {"bonds", {0.02, 0.05, 0.10, 0.15, 0.30, 0.50}},
       {"clogs", {0.065, 0.115, 0.165, 0.215, 0.265, 0.365}},
       {"clogs-defects", {0.165, 0.215, 0.265, 0.365, 0.415}}};
+  std::vector<std::pair<std::string, double>> rows;
   for (const auto& [scheme, fractions] : lists)
     for (double f : fractions) {
-      geom::CementOptions o;
-      o.scheme = scheme;
-      o.cement_fraction = f;
-      try {
-        const geom::CementGeometry g = geom::cement_geometry(in, o);
-        EXPECT_NEAR(g.cement_fraction, f, 0.005) << scheme << " " << f;
-        EXPECT_NEAR(g.lattice_fraction, g.cement_fraction, 0.01 * g.cement_fraction) << scheme << " " << f;
-        if (scheme == "clogs-defects") {  // the band separates the cement at every fraction
-          const double half = 0.5 * g.band_width, tol = 1e-9;
-          int below = 0, above = 0, spanning = 0;
-          for (const auto& solid : g.solids) {
-            double lo = INFINITY, hi = -INFINITY;
-            for (std::size_t v = 0; v < solid.num_vertices(); ++v) {
-              double d = 0;
-              for (int k = 0; k < 3; ++k) d += (solid.V[3 * v + k] - g.band_point[k]) * g.band_normal[k];
-              lo = std::min(lo, d), hi = std::max(hi, d);
-            }
-            spanning += lo < -half - tol && hi > half + tol;
-            below += lo < -half - tol, above += hi > half + tol;
-          }
-          EXPECT_EQ(spanning, 0) << f;
-          EXPECT_GE(below, 1) << f;
-          EXPECT_GE(above, 1) << f;
-        }
-        std::printf("%-14s target %.3f achieved %.5f lattice %.5f bonds %zu solids %zu Booleans %.1f s\n",
-                    scheme.c_str(), f, g.cement_fraction, g.lattice_fraction, g.bond_gap.size(), g.solids.size(),
-                    g.seconds_booleans);
-      } catch (const geom::InputError& e) {
-        EXPECT_TRUE(scheme == "bonds" && f >= 0.30) << scheme << " " << f << ": " << e.what();
-        std::printf("%-14s target %.3f: %s\n", scheme.c_str(), f, e.what());
-      }
+      char k[64];
+      std::snprintf(k, sizeof k, "%s_%.3f", scheme.c_str(), f);
+      rows.emplace_back(k, expect_paper_fraction(in, scheme, f));
     }
+  if (test::write_reference_requested()) {
+    test::write_reference("cement-paper-fractions",
+                          "cement geometry of every paper fraction on the test packing (tests/pd/test_cement_packing.hpp), "
+                          "achieved cement fraction; -1: out of reach (tests/pd/test_cement_sample.cpp)",
+                          "PDCGM_WRITE_REFERENCE=1 ctest --test-dir build -R CementReference", rows);
+    return;
+  }
+  const test::Reference ref("cement-paper-fractions");
+  for (const auto& [k, v] : rows) EXPECT_NEAR(v, ref.at(k), 0.002) << k;
 }

@@ -13,6 +13,7 @@
 #include "pd/platens.hpp"
 #include "pd/simulation.hpp"
 #include "pd_fixtures.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -132,39 +133,69 @@ TEST(DynamicRelaxationValidation, CementCylinderAgainstExplicit) {
 // UCS +6.4 %, E −1.7 %, so ADR is held to the modulus only. On the same cylinder made by the
 // tools (docs/profile.md) 2/s gave +2.5 %, and at h = 10 mm 1/s gave +6.6 %: the strength's
 // rate sensitivity grows as the discretisation coarsens, and this test pins the pipelines'
-// rate at a resolution where it holds. ≈ 4 min of one core.
+// rate at a resolution where it holds.
+// The slow run is a committed reference (data/reference/dr-cylinder-h5mm.csv, ≈ 4 min of one
+// core; DynamicRelaxationReference.SlowExplicitCylinder redoes it): the fast runs below are
+// compared with its numbers.
+constexpr double kSlowH = 0.005, kSlowDelta = 3 * kSlowH;
+const double kSlowSc = 1.2325e-3 * std::sqrt(0.01 / kSlowDelta);
+
 TEST(DynamicRelaxationValidation, CylinderAgainstSlowExplicit) {
   test::ScopedThreads threads(1);
-  const double h = 0.005, delta = 3 * h, s_c = 1.2325e-3 * std::sqrt(0.01 / delta);
-  const Curve slow = compress(h, delta, s_c, true, 8e-3, 0.01, {}, 200);
+  const test::Reference slow("dr-cylinder-h5mm");
+  const double slow_ucs = slow.at("ucs_pa"), slow_E = slow.at("youngs_modulus_pa");
+  std::printf("cylinder h = 5 mm, explicit 0.01/s (committed): UCS %.3f MPa, E %.4g GPa\n", slow_ucs / 1e6,
+              slow_E / 1e9);
+  const auto compare = [&](const char* name, const Curve& c) {
+    const pd::CurveAnalysis a = pd::analyse_curve(c.strain, c.stress);
+    std::printf("cylinder h = 5 mm, %s: UCS %.3f MPa (%+.2f %%), E %.4g GPa (%+.2f %%), %llu steps\n", name,
+                a.ucs / 1e6, 100 * (a.ucs / slow_ucs - 1), a.youngs_modulus / 1e9,
+                100 * (a.youngs_modulus / slow_E - 1), static_cast<unsigned long long>(c.steps));
+    EXPECT_EQ(c.reason, pd::StopReason::post_peak) << name;
+    return a;
+  };
+  const pd::CurveAnalysis fast = compare("explicit 1/s", compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 1.0, {}, 1));
+  EXPECT_NEAR(fast.ucs / slow_ucs, 1.0, 0.02);
+  EXPECT_NEAR(fast.youngs_modulus / slow_E, 1.0, 0.02);
+  // Mass scaling at 1/s: the platens' penalty holds this cylinder's step below the bonds'; its
+  // end layers (2 of 20) get heavier instead (63 % of the mass added at this coarse h, 28 %
+  // fewer steps). Measured UCS +1.29 %, E −0.00 % against the slow run.
+  const Curve scaled_run = compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 1.0, {}, 1, true);
+  EXPECT_GT(scaled_run.added_mass_fraction, 0.0);
+  const pd::CurveAnalysis scaled = compare("explicit 1/s, mass-scaled", scaled_run);
+  EXPECT_NEAR(scaled.ucs / slow_ucs, 1.0, 0.02);
+  EXPECT_NEAR(scaled.youngs_modulus / slow_E, 1.0, 0.02);
+  pd::RelaxationOptions adr;
+  adr.strain_increment = 1e-4;
+  adr.break_in_iterations = true;
+  const pd::CurveAnalysis qs = compare("ADR", compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 0.0, adr, 1));
+  EXPECT_NEAR(qs.youngs_modulus / slow_E, 1.0, 0.02);
+}
+
+// The slow reference itself: the cylinder above at the paper's 0.01/s (≈ 4e5 steps). It must
+// stop past its peak and give the committed UCS and E within 0.5 % (another CPU may round
+// differently under -march=native; on the machine that made the file the run is bit-for-bit
+// the same). PDCGM_WRITE_REFERENCE=1 rewrites the file instead.
+TEST(DynamicRelaxationReference, SlowExplicitCylinder) {
+  test::ScopedThreads threads(1);
+  const Curve slow = compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 0.01, {}, 200);
   const pd::CurveAnalysis cs = pd::analyse_curve(slow.strain, slow.stress);
   std::printf("cylinder h = 5 mm, explicit 0.01/s: UCS %.3f MPa, E %.4g GPa (%llu steps, %s)\n", cs.ucs / 1e6,
               cs.youngs_modulus / 1e9, static_cast<unsigned long long>(slow.steps), pd::to_string(slow.reason));
   ASSERT_EQ(slow.reason, pd::StopReason::post_peak);
-  const auto compare = [&](const char* name, const Curve& c) {
-    const pd::CurveAnalysis a = pd::analyse_curve(c.strain, c.stress);
-    std::printf("cylinder h = 5 mm, %s: UCS %.3f MPa (%+.2f %%), E %.4g GPa (%+.2f %%), %llu steps\n", name,
-                a.ucs / 1e6, 100 * (a.ucs / cs.ucs - 1), a.youngs_modulus / 1e9,
-                100 * (a.youngs_modulus / cs.youngs_modulus - 1), static_cast<unsigned long long>(c.steps));
-    EXPECT_EQ(c.reason, pd::StopReason::post_peak) << name;
-    return a;
-  };
-  const pd::CurveAnalysis fast = compare("explicit 1/s", compress(h, delta, s_c, true, 8e-3, 1.0, {}, 1));
-  EXPECT_NEAR(fast.ucs / cs.ucs, 1.0, 0.02);
-  EXPECT_NEAR(fast.youngs_modulus / cs.youngs_modulus, 1.0, 0.02);
-  // Mass scaling at 1/s: the platens' penalty holds this cylinder's step below the bonds'; its
-  // end layers (2 of 20) get heavier instead (63 % of the mass added at this coarse h, 28 %
-  // fewer steps). Measured UCS +1.29 %, E −0.00 % against the slow run.
-  const Curve scaled_run = compress(h, delta, s_c, true, 8e-3, 1.0, {}, 1, true);
-  EXPECT_GT(scaled_run.added_mass_fraction, 0.0);
-  const pd::CurveAnalysis scaled = compare("explicit 1/s, mass-scaled", scaled_run);
-  EXPECT_NEAR(scaled.ucs / cs.ucs, 1.0, 0.02);
-  EXPECT_NEAR(scaled.youngs_modulus / cs.youngs_modulus, 1.0, 0.02);
-  pd::RelaxationOptions adr;
-  adr.strain_increment = 1e-4;
-  adr.break_in_iterations = true;
-  const pd::CurveAnalysis qs = compare("ADR", compress(h, delta, s_c, true, 8e-3, 0.0, adr, 1));
-  EXPECT_NEAR(qs.youngs_modulus / cs.youngs_modulus, 1.0, 0.02);
+  if (test::write_reference_requested()) {
+    test::write_reference("dr-cylinder-h5mm",
+                          "pure-cement cylinder D 50 x H 100 mm, h 5 mm, delta 15 mm, rigid platens mu 0.5, explicit "
+                          "0.01/s to its post-peak stop (tests/physics/test_dynamic_relaxation.cpp)",
+                          "PDCGM_WRITE_REFERENCE=1 ctest --test-dir build -R DynamicRelaxationReference",
+                          {{"ucs_pa", cs.ucs},
+                           {"youngs_modulus_pa", cs.youngs_modulus},
+                           {"steps", static_cast<double>(slow.steps)}});
+    return;
+  }
+  const test::Reference ref("dr-cylinder-h5mm");
+  EXPECT_NEAR(cs.ucs / ref.at("ucs_pa"), 1.0, 0.005);
+  EXPECT_NEAR(cs.youngs_modulus / ref.at("youngs_modulus_pa"), 1.0, 0.005);
 }
 
 }  // namespace

@@ -62,7 +62,10 @@ int main(int argc, char** argv) {
                "sample, continue from it (it must have this command line's physics options); else start. "
                "Also set by PDSOLVE_CONTINUE=1 (the Slurm sweep's jobs, docs/pipelines.md)")
       ->envname("PDSOLVE_CONTINUE");
-  app.add_option("--strain-rate", opt.strain_rate, "loading strain rate [1/s]")->capture_default_str();
+  app.add_option("--strain-rate", opt.strain_rate,
+                 "loading strain rate [1/s]; the default is the paper's 0.01/s, the pipelines use 1/s "
+                 "(within 0.5 % of the UCS of 0.5/s, docs/pipelines.md)")
+      ->capture_default_str();
   app.add_option("--integrator", integrator,
                  "verlet: explicit dynamics at the strain rate; adr: quasi-static load steps relaxed by "
                  "adaptive dynamic relaxation (Kilic & Madenci 2010; docs/solver.md)")
@@ -208,8 +211,10 @@ int main(int argc, char** argv) {
                                ": give off, bonds, or a target time step in seconds (e.g. 1e-7)");
       opt.solver.mass_scaling.time_step = target;
     }
-    // Progress towards --max-strain; the post-peak stop usually comes first.
-    cli::Progress bar("pdsolve", "strain %", 100.0, quiet, true);
+    // Progress towards --max-strain (or --steps, whichever is nearer); the post-peak stop
+    // usually comes first.
+    cli::Progress bar("pdsolve", app.count("--steps") && opt.max_steps > 0 ? "% (of strain or steps)" : "strain %",
+                      100.0, quiet, true);
     auto progress = [&](const pd::CompressionProgress& p) {
       char extra[160];
       std::snprintf(extra, sizeof extra, "step %llu, stress %.2f MPa (peak %.2f), %zu broken bonds",

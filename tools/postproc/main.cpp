@@ -1,5 +1,6 @@
 // postproc: UCS, Young's modulus, sweep tables, plots and ParaView files from result files
 // (DESIGN.md §3.6, §6).
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -33,7 +34,16 @@ int main(int argc, char** argv) {
     opt.group_by.clear();
     std::stringstream ss(group_by);
     for (std::string key; std::getline(ss, key, ',');) opt.group_by.push_back(key);
-    pd::Report rep = pd::make_report(inputs, output, opt);
+    // A failed report leaves no folder it made (an existing one is left as it was).
+    const bool existed = std::filesystem::exists(output);
+    pd::Report rep;
+    try {
+      rep = pd::make_report(inputs, output, opt);
+    } catch (...) {
+      std::error_code ec;
+      if (!existed && std::filesystem::is_empty(output, ec)) std::filesystem::remove(output, ec);
+      throw;
+    }
     // Warnings are not progress: --quiet keeps them.
     for (const auto& w : rep.warnings) std::cerr << "postproc: warning: " << w << "\n";
     if (common.quiet) return;
