@@ -28,10 +28,11 @@ int main(int argc, char** argv) {
   app.add_option("--model", model, "rigid: rigid bodies (fast); pd: deformable PD particles (the paper's)")
       ->check(CLI::IsMember({"rigid", "pd"}))
       ->capture_default_str();
-  // pdsolve's --friction is the platens' friction: say which one this is.
-  app.add_option("--friction", opt.friction,
-                 "particle friction: the friction coefficient between two particles while packing (not the "
-                 "platens' friction, which is pdsolve's --friction)")
+  // pdsolve's --friction is the platens' friction: say which one this is; --contact-friction
+  // is pdsolve's name for the same friction between bodies.
+  app.add_option("--friction,--contact-friction", opt.friction,
+                 "particle friction: the friction coefficient between two particles while packing (pdsolve's "
+                 "--contact-friction; not the platens' friction, pdsolve's --platen-friction)")
       ->capture_default_str();
   app.add_option("--mould-friction", opt.mould_friction,
                  "friction coefficient between a particle and the mould (< 0: the particle --friction)")

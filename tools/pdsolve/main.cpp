@@ -89,7 +89,10 @@ int main(int argc, char** argv) {
                  "stop after the peak when the stress falls below this fraction of it (0 = never)")
       ->capture_default_str();
   app.add_flag("--no-damage", no_damage, "bonds never break (elastic run)");
-  app.add_option("--friction", opt.friction, "platen-sample Coulomb friction coefficient")->capture_default_str();
+  // --platen-friction says which friction it is (pack's --friction is between particles, as
+  // --contact-friction here); --friction stays for the scripts that use it.
+  app.add_option("--platen-friction,--friction", opt.friction, "platen-sample Coulomb friction coefficient")
+      ->capture_default_str();
   app.add_option("--contact-stiffness", opt.contact.stiffness,
                  "touch-aware contact stiffness s [N/m] (c = 18 s/(pi delta^4))")
       ->capture_default_str();
