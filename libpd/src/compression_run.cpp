@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "distributed_run.hpp"
@@ -192,6 +193,10 @@ struct Run {
   /// Under MPI: the decomposition and this rank's subdomain; null for a single process.
   std::unique_ptr<detail::DistributedRun> dist;
   double setup_time = 0;
+  /// The frame at the history row of the highest stress so far (the peak once the run ends),
+  /// written among the frames at the end; its stress. Under MPI the arrays are rank 0's.
+  std::optional<Frame> peak_frame;
+  double peak_row_stress = -std::numeric_limits<double>::infinity();
   bool root() const { return !dist || dist->root(); }
 };
 
@@ -340,6 +345,17 @@ CheckpointState to_state(const Run& r, double loop_time) {
   st.u8["peak_step"] = {u.peak_step};
   st.u8["force_histories"] = {s.force_history.size()};
   st.u1["intact"] = s.intact;
+  // The cached peak frame: a restarted run writes the same one.
+  st.f8["peak_row_stress"] = {r.peak_row_stress};
+  if (r.peak_frame) {
+    const Frame& f = *r.peak_frame;
+    st.f8["peak_frame_u"] = f.u;
+    st.f8["peak_frame_v"] = f.v;
+    st.f8["peak_frame_damage"] = f.damage;
+    st.f8["peak_frame_contact_force"] = f.contact_force;
+    st.f8["peak_frame_time"] = {f.t};
+    st.u8["peak_frame_step"] = {static_cast<std::uint64_t>(f.step)};
+  }
   return st;
 }
 
@@ -383,6 +399,18 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
   u.peak_strain = f8("peak").at(1);
   u.peak_step = u8("peak_step");
   r.test->restore(u);
+  // Added later: a checkpoint without them has no peak frame cached.
+  if (st.f8.count("peak_row_stress")) r.peak_row_stress = f8("peak_row_stress").at(0);
+  if (st.u8.count("peak_frame_step")) {
+    Frame f;
+    f.u = f8("peak_frame_u");
+    f.v = f8("peak_frame_v");
+    f.damage = f8("peak_frame_damage");
+    f.contact_force = f8("peak_frame_contact_force");
+    f.t = f8("peak_frame_time").at(0);
+    f.step = static_cast<std::int64_t>(u8("peak_frame_step"));
+    r.peak_frame = std::move(f);
+  }
   return f8("loop_wall_time").at(0);
 }
 
@@ -430,6 +458,13 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     updates += (directed - 2.0 * static_cast<double>(m.broken_bonds)) * static_cast<double>(m.step - last_step);
     last_step = m.step;
     append_row(history, m);
+    // A frame at the history row of the peak stress (the report's peak), whatever the frame
+    // interval: kept until the run ends, since only then is the peak known. Every rank takes
+    // part (make_frame gathers under MPI).
+    if (m.stress > r.peak_row_stress) {
+      r.peak_row_stress = m.stress;
+      r.peak_frame = make_frame(sim, dist);
+    }
     checkpoint_by_time =
         o.checkpoint_minutes > 0 && seconds_since(last_checkpoint) >= 60.0 * o.checkpoint_minutes;
     // Rank 0's clock decides for all, so that every rank joins the checkpoint's gathers.
@@ -487,6 +522,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     l.other = loop - l.bonds - l.energy - l.integration - l.contact - l.platens - l.output;
   }
   if (!interrupted && last_frame != static_cast<std::int64_t>(sim.state().step)) write_frame();
+  if (!interrupted && writer && r.peak_frame) writer->insert_frame(*r.peak_frame);
 
   out.points = r.model.points.size();
   out.bonds = static_cast<std::size_t>(directed);

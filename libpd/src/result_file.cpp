@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <stdexcept>
 
 #include "geom/error.hpp"
 #include "h5.hpp"
@@ -125,9 +126,10 @@ std::unique_ptr<ResultWriter> ResultWriter::resume(const std::string& path,
 
 ResultWriter::~ResultWriter() = default;
 
-void ResultWriter::write_frame(const Frame& fr) {
-  const hid_t f = impl_->file.id();
-  const hsize_t N = impl_->n;
+namespace {
+
+// Writes frame `fr` into group `g` (which must not exist) of a file of N points.
+void write_frame_group(hid_t f, const std::string& g, const Frame& fr, hsize_t N) {
   auto need = [&](const std::vector<double>& a, std::size_t w, const char* name) {
     if (a.size() != w * N)
       throw geom::InputError(std::string("frame field ") + name + " has " +
@@ -137,20 +139,44 @@ void ResultWriter::write_frame(const Frame& fr) {
   need(fr.u, 3, "u");
   need(fr.v, 3, "v");
   need(fr.damage, 1, "damage");
-  const std::string g = "/frames/" + std::to_string(frames_);
+  if (!fr.contact_force.empty()) need(fr.contact_force, 3, "contact_force");
   h5::group(f, g);
   h5::write(f, g + "/u", fr.u, {N, 3});
   h5::write(f, g + "/v", fr.v, {N, 3});
   h5::write(f, g + "/damage", fr.damage, {N});
-  if (!fr.contact_force.empty()) {
-    need(fr.contact_force, 3, "contact_force");
-    h5::write(f, g + "/contact_force", fr.contact_force, {N, 3});
-  }
+  if (!fr.contact_force.empty()) h5::write(f, g + "/contact_force", fr.contact_force, {N, 3});
   h5::attr(f, g, "t", fr.t);
   h5::attr(f, g, "step", static_cast<std::int64_t>(fr.step));
+}
+
+}  // namespace
+
+void ResultWriter::write_frame(const Frame& fr) {
+  write_frame_group(impl_->file.id(), "/frames/" + std::to_string(frames_), fr, impl_->n);
   impl_->file.flush();
   impl_->times.push_back(fr.t);
   impl_->has_contact_force.push_back(!fr.contact_force.empty());
+  ++frames_;
+}
+
+void ResultWriter::insert_frame(const Frame& fr) {
+  auto& times = impl_->times;
+  const auto at = std::lower_bound(times.begin(), times.end(), fr.t);
+  if (at != times.end() && *at == fr.t) return;
+  const std::size_t p = static_cast<std::size_t>(at - times.begin());
+  if (p == frames_) return write_frame(fr);
+  const hid_t f = impl_->file.id();
+  // Renumber the later frames from the last down, so that no name is taken twice.
+  for (std::size_t k = frames_; k-- > p;) {
+    const std::string from = "/frames/" + std::to_string(k), to = "/frames/" + std::to_string(k + 1);
+    if (H5Lmove(f, from.c_str(), f, to.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+      throw std::runtime_error(impl_->out->temp_path() + ": could not renumber " + from + " to " + to);
+  }
+  write_frame_group(f, "/frames/" + std::to_string(p), fr, impl_->n);
+  impl_->file.flush();
+  times.insert(times.begin() + static_cast<std::ptrdiff_t>(p), fr.t);
+  impl_->has_contact_force.insert(impl_->has_contact_force.begin() + static_cast<std::ptrdiff_t>(p),
+                                  !fr.contact_force.empty());
   ++frames_;
 }
 

@@ -58,6 +58,25 @@ if command -v h5diff >/dev/null; then
   grep -q "mass scaling made [0-9]* points heavier" mlog.txt || fail "no mass-scaling line in the summary"
   n="$(h5dump -a /history/mass_scaled_points m1.h5 | awk '/\(0\)/{print $2}')"
   [ "${n%%.*}" -gt 0 ] 2>/dev/null || fail "/history@mass_scaled_points is '$n', expected > 0"
+
+  # A frame at the peak (the /history row of the highest stress) whatever the frame interval:
+  # here the interval leaves only the first and the last frame, and the run stops post-peak.
+  # The frames stay in step order, and the run is the same on 2 threads and restarted from a
+  # checkpoint taken before the peak (the cached frame travels in the checkpoint).
+  pk=("$bindir/pdsolve" sample.h5 --strain-rate 20 --max-strain 0.01 --history-every 20 --output-every 100000 -q)
+  run "${pk[@]}" -o p1.h5 --threads 1
+  run "${pk[@]}" -o p2.h5 --threads 2 --checkpoint-every 400 --keep-checkpoint --checkpoint pck.h5
+  run "$bindir/pdsolve" --restart pck.h5 -o p3.h5 -q --threads 1
+  same p1.h5 p2.h5 "the peak frame on 1 and 2 threads"
+  same p1.h5 p3.h5 "the peak frame after a restart from before the peak"
+  col() { h5dump -d "/history/$2" -y -w 0 "$1" | sed -n '/DATA {/,/}/p' | tr -s ', ' '\n' | grep -E '^[-+]?[0-9]'; }
+  peak="$(paste <(col p1.h5 step) <(col p1.h5 stress) | sort -k2 -g | tail -1 | cut -f1)"
+  steps="$(for g in $(h5ls p1.h5/frames | awk '{print $1}' | sort -n); do
+    h5dump -a "/frames/$g/step" p1.h5 | sed -n 's/.*(0): *//p'; done | tr '\n' ' ')"
+  case " $steps" in *" ${peak%.*} "*) ;; *) fail "no frame at the peak step $peak (frames at steps $steps)" ;; esac
+  [ "$(echo "$steps" | wc -w)" -eq 3 ] || fail "expected frames at 0, the peak and the end, got steps $steps"
+  [ "$(echo "$steps" | tr ' ' '\n' | sed '/^$/d' | sort -n | tr '\n' ' ')" = "$steps" ] ||
+    fail "the frames are not in step order: $steps"
 fi
 
 expect 1 "run cement first" -- cyl.h5

@@ -132,3 +132,29 @@ TEST(ResultFile, CheckpointAndResumeKeepEarlierFrames) {
   EXPECT_EQ(d.model.info.creator, "second");
   EXPECT_THROW(pd::ResultWriter::resume((dir / "x.h5").string(), path, "third"), geom::InputError);
 }
+
+// insert_frame (pdsolve's frame at the peak, known only at the end): the frame lands in time
+// order, the later ones renumbered with their data, and a frame of a time already written is
+// not written twice.
+TEST(ResultFile, InsertedFrameTakesItsPlaceInTimeOrder) {
+  auto dir = test::scratch_dir("result_insert");
+  const std::string path = (dir / "r.h5").string();
+  const int n = 3;
+  {
+    pd::ResultWriter w(path, tiny_sample(n), "test");
+    w.write_frame(frame(n, 0));
+    w.write_frame(frame(n, 10));
+    w.write_frame(frame(n, 20));
+    w.insert_frame(frame(n, 7));
+    w.insert_frame(frame(n, 10));  // that time exists: nothing written
+    w.insert_frame(frame(n, 30));  // after the last: appended
+    EXPECT_EQ(w.frames(), 5u);
+    pd::History h;
+    h.append({{"t", 0.0}});
+    w.finish(h, {});
+  }
+  const auto d = pd::read_result(path);
+  EXPECT_EQ(d.frame_steps, (std::vector<std::int64_t>{0, 7, 10, 20, 30}));
+  for (std::size_t k = 0; k < d.frame_steps.size(); ++k)
+    EXPECT_EQ(pd::read_frame(path, k).u, frame(n, static_cast<int>(d.frame_steps[k])).u) << k;
+}

@@ -69,6 +69,10 @@ class ResultWriter {
   std::size_t frames() const { return frames_; }
   /// Writes /frames/<frames()> and flushes.
   void write_frame(const Frame& f);
+  /// Writes `f` in time order among the frames written so far (the later ones renumbered one
+  /// up), e.g. the frame at the peak once the run knows it was the peak; does nothing where a
+  /// frame of the same time exists.
+  void insert_frame(const Frame& f);
   /// Writes a checkpoint: a copy of the result so far plus /history, summary and /state,
   /// atomically replacing `checkpoint`.
   void write_checkpoint(const std::string& checkpoint, const History& h, const Summary& s,
