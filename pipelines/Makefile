@@ -87,13 +87,16 @@ PLATENS       ?= body
 # time step (pd/thin_close_points.hpp).
 MIN_POINT_DISTANCE ?= 0.5
 CEMENT_METHOD ?= lattice
-# The paper's fractions (DESIGN.md §4). Scheme 1's 30 % and 50 % need wider bonds than the
-# default cap (docs/cement.md): BOND_RADIUS_<fraction> passes --max-bond-radius.
+# The paper's fractions (DESIGN.md §4). Scheme 1's 30 % needs wider bonds than the default
+# cap (docs/cement.md): BOND_RADIUS_<fraction> passes --max-bond-radius. Its 50 % is the
+# paper's two-phase sample, every void filled (§5.1): FILL_SAMPLES lists the SCHEME/FRACTION
+# samples made by cement --fill-voids, whose cement fraction is then the sample's void
+# fraction (≈ 0.48 at our 0.52 rock; the fraction names the paper's point).
 SCHEME1_FRACTIONS ?= 0.02 0.05 0.1 0.15 0.3 0.5
 SCHEME2_FRACTIONS ?= 0.065 0.115 0.165 0.215 0.265 0.365
 SCHEME3_FRACTIONS ?= 0.165 0.215 0.265 0.365 0.415
 BOND_RADIUS_0.3   ?= 0.75
-BOND_RADIUS_0.5   ?= 3
+FILL_SAMPLES      ?= bonds/0.5
 # Samples per fraction: packings (and cement seeds) 1..REPLICATES. PACKING_SEED=K cuts every
 # sample from packing K instead (cement seeds still 1..REPLICATES), from PACKINGS_DIR.
 REPLICATES        ?= 1
@@ -169,6 +172,10 @@ results = $(foreach f,$(2),$(foreach k,$(seeds),$(OUT)/samples/$(1)/$(f)/seed$(k
 quick_results = $(foreach s,$(QUICK_SAMPLES),$(OUT)/samples/$(s)/seed1/result.h5)
 # Parts of a sample stem SCHEME/FRACTION/seedK.
 stem_word = $(word $(2),$(subst /, ,$(1)))
+# cement's options for sample SCHEME/FRACTION/seedK beyond the common ones: --fill-voids for
+# FILL_SAMPLES, else --max-bond-radius BOND_RADIUS_<fraction> where that is set.
+scheme_flags = $(if $(filter $(call stem_word,$(1),1)/$(call stem_word,$(1),2),$(FILL_SAMPLES)),--fill-voids,$(if \
+  $(BOND_RADIUS_$(call stem_word,$(1),2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$(1),2))))
 
 SCHEME1_RESULTS = $(call results,bonds,$(SCHEME1_FRACTIONS))
 SCHEME2_RESULTS = $(call results,clogs,$(SCHEME2_FRACTIONS))
@@ -246,7 +253,7 @@ $(OUT)/samples/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_
 	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
 	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
 	  --interface-factor $(INTERFACE_FACTOR) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
-	  $(if $(BOND_RADIUS_$(call stem_word,$*,2)),--max-bond-radius $(BOND_RADIUS_$(call stem_word,$*,2))) \
+	  $(call scheme_flags,$*) \
 	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
 
 $(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5

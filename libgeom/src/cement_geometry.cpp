@@ -23,17 +23,11 @@ namespace geom {
 namespace {
 
 using cement::kInf;
+using cement::pct;
 using detail::Box;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::string pct(double f) {
-  std::ostringstream s;
-  s.precision(3);
-  s << 100.0 * f << " %";
-  return s.str();
 }
 
 std::string number(double v) {
@@ -45,6 +39,9 @@ std::string number(double v) {
 void check_options(const CementOptions& o) {
   if (o.scheme != "bonds" && o.scheme != "clogs" && o.scheme != "clogs-defects")
     throw InputError("scheme '" + o.scheme + "': use bonds, clogs or clogs-defects");
+  if (o.fill_voids && o.scheme != "bonds")
+    throw InputError("--fill-voids fills every void with cement, the paper's scheme 1 at 50 %: use it with --scheme "
+                     "bonds, not " + o.scheme);
   if (!(o.cement_fraction > 0 && o.cement_fraction < 1))
     throw InputError("--cement-fraction " + std::to_string(o.cement_fraction) + " must lie in (0, 1)");
   if (!(o.bond_gap > 0) || !std::isfinite(o.bond_gap))
@@ -90,6 +87,7 @@ CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) 
   const auto& cutters = in.subtract.empty() ? in.rocks : in.subtract;
   const SampleCylinder& cyl = in.cylinder;
   if (rocks.empty()) throw InputError("the sample holds no rock: nothing to cement");
+  if (opt.fill_voids) return cement::fill_geometry(in, opt);
   const bool clogs = opt.scheme != "bonds", band = opt.scheme == "clogs-defects";
   CementGeometry out;
   out.target_fraction = opt.cement_fraction;
@@ -109,7 +107,8 @@ CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) 
   out.void_fraction = double(nv) / double(N);
   if (opt.cement_fraction >= out.void_fraction)
     throw InputError("cement fraction " + pct(opt.cement_fraction) + " exceeds the void fraction " +
-                     pct(out.void_fraction) + " of this sample: lower --cement-fraction below it");
+                     pct(out.void_fraction) + " of this sample: lower --cement-fraction below it" +
+                     (opt.scheme == "bonds" ? " (or fill every void: --fill-voids, the paper's two-phase 50 % sample)" : ""));
   const std::size_t need = static_cast<std::size_t>(std::llround(opt.cement_fraction * double(N)));
 
   Box domain;

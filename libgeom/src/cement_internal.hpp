@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "boolean_util.hpp"
@@ -30,6 +32,13 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
 /// An independent stream for one purpose (`what`) and item (`index`) of a seed.
 inline std::mt19937_64 stream(std::uint64_t seed, std::uint64_t what, std::uint64_t index = 0) {
   return std::mt19937_64(splitmix64(splitmix64(splitmix64(seed) + what) + index));
+}
+/// A fraction as a percentage for messages ("47.9 %").
+inline std::string pct(double f) {
+  std::ostringstream s;
+  s.precision(3);
+  s << 100.0 * f << " %";
+  return s.str();
 }
 /// Uniform double in [0, 1) (STYLE: our own mapping, not std::uniform_real_distribution).
 inline double u01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -116,5 +125,8 @@ VoidLattice void_lattice(const SurfaceQuery& rocks, const SampleCylinder& cyl, d
 /// Smallest factor s with exactly `need` of the values below it: halfway between the
 /// need-th and (need+1)-th smallest; kInf when fewer than `need` are finite.
 double factor_for(std::vector<double> tau, std::size_t need);
+
+/// The cement of CementOptions::fill_voids: every void of the cylinder (cement_fill.cpp).
+CementGeometry fill_geometry(const CementInput& in, const CementOptions& opt);
 
 }  // namespace geom::cement

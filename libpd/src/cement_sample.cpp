@@ -11,6 +11,7 @@
 
 #include "geom/enclosed_volume.hpp"
 #include "geom/error.hpp"
+#include "geom/fill_points.hpp"
 #include "geom/surface_query.hpp"
 #include "geom/truncate.hpp"
 #include "geom/validate_surface.hpp"
@@ -184,6 +185,12 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   if (opt.rediscretise_rocks && opt.scheme == "none")
     throw InputError("--rediscretise-rocks re-points the rocks of a cemented sample; --scheme none keeps its "
                      "input's points: drop the option or choose a scheme");
+  if (opt.cement.fill_voids && opt.scheme != "bonds")
+    throw InputError("--fill-voids fills every void with cement, the paper's scheme 1 at 50 %: use it with --scheme "
+                     "bonds, not " + opt.scheme);
+  if (opt.cement.fill_voids && opt.cement_method != "lattice")
+    throw InputError("--fill-voids puts the cement points on the sample's lattice (the points in the cylinder and in "
+                     "no rock): use --cement-method lattice, not " + opt.cement_method);
   if (opt.rock_horizon > 0)
     return with_material_rules(cement_geometry_sample(with_rock_horizon(in, opt.rock_horizon), opt, summary), opt);
   return with_material_rules(cement_geometry_sample(in, opt, summary), opt);
@@ -393,29 +400,36 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   geom::CementOptions co = opt.cement;
   co.scheme = opt.scheme;
   co.seed = opt.seed;
-  log("scheme " + opt.scheme + ", " + std::to_string(rocks.size()) + " rock bodies");
+  log("scheme " + opt.scheme + (co.fill_voids ? " (every void filled)" : "") + ", " + std::to_string(rocks.size()) +
+      " rock bodies");
   sum.geometry = geom::cement_geometry(ci, co);
   const geom::CementGeometry& g = sum.geometry;
   sum.seconds_cement = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
 
-  // 3. Points of the cement (same rules as the rocks).
+  // 3. Points of the cement (same rules as the rocks). A filled sample's one solid is the
+  // cylinder with the rocks as cavities, which overlapping rocks make self-intersect: its
+  // points are the lattice points in the cylinder and in no rock (fill_points), directly.
   log("discretising " + std::to_string(g.solids.size()) + " cement bodies (" + opt.cement_method + ")");
   ParticleOptions pc = po;
   pc.method = opt.cement_method;
   std::vector<geom::PointSample> cement_points(g.solids.size());
   std::vector<int> refined(g.solids.size(), 0);
-  error.assign(g.solids.size(), nullptr);
+  if (co.fill_voids) {
+    cement_points.front() = geom::fill_points(ci.rocks, cyl, {opt.spacing, po.lattice_origin});
+  } else {
+    error.assign(g.solids.size(), nullptr);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t c = 0; c < g.solids.size(); ++c) {
-    try {
-      cement_points[c] = points_for(g.solids[c], pc, &refined[c]);
-    } catch (...) {
-      error[c] = std::current_exception();
+    for (std::size_t c = 0; c < g.solids.size(); ++c) {
+      try {
+        cement_points[c] = points_for(g.solids[c], pc, &refined[c]);
+      } catch (...) {
+        error[c] = std::current_exception();
+      }
     }
+    for (auto& e : error)
+      if (e) std::rethrow_exception(e);
   }
-  for (auto& e : error)
-    if (e) std::rethrow_exception(e);
   for (int r : refined) sum.cement_bodies_refined += r;
   if (opt.truncate && opt.cement_method == "lattice")
     for (auto& cp : cement_points) sum.points_above_top += clip_above(cp, grid_top);
@@ -565,6 +579,7 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   s.cement_fraction = cement_total / cyl.volume();
   s.rock_fraction = rock_total / cyl.volume();
   s.void_fraction = 1.0 - s.rock_fraction - s.cement_fraction;
+  if (co.fill_voids) s.void_fraction = 0;  // cement + rock = the cylinder, rounding aside
   s.axis = {0, 0, 1};
   s.center = {cyl.cx, cyl.cy, cyl.z0 + 0.5 * cyl.height};
   s.diameter = 2 * cyl.radius;

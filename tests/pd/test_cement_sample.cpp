@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <set>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -23,6 +25,7 @@
 #include "geom/truncate.hpp"
 #include "pd/bed_profile.hpp"
 #include "pd/cement_sample.hpp"
+#include "pd/solid_bond_filter.hpp"
 #include "test_cement_packing.hpp"
 #include "test_support.hpp"
 
@@ -473,6 +476,116 @@ TEST(CementSample, RediscretiseRocksGivesEveryRockTheSampleSpacing) {
   EXPECT_THROW(pd::cement_sample(packing(), o), geom::InputError);
 }
 
+// Scheme 1's 50 % as the paper made it: every void filled ("only two phases", §5.1). Cement
+// + rock = the cylinder exactly, so the achieved fraction is 1 − the rock fraction (and
+// the target 0.5 only names the point); the lattice check within 1 % as for every scheme;
+// Σ h³ of the cement points within 3 % of its exact volume (the staircase of a 5 mm lattice
+// about 15 mm rocks: 1–2 %); no cement point in a rock; no void: every point of the
+// sample's grid in the cylinder is in a rock or a cement point, or within h/2 of a rock
+// (where inside tests of different queries may differ); every rock meets the cement; and
+// pdsolve's bond filter vetoes no bond of the sample (there is no void for a bond to cross:
+// rock–cement bonds cross the interface's shared faces, a concave rock's own bonds the cement).
+TEST(CementSample, FillVoidsLeavesTwoPhases) {
+  auto o = options("bonds", 0.5);
+  o.height = 0.04;
+  o.cement.fill_voids = true;
+  o.cement_method = o.rock_method = "lattice";
+  o.spacing = 0.5 * kSpacing;  // 2.5 mm: ≈ 2,900 cement points, for the volume check
+  const double h = o.spacing;
+  pd::CementSummary s;
+  const pd::Model m = pd::cement_sample(packing(), o, &s);
+  ASSERT_NO_THROW(m.check("sample"));
+  const pd::SampleInfo& si = *m.sample;
+  EXPECT_EQ(si.scheme, "bonds");
+  EXPECT_EQ(si.target_cement_fraction, 0.5);
+  EXPECT_NEAR(si.cement_fraction, 1 - si.rock_fraction, 1e-12);
+  EXPECT_EQ(si.void_fraction, 0.0);
+  EXPECT_NEAR(s.geometry.lattice_fraction, si.cement_fraction, 0.01 * si.cement_fraction);
+  ::testing::Test::RecordProperty("cement_fraction", std::to_string(si.cement_fraction));
+  ASSERT_EQ(s.cement_bodies, 1);
+  std::vector<int> rocks;
+  int cement = -1;
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    if (m.bodies.kind[b] == 0) rocks.push_back(int(b));
+    if (m.bodies.kind[b] == 1) cement = int(b);
+  }
+  ASSERT_GE(cement, 0);
+  const double V = std::numbers::pi * 0.25 * o.diameter * o.diameter * o.height;
+  EXPECT_NEAR(geom::enclosed_volume(m.bodies.surface[cement]), si.cement_fraction * V, 1e-9 * V);
+  double points_volume = 0;
+  std::size_t in_rock = 0;
+  std::vector<geom::Mesh> rock_surfaces;
+  for (int b : rocks) rock_surfaces.push_back(m.bodies.surface[b]);
+  const geom::SurfaceQuery rq(rock_surfaces);
+  std::set<std::tuple<long, long, long>> cells;
+  auto cell = [&](const double* p) {
+    return std::make_tuple(std::lround(std::floor((p[0] - si.center[0]) / h)),
+                           std::lround(std::floor((p[1] - si.center[1]) / h)),
+                           std::lround(std::floor((p[2] - s.sample_z0) / h)));
+  };
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    if (m.points.body[i] != cement) continue;
+    points_volume += m.points.volume[i];
+    in_rock += rq.inside(&m.points.x[3 * i]) >= 0;
+    cells.insert(cell(&m.points.x[3 * i]));
+  }
+  ::testing::Test::RecordProperty("points_volume_error", std::to_string(points_volume / (si.cement_fraction * V) - 1));
+  EXPECT_NEAR(points_volume, si.cement_fraction * V, 0.03 * si.cement_fraction * V);
+  EXPECT_EQ(in_rock, 0u);
+  EXPECT_EQ(s.cement_points_in_rock, 0u);
+  // The sample's grid points in a prism a little inside the sample's, whatever its phase
+  // (its circumradius 0.999 × 1.0001 R, the sample's inradius 0.9998 R).
+  geom::SampleCylinder cyl;
+  cyl.cx = si.center[0], cyl.cy = si.center[1], cyl.z0 = s.sample_z0, cyl.radius = 0.999 * 0.5 * o.diameter;
+  cyl.height = o.height;
+  std::size_t grid = 0, filled = 0, void_left = 0;
+  const int n = static_cast<int>(std::ceil(cyl.radius / h)) + 1;
+  const int layers = static_cast<int>(std::floor(o.height / h + 1e-9));
+  for (int k = 0; k < layers; ++k)
+    for (int j = -n; j < n; ++j)
+      for (int i = -n; i < n; ++i) {
+        const double p[3] = {cyl.cx + (i + 0.5) * h, cyl.cy + (j + 0.5) * h, cyl.z0 + (k + 0.5) * h};
+        if (!cyl.contains(p) || rq.inside(p) >= 0) continue;
+        ++grid;
+        if (cells.count(cell(p))) ++filled;
+        else if (rq.closest(p, 0.5 * h).body < 0) ++void_left;
+      }
+  EXPECT_GT(grid, 100u);
+  EXPECT_EQ(void_left, 0u);
+  EXPECT_GE(filled, grid - grid / 100);
+  std::vector<int> paired;
+  for (std::size_t k = 0; k < si.bondable_pairs.size(); k += 2) {
+    EXPECT_EQ(si.bondable_pairs[k + 1], cement);
+    paired.push_back(si.bondable_pairs[k]);
+  }
+  EXPECT_EQ(paired, rocks);
+  // Every same-body and rock–cement pair within δ (rock–cement bonds cross the interface).
+  const double delta = o.cement_material.horizon;
+  const pd::BondFilter allow = pd::solid_bond_filter(m, delta);
+  std::size_t pairs = 0, across = 0, through_cement = 0, vetoed = 0;
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    const int bi = m.points.body[i];
+    if (m.bodies.kind[bi] == 2) continue;
+    for (std::size_t j = i + 1; j < m.points.size(); ++j) {
+      const int bj = m.points.body[j];
+      if (m.bodies.kind[bj] == 2 || (bi != bj && bj != cement && bi != cement)) continue;
+      const double* a = &m.points.x[3 * i];
+      const double* b = &m.points.x[3 * j];
+      if (std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) > delta) continue;
+      ++pairs;
+      across += bi != bj;
+      // A rock's own bond that leaves it (a concave rock) runs through the cement.
+      if (bi == bj && bi != cement) through_cement += !rq.segment_stays_in_solid(a, b, bi);
+      vetoed += !allow(i, j);
+    }
+  }
+  ::testing::Test::RecordProperty("rock_bonds_through_cement", std::to_string(through_cement));
+  ::testing::Test::RecordProperty("rock_cement_pairs", std::to_string(across));
+  EXPECT_GT(across, 100u);
+  EXPECT_GT(through_cement, 0u);  // vetoed if the cement had no surface (a void for the filter)
+  EXPECT_EQ(vetoed, 0u) << "of " << pairs;
+}
+
 TEST(CementSample, NamedErrors) {
   auto expect_error = [](const pd::CementSampleOptions& o, const std::string& words) {
     try {
@@ -497,6 +610,15 @@ TEST(CementSample, NamedErrors) {
   o = options("bonds", 0.05);
   o.interface_factor = 0;
   expect_error(o, "--interface-factor 0");
+  o = options("bonds", 0.6);
+  o.height = 0.04;
+  expect_error(o, "(or fill every void: --fill-voids");
+  o = options("bonds", 0.5);
+  o.cement.fill_voids = true;  // tet points cannot fill the void (no Mesh_3 of the fill)
+  expect_error(o, "use --cement-method lattice");
+  o = options("clogs", 0.3);
+  o.cement.fill_voids = true;
+  expect_error(o, "use it with --scheme bonds");
 }
 
 // The cut rocks of the fixture's sample cylinder (D 50 × H 100 mm in its dense interior).

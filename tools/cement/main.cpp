@@ -55,15 +55,21 @@ const std::vector<SchemeOption> scheme_options = {
     {"--cement-youngs-modulus", cemented}, {"--cement-poisson-ratio", cemented},
     {"--cement-critical-stretch", cemented}, {"--cement-horizon", cemented},
     {"--interface-factor", cemented},      {"--rediscretise-rocks", cemented},
-    {"--initial-bond-fraction", clogged},
+    {"--fill-voids", {"bonds"}},           {"--initial-bond-fraction", clogged},
     {"--clogs", clogged},                  {"--clog-void", clogged},
     {"--clog-level", clogged},             {"--band-width", {"clogs-defects"}},
     {"--band-max-tilt", {"clogs-defects"}}, {"--defect-fraction", {"clogs-defects"}},
 };
 
+// What --fill-voids makes idle: every void is cement, so no bond is built.
+const std::vector<const char*> bond_options = {"--bond-gap", "--max-bond-radius", "--bond-depth", "--bond-segments"};
+
 // Refuses an option given (on the command line or in --config) that has no effect with this
-// --scheme, or --diameter/--height with --no-truncate (the sample is then the whole packing).
-void refuse_idle_options(const CLI::App& app, const std::string& scheme, bool no_truncate) {
+// --scheme, or --diameter/--height with --no-truncate (the sample is then the whole packing),
+// or a bond option with --fill-voids, or tet cement points there (the fill's points are the
+// lattice's).
+void refuse_idle_options(const CLI::App& app, const std::string& scheme, bool no_truncate, bool fill_voids,
+                         const std::string& cement_method) {
   for (const auto& o : scheme_options) {
     if (!app.get_option(o.name)->count()) continue;
     if (std::find(o.schemes.begin(), o.schemes.end(), scheme) != o.schemes.end()) continue;
@@ -78,6 +84,15 @@ void refuse_idle_options(const CLI::App& app, const std::string& scheme, bool no
       if (app.get_option(name)->count())
         throw geom::InputError(std::string(name) + " has no effect with --no-truncate (the sample is the whole "
                                "packing: D the mould's, H the rocks' extent); leave one of them out");
+  if (!fill_voids) return;
+  for (const char* name : bond_options)
+    if (app.get_option(name)->count())
+      throw geom::InputError(std::string(name) + " has no effect with --fill-voids (every void of the sample is "
+                             "cement: no bonds are built); leave it out");
+  if (cement_method != "lattice")
+    throw geom::InputError("--cement-method " + cement_method + " cannot discretise the cement of --fill-voids, "
+                           "whose points are the sample grid's points in the cylinder and in no rock: leave "
+                           "--cement-method out or give lattice (the default with --fill-voids)");
 }
 
 }  // namespace
@@ -92,6 +107,7 @@ int main(int argc, char** argv) {
   geom::CementOptions& c = opt.cement;
   pd::WrapOptions& wrap = opt.wrap;
   bool no_truncate = false;
+  bool fill_voids = false;
   pd::Material props;
   cli::input_file(common, app.add_option("input", input, "packing.h5 (or particles.h5)")->required());
   app.add_option("-o,--output", output, "output sample.h5")->required();
@@ -101,8 +117,14 @@ int main(int argc, char** argv) {
                  "clogs-defects: bonds + clogs in clusters apart, a clog-free band, missing bonds (scheme 3)")
       ->check(CLI::IsMember({"none", "bonds", "clogs", "clogs-defects"}))
       ->capture_default_str();
-  app.add_option("--cement-fraction", c.cement_fraction, "target cement volume / sample cylinder volume [-]")
+  app.add_option("--cement-fraction", c.cement_fraction,
+                 "target cement volume / sample cylinder volume [-]; with --fill-voids the paper's fraction the "
+                 "sample stands for (default then 0.5), within 0.1 of the fill's")
       ->capture_default_str();
+  app.add_flag("--fill-voids", fill_voids,
+               "bonds: fill every void of the sample cylinder with cement (cylinder less rocks: the paper's "
+               "two-phase 50 % sample of scheme 1); the achieved fraction is the void fraction, 1 - rock fraction; "
+               "cement points on the sample's lattice");
   cli::length(common, app.add_option("--diameter", opt.diameter, "sample diameter D [m]")->capture_default_str(),
               opt.diameter);
   cli::length(common, app.add_option("--height", opt.height, "sample height H [m]")->capture_default_str(),
@@ -202,8 +224,11 @@ int main(int argc, char** argv) {
   app.add_option("--stl", stl_dir, "also write every rock and cement surface as STL into this folder");
   cli::add_common(app, common);
   return cli::run(app, common, argc, argv, [&] {
-    refuse_idle_options(app, opt.scheme, no_truncate);
+    if (fill_voids && !app.get_option("--cement-method")->count()) opt.cement_method = "lattice";
+    refuse_idle_options(app, opt.scheme, no_truncate, fill_voids, opt.cement_method);
     opt.truncate = !no_truncate;
+    c.fill_voids = fill_voids;
+    if (fill_voids && !app.get_option("--cement-fraction")->count()) c.cement_fraction = 0.5;
     pd::Material& m = opt.cement_material;
     if (*density) m.density = props.density;
     if (*ym) m.youngs_modulus = props.youngs_modulus;
@@ -245,13 +270,17 @@ int main(int argc, char** argv) {
                  s.rocks_in, s.rocks_inside, s.rocks_cut, s.rock_pieces, s.rocks_dropped, s.rock_points);
     int kept = 0;
     for (auto k : g.bond_kept) kept += k;
+    if (fill_voids)
+      std::fprintf(stderr, "cement: every void filled (no bonds): ");
+    else
+      std::fprintf(stderr, "cement: %zu bonds (%d kept), bond factor %.4g, %zu clogs, clog factor %.4g; ",
+                   g.bond_kept.size(), kept, g.bond_scale, g.clog_centre.size() / 3, g.clog_scale);
     std::fprintf(stderr,
-                 "cement: %zu bonds (%d kept), bond factor %.4g, %zu clogs, clog factor %.4g; %d cement bodies "
-                 "(%d at a finer spacing), %zu cement points (%zu thinned), %zu in a rock; %zu points thinned between "
-                 "touching bodies, %zu above the grid's top layer, %zu of whole rocks beyond its end layers\n",
-                 g.bond_kept.size(), kept, g.bond_scale, g.clog_centre.size() / 3, g.clog_scale, s.cement_bodies,
-                 s.cement_bodies_refined, s.cement_points, s.cement_points_thinned, s.cement_points_in_rock,
-                 s.points_thinned, s.points_above_top, s.whole_rock_points_clipped);
+                 "%d cement bodies (%d at a finer spacing), %zu cement points (%zu thinned), %zu in a rock; %zu points "
+                 "thinned between touching bodies, %zu above the grid's top layer, %zu of whole rocks beyond its end "
+                 "layers\n",
+                 s.cement_bodies, s.cement_bodies_refined, s.cement_points, s.cement_points_thinned,
+                 s.cement_points_in_rock, s.points_thinned, s.points_above_top, s.whole_rock_points_clipped);
     std::fprintf(stderr,
                  "cement: fractions: cement %.4f (target %.4f, lattice check %.4f), rock %.4f, void %.4f; "
                  "%.1f s truncation, %.1f s cement (%.1f s Booleans), %.1f s points\n",

@@ -18,6 +18,12 @@ namespace geom {
 struct CementOptions {
   std::string scheme = "bonds";        ///< bonds | clogs | clogs-defects (paper schemes 1, 2, 3)
   double cement_fraction = 0.15;       ///< target cement volume / sample volume
+  /// Scheme bonds only: the cement fills every void of the sample cylinder (cylinder less the
+  /// rocks, no bonds and no Boolean), the paper's two-phase sample of scheme 1 at 50 % (§5.1:
+  /// "the voids are filled by the cement"). Its fraction is the sample's void fraction;
+  /// cement_fraction then only names the paper's fraction the sample stands for, and must
+  /// lie within 0.1 of it. The bond options do nothing.
+  bool fill_voids = false;
   /// Rocks closer than this (closest distance of their surfaces) get a bond (paper: 2 mm).
   double bond_gap = 0.002;
   /// Schemes clogs and clogs-defects: the bonds' share of the sample before the clogs grow
@@ -115,6 +121,12 @@ struct CementInput {
 ///   sample kept free of clogs (burgeons only outside it, clipped by it, so the clogs form
 ///   at least two clusters on its two sides) and bonds meeting the band left out as
 ///   defects: every bond that spans it from side to side, and defect_fraction of the others.
+/// * bonds with fill_voids: one solid, the cylinder less the rocks — the prism with every
+///   rock surface turned inward as a cavity (a piece's cut faces then lie on the prism's
+///   faces) — of volume π R² H − Σ V_rock, meeting every rock; no bonds, no Boolean.
+///   Overlapping rocks of a packing make this surface self-intersect inside their lens
+///   (parity still gives the cement everywhere else): discretise it with fill_points, not
+///   with Mesh_3 or lattice_points.
 ///
 /// Growth factors are found once, on a lattice of void points (Embree inside test): each
 /// point's gauge — the factor at which a primitive's exact mesh reaches it — is computed, and
@@ -128,7 +140,8 @@ struct CementInput {
 /// @param[in] opt options
 /// @return the cement solids and the record of how they were made
 /// @throws InputError for an unknown scheme, bad options, a target above the void fraction
-///         or above what the scheme can reach in this sample (the message gives the maximum)
+///         or above what the scheme can reach in this sample (the message gives the maximum),
+///         fill_voids with a scheme other than bonds or a target more than 0.1 from the fill's
 CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt);
 
 }  // namespace geom

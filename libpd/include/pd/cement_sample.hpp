@@ -126,7 +126,10 @@ struct CementSummary {
 ///    layer, z0 + ⌊H/h⌋·h: finer-spaced points above it are removed (a piece left without
 ///    points is dropped), since a few of them would seat the top platen off the sample.
 /// 2. cement (geom::cement_geometry) for the scheme; each cement solid becomes a body of
-///    kind cement, discretised at `spacing` (tet as mesh2points, or lattice).
+///    kind cement, discretised at `spacing` (tet as mesh2points, or lattice). With
+///    cement.fill_voids (scheme bonds, cement_method lattice) one body fills every void: its
+///    points are the sample grid's points in the cylinder and in no rock (geom::fill_points),
+///    its fraction is 1 − the rock fraction, and /sample@void_fraction is 0.
 ///    With min_point_distance > 0, cement points too close to rock points are removed.
 /// 3. platens (wrap_sample); /sample records the scheme, target and achieved cement fraction,
 ///    rock and void fractions, D, H, centre, axis z, seed, and the bondable rock–cement body
@@ -138,7 +141,8 @@ struct CementSummary {
 /// @return model of stage sample
 /// @throws geom::InputError for a sample larger than the packing ("sample height 0.1 m
 ///         exceeds the packing's 0.08 m: …"), a cement fraction above the void fraction or
-///         beyond the scheme's reach, bodies without surfaces, bad options
+///         beyond the scheme's reach, bodies without surfaces, bad options (fill_voids with a
+///         scheme other than bonds or with tet cement points)
 Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSummary* summary = nullptr);
 
 }  // namespace pd
