@@ -15,11 +15,65 @@ namespace {
 
 [[noreturn]] void fail(const std::string& msg) { throw geom::InputError(msg); }
 
-/// HDF5 prints its error stack to stderr by default; we report errors ourselves.
-struct Silence {
-  Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-};
-const Silence silence_once;
+/// HDF5 prints its error stack to stderr by default; we report errors ourselves, one message
+/// each. Debian's HDF5 is thread-safe, which keeps that setting per thread: every File sets it
+/// on the thread that opens or creates the file.
+void silence_error_stack() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+/// True when HDF5's current error stack holds a failed checksum: the Fletcher32 filter of a
+/// dataset's chunk, or a metadata block (object header, B-tree, heap, superblock: HDF5 1.10's
+/// file format checksums them all). Call straight after the failed call, before any other
+/// HDF5 call replaces the stack (H5Ewalk2 itself leaves it as it is).
+bool checksum_failed() {
+  bool found = false;
+  auto visit = [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+    // HDF5 1.10's messages for a mismatch: the Fletcher32 filter's, and the metadata
+    // cache's ("incorrect metadata checksum after all read attempts"). "unable to allocate
+    // Fletcher32 checksum destination buffer" is not one.
+    if (e->desc && (std::strstr(e->desc, "detected by Fletcher32 checksum") ||
+                    std::strstr(e->desc, "incorrect metadata checksum")))
+      *static_cast<bool*>(data) = true;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, visit, &found);
+  return found;
+}
+
+/// The pdcgm tool that wrote the file open as `loc`, from the first word of its root
+/// `creator` attribute ("cement 0.9: cement packing.h5 ..."); empty where that is unreadable
+/// (the root's own header may be the corrupted block) or names no pdcgm tool.
+std::string creator_tool(hid_t loc) {
+  if (H5Aexists_by_name(loc, "/", "creator", H5P_DEFAULT) <= 0) return "";
+  Id a(H5Aopen_by_name(loc, "/", "creator", H5P_DEFAULT, H5P_DEFAULT));
+  Id type(a.valid() ? H5Aget_type(a.get()) : -1);
+  if (!type.valid() || H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) <= 0)
+    return "";
+  char* p = nullptr;
+  if (H5Aread(a.get(), type.get(), &p) < 0 || !p) return "";
+  std::string creator = p;
+  H5free_memory(p);
+  std::string tool = creator.substr(0, creator.find(' '));
+  for (const char* t : {"mesh2points", "pack", "cement", "pdsolve", "postproc", "rockgen"})
+    if (tool == t) return tool;
+  return "";
+}
+
+/// After an HDF5 call on `object` in the file `path` (open as `loc`) failed: throws "the file
+/// is corrupted" where a checksum failed, and returns otherwise, for the caller's own message.
+/// `raw`: the call read the dataset's data (its Fletcher32 checksum), else the file's
+/// metadata (object headers, links, attributes; `object` empty: the superblock).
+void throw_if_corrupted(hid_t loc, const std::string& path, const std::string& object, bool raw) {
+  if (!checksum_failed()) return;
+  const std::string tool = creator_tool(loc);
+  const std::string what = raw               ? "dataset " + object
+                           : object.empty()  ? std::string("the superblock")
+                           : object == "/"   ? std::string("the HDF5 metadata of the root group /")
+                                             : "the HDF5 metadata of " + object;
+  fail(path + ": " + what + " failed its checksum: the file is corrupted; regenerate it with " +
+       (tool.empty() ? std::string("the pdcgm tool that wrote it (mesh2points, pack, cement or "
+                                   "pdsolve)")
+                     : tool));
+}
 
 std::string file_name(hid_t loc) {
   ssize_t n = H5Fget_name(loc, nullptr, 0);
@@ -70,23 +124,44 @@ Id link_create_plist() {
   return lcpl;
 }
 
+/// Elements of the largest chunk (512 KiB of f8): big enough that a frame's u is a few chunks,
+/// small enough for HDF5's default 1 MiB chunk cache.
+constexpr hsize_t kChunkElements = 65536;
+
+/// Creation properties of every dataset: chunked, so that each chunk carries HDF5's Fletcher32
+/// checksum and a reader detects a corrupted file instead of computing on flipped bits.
+/// Datasets of fewer than kChunkElements values are one chunk; larger ones are cut into
+/// chunks of whole rows and, where `compress`, shuffled and deflated (frames of u and v are
+/// smooth and compress well). An empty dataset stays contiguous: it has no data to checksum,
+/// and a chunk may not exceed a fixed extent of 0.
+Id dataset_create_plist(const std::vector<hsize_t>& dims, bool compress) {
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  hsize_t n = 1;
+  for (hsize_t d : dims) n *= d;
+  if (n == 0 || dims.empty()) return dcpl;
+  std::vector<hsize_t> chunk = dims;
+  if (n >= kChunkElements) {
+    const hsize_t row = n / dims[0];
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], kChunkElements / row));
+    if (compress) {
+      H5Pset_shuffle(dcpl.get());
+      H5Pset_deflate(dcpl.get(), 1);
+    }
+  }
+  H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+  // Last in the pipeline: the checksum covers the bytes as stored, so a flipped bit in a
+  // deflated chunk is reported as such, before inflate fails on it.
+  H5Pset_fletcher32(dcpl.get());
+  return dcpl;
+}
+
 template <class T>
 void write_impl(hid_t loc, const std::string& path, const T* data, std::vector<hsize_t> dims) {
   hsize_t n = 1;
   for (hsize_t d : dims) n *= d;
   Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
   Id lcpl = link_create_plist();
-  Id dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  // Large arrays are chunked and deflated: frames of u, v are smooth and compress well.
-  if (n >= 65536) {
-    std::vector<hsize_t> chunk = dims;
-    hsize_t row = 1;
-    for (std::size_t k = 1; k < dims.size(); ++k) row *= dims[k];
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(row, 1)));
-    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
-    H5Pset_shuffle(dcpl.get());
-    H5Pset_deflate(dcpl.get(), 1);
-  }
+  Id dcpl = dataset_create_plist(dims, true);
   if (exists(loc, path)) H5Ldelete(loc, path.c_str(), H5P_DEFAULT);
   Id ds(H5Dcreate2(loc, path.c_str(), file_type<T>(), space.get(), lcpl.get(), dcpl.get(),
                    H5P_DEFAULT));
@@ -100,7 +175,10 @@ Id open_dataset(const File& f, const std::string& path) {
     fail(f.path() + ": missing dataset " + path +
          " — the file is incomplete or from another tool; re-create it with the tool of its stage");
   Id ds(H5Dopen2(f.id(), path.c_str(), H5P_DEFAULT));
-  if (!ds.valid()) fail(f.path() + ": " + path + " is not a dataset");
+  if (!ds.valid()) {
+    throw_if_corrupted(f.id(), f.path(), path, false);
+    fail(f.path() + ": " + path + " is not a dataset");
+  }
   return ds;
 }
 
@@ -139,8 +217,10 @@ std::vector<T> read_impl(const File& f, const std::string& path, std::vector<hsi
   hsize_t n = 1;
   for (hsize_t d : got) n *= d;
   std::vector<T> v(n);
-  if (n > 0 && H5Dread(ds.get(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+  if (n > 0 && H5Dread(ds.get(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
+    throw_if_corrupted(f.id(), f.path(), path, true);
     fail(f.path() + ": cannot read dataset " + path + " (file damaged?)");
+  }
   if (dims_out) *dims_out = got;
   return v;
 }
@@ -165,7 +245,21 @@ Id open_attr(const File& f, const std::string& obj, const std::string& name) {
     fail(f.path() + ": missing attribute " + name + " on " + obj +
          " — the file is incomplete or not a pdcgm file");
   Id o = open_object(f.id(), obj);
-  return Id(H5Aopen(o.get(), name.c_str(), H5P_DEFAULT));
+  Id a(o.valid() ? H5Aopen(o.get(), name.c_str(), H5P_DEFAULT) : -1);
+  if (!a.valid()) {
+    throw_if_corrupted(f.id(), f.path(), obj, false);
+    fail(f.path() + ": cannot open attribute " + obj + "@" + name + " (file damaged?)");
+  }
+  return a;
+}
+
+/// Reads attribute `a` (obj@name of `f`) into `buf` as `mtype`; a failure is a corrupted or
+/// damaged file.
+void read_attr(const File& f, hid_t a, hid_t mtype, void* buf, const std::string& obj,
+               const std::string& name) {
+  if (H5Aread(a, mtype, buf) >= 0) return;
+  throw_if_corrupted(f.id(), f.path(), obj, false);
+  fail(f.path() + ": cannot read attribute " + obj + "@" + name + " (file damaged?)");
 }
 
 }  // namespace
@@ -195,18 +289,28 @@ Id::~Id() {
 }
 
 File File::create(const std::string& path) {
+  silence_error_stack();
   File f;
   f.path_ = path;
   Id fcpl(H5Pcreate(H5P_FILE_CREATE));
   // Creation order lets readers list frames and bodies in the order they were written.
   H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-  f.id_ = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT));
+  // HDF5 1.10's file format (superblock 3, object header 2) keeps a checksum on every block of
+  // metadata, so a flipped byte there is reported like one in a dataset's Fletcher32-checked
+  // data; it also indexes a dataset of one chunk without a B-tree (most of ours), which keeps
+  // the files the size they were unchunked. Readable by HDF5 1.10 and later (Debian 12: 1.10.8;
+  // ParaView 5.11). A file opened for writing keeps its format (H5Fopen raises the low bound to
+  // the superblock's version).
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110);
+  f.id_ = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!f.id_.valid())
     fail(path + ": cannot create the file — check that the folder exists and is writable");
   return f;
 }
 
 File File::open(const std::string& path, bool writable) {
+  silence_error_stack();
   namespace fs = std::filesystem;
   if (!fs::exists(path)) fail(path + ": no such file — check the path");
   if (fs::is_directory(path)) fail(path + ": is a folder, expected an HDF5 file");
@@ -216,7 +320,10 @@ File File::open(const std::string& path, bool writable) {
   File f;
   f.path_ = path;
   f.id_ = Id(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!f.id_.valid()) fail(path + ": cannot open the HDF5 file (damaged or locked?)");
+  if (!f.id_.valid()) {
+    throw_if_corrupted(-1, path, "", false);
+    fail(path + ": cannot open the HDF5 file (damaged or locked?)");
+  }
   return f;
 }
 
@@ -242,7 +349,9 @@ bool exists(hid_t loc, const std::string& path) {
       continue;
     }
     cur += (cur.empty() || cur.back() == '/') ? part : "/" + part;
-    if (H5Lexists(loc, cur.c_str(), H5P_DEFAULT) <= 0) return false;
+    const htri_t found = H5Lexists(loc, cur.c_str(), H5P_DEFAULT);
+    if (found < 0) throw_if_corrupted(loc, file_name(loc), cur, false);
+    if (found <= 0) return false;
   }
   return true;
 }
@@ -260,7 +369,10 @@ Id group(hid_t loc, const std::string& path) {
 Id open_group(const File& f, const std::string& path) {
   if (!exists(f.id(), path)) fail(f.path() + ": missing group " + path);
   Id g(H5Gopen2(f.id(), path.c_str(), H5P_DEFAULT));
-  if (!g.valid()) fail(f.path() + ": " + path + " is not a group");
+  if (!g.valid()) {
+    throw_if_corrupted(f.id(), f.path(), path, false);
+    fail(f.path() + ": " + path + " is not a group");
+  }
   return g;
 }
 
@@ -270,8 +382,12 @@ void remove(hid_t loc, const std::string& path) {
 
 std::vector<std::string> list(const File& f, const std::string& path) {
   Id g = open_group(f, path);
+  auto damaged = [&] {
+    throw_if_corrupted(f.id(), f.path(), path, false);
+    fail(f.path() + ": cannot list group " + path + " (file damaged?)");
+  };
   H5G_info_t info;
-  H5Gget_info(g.get(), &info);
+  if (H5Gget_info(g.get(), &info) < 0) damaged();
   Id gcpl(H5Gget_create_plist(g.get()));
   unsigned flags = 0;
   H5Pget_link_creation_order(gcpl.get(), &flags);
@@ -279,8 +395,10 @@ std::vector<std::string> list(const File& f, const std::string& path) {
   std::vector<std::string> names;
   for (hsize_t i = 0; i < info.nlinks; ++i) {
     ssize_t n = H5Lget_name_by_idx(g.get(), ".", index, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) damaged();
     std::string s(static_cast<std::size_t>(n), '\0');
-    H5Lget_name_by_idx(g.get(), ".", index, H5_ITER_INC, i, s.data(), s.size() + 1, H5P_DEFAULT);
+    if (H5Lget_name_by_idx(g.get(), ".", index, H5_ITER_INC, i, s.data(), s.size() + 1, H5P_DEFAULT) < 0)
+      damaged();
     names.push_back(s);
   }
   return names;
@@ -294,17 +412,25 @@ void write(hid_t loc, const std::string& p, const std::vector<std::uint32_t>& v,
 void write(hid_t loc, const std::string& p, const std::vector<std::uint64_t>& v, std::vector<hsize_t> d) { write_impl(loc, p, v.data(), d); }
 
 void write_strings(hid_t loc, const std::string& path, const std::vector<std::string>& v) {
+  // Fixed-length UTF-8, NUL-padded to the longest string: HDF5 refuses the Fletcher32 filter
+  // on variable-length strings ("not suitable for filters": their characters live in the
+  // global heap, which carries no checksum), so only fixed-length ones come under it.
+  // read_strings takes both (files written before 2026-12-24 hold variable-length ones).
+  std::size_t width = 1;
+  for (const auto& s : v) width = std::max(width, s.size());
   Id type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_size(type.get(), width);
+  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  hsize_t n = v.size();
+  const hsize_t n = v.size();
+  std::string packed(n * width, '\0');
+  for (hsize_t i = 0; i < n; ++i) std::copy(v[i].begin(), v[i].end(), packed.begin() + i * width);
   Id space(H5Screate_simple(1, &n, nullptr));
   Id lcpl = link_create_plist();
+  Id dcpl = dataset_create_plist({n}, false);
   if (exists(loc, path)) H5Ldelete(loc, path.c_str(), H5P_DEFAULT);
-  Id ds(H5Dcreate2(loc, path.c_str(), type.get(), space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT));
-  std::vector<const char*> ptr;
-  for (const auto& s : v) ptr.push_back(s.c_str());
-  if (!ds.valid() || (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()) < 0))
+  Id ds(H5Dcreate2(loc, path.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  if (!ds.valid() || (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()) < 0))
     fail(file_name(loc) + ": cannot write dataset " + path);
 }
 
@@ -321,17 +447,30 @@ std::vector<std::string> read_strings(const File& f, const std::string& path, hs
   if (H5Tget_class(ftype.get()) != H5T_STRING)
     fail(f.path() + ": dataset " + path + " has the wrong type, expected strings");
   check_shape(f, path, ds.get(), {n});
-  if (H5Tis_variable_str(ftype.get()) <= 0)
-    fail(f.path() + ": " + path + " holds fixed-length strings; pdcgm writes variable-length ones");
+  // Read with the file's own string type: HDF5 does not convert between ASCII and UTF-8.
   Id type(H5Tcopy(ftype.get()));
-  std::vector<char*> ptr(n, nullptr);
-  if (n > 0 && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()) < 0)
-    fail(f.path() + ": cannot read " + path + " (fixed-length strings? write them as variable-length)");
+  auto read = [&](void* buf) {
+    if (n == 0 || H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0) return;
+    throw_if_corrupted(f.id(), f.path(), path, true);
+    fail(f.path() + ": cannot read dataset " + path + " (file damaged?)");
+  };
   std::vector<std::string> out;
-  for (char* p : ptr) out.emplace_back(p ? p : "");
-  if (n > 0) {
-    Id space(H5Dget_space(ds.get()));
-    H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptr.data());
+  if (H5Tis_variable_str(ftype.get()) > 0) {
+    std::vector<char*> ptr(n, nullptr);
+    read(ptr.data());
+    for (char* p : ptr) out.emplace_back(p ? p : "");
+    if (n > 0) {
+      Id space(H5Dget_space(ds.get()));
+      H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptr.data());
+    }
+    return out;
+  }
+  const std::size_t width = H5Tget_size(ftype.get());
+  std::string packed(n * width, '\0');
+  read(packed.data());
+  for (hsize_t i = 0; i < n; ++i) {
+    const char* p = packed.data() + i * width;
+    out.emplace_back(p, std::find(p, p + width, '\0'));
   }
   return out;
 }
@@ -355,14 +494,19 @@ void attr(hid_t loc, const std::string& obj, const std::string& name, const std:
 
 bool has_attr(const File& f, const std::string& obj, const std::string& name) {
   if (!exists(f.id(), obj)) return false;
-  return H5Aexists_by_name(f.id(), obj.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+  const htri_t found = H5Aexists_by_name(f.id(), obj.c_str(), name.c_str(), H5P_DEFAULT);
+  if (found < 0) throw_if_corrupted(f.id(), f.path(), obj, false);
+  return found > 0;
 }
 
 double attr_f8(const File& f, const std::string& obj, const std::string& name) {
   Id a = open_attr(f, obj, name);
-  double v = 0;
-  if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0)
+  Id type(H5Aget_type(a.get()));
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER)
     fail(f.path() + ": attribute " + obj + "@" + name + " is not a number");
+  double v = 0;
+  read_attr(f, a.get(), H5T_NATIVE_DOUBLE, &v, obj, name);
   return v;
 }
 
@@ -372,7 +516,7 @@ std::int64_t attr_i8(const File& f, const std::string& obj, const std::string& n
   if (H5Tget_class(type.get()) != H5T_INTEGER)
     fail(f.path() + ": attribute " + obj + "@" + name + " is not an integer");
   std::int64_t v = 0;
-  H5Aread(a.get(), H5T_NATIVE_INT64, &v);
+  read_attr(f, a.get(), H5T_NATIVE_INT64, &v, obj, name);
   return v;
 }
 
@@ -384,14 +528,14 @@ std::string attr_str(const File& f, const std::string& obj, const std::string& n
   if (H5Tis_variable_str(ftype.get()) > 0) {
     // Read with the file's own string type: HDF5 does not convert between ASCII and UTF-8.
     char* p = nullptr;
-    H5Aread(a.get(), ftype.get(), &p);
+    read_attr(f, a.get(), ftype.get(), &p, obj, name);
     std::string s = p ? p : "";
     H5free_memory(p);
     return s;
   }
   std::size_t n = H5Tget_size(ftype.get());
   std::string s(n, '\0');
-  H5Aread(a.get(), ftype.get(), s.data());
+  read_attr(f, a.get(), ftype.get(), s.data(), obj, name);
   s.resize(std::strlen(s.c_str()));
   return s;
 }
@@ -405,7 +549,7 @@ std::vector<double> attr_f8v(const File& f, const std::string& obj, const std::s
     fail(f.path() + ": attribute " + obj + "@" + name + " has " + std::to_string(got) +
          " values, expected " + std::to_string(n));
   std::vector<double> v(n);
-  H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data());
+  read_attr(f, a.get(), H5T_NATIVE_DOUBLE, v.data(), obj, name);
   return v;
 }
 

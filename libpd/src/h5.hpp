@@ -2,6 +2,12 @@
 /// @file h5.hpp
 /// Private RAII wrapper over the HDF5 C API, used only inside libpd's sources. Every failure
 /// throws geom::InputError naming the file and the object, never an HDF5 error stack.
+///
+/// Corruption is detected: every non-empty dataset is chunked with HDF5's Fletcher32 checksum,
+/// and files are written in HDF5 1.10's format, which checksums the metadata (object headers
+/// with their attributes, links, chunk indexes). A read that finds a mismatch throws
+/// "<file>: dataset <path> failed its checksum: the file is corrupted; regenerate it with
+/// <tool>" (or "the HDF5 metadata of <path>"), the tool read from the file's `creator`.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -66,7 +72,9 @@ void remove(hid_t loc, const std::string& path);
 /// Names of the links directly under `path`, in creation order if tracked, else by name.
 std::vector<std::string> list(const File& f, const std::string& path);
 
-// --- datasets: `dims` are the row-major extents; writing creates parent groups.
+// --- datasets: `dims` are the row-major extents; writing creates parent groups. Each is
+// chunked with a Fletcher32 checksum (empty ones excepted: no data); strings are stored
+// fixed-length (NUL-padded UTF-8) so that they carry it too.
 void write(hid_t loc, const std::string& path, const std::vector<double>& v, std::vector<hsize_t> dims);
 void write(hid_t loc, const std::string& path, const std::vector<float>& v, std::vector<hsize_t> dims);
 void write(hid_t loc, const std::string& path, const std::vector<int>& v, std::vector<hsize_t> dims);
@@ -89,6 +97,7 @@ std::vector<std::uint32_t> read_u4(const File& f, const std::string& path, std::
                                    std::vector<hsize_t>* dims_out = nullptr);
 std::vector<std::uint64_t> read_u8(const File& f, const std::string& path, std::vector<hsize_t> dims,
                                    std::vector<hsize_t>* dims_out = nullptr);
+/// Reads n strings, fixed- or variable-length (files before 2026-12-24).
 std::vector<std::string> read_strings(const File& f, const std::string& path, hsize_t n);
 
 // --- attributes on an object (file root "/" or any group/dataset path).

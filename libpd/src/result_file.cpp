@@ -156,9 +156,19 @@ void ResultWriter::write_frame(const Frame& fr) {
 
 void ResultWriter::write_checkpoint(const std::string& checkpoint, const History& h,
                                     const Summary& s, const CheckpointState& state) {
-  impl_->file.flush();
+  // The output is closed while it is copied and opened again after: HDF5 1.10's file format
+  // (h5.cpp) marks a file open for writing in its superblock and refuses to open a copy that
+  // carries the mark.
+  const std::string temp = impl_->out->temp_path();
+  impl_->file.close();
   AtomicOutput out(checkpoint);
-  fs::copy_file(impl_->out->temp_path(), out.temp_path(), fs::copy_options::overwrite_existing);
+  try {
+    fs::copy_file(temp, out.temp_path(), fs::copy_options::overwrite_existing);
+  } catch (...) {
+    impl_->file = h5::File::open(temp, true);
+    throw;
+  }
+  impl_->file = h5::File::open(temp, true);
   {
     h5::File c = h5::File::open(out.temp_path(), true);
     write_history(c.id(), h, s);

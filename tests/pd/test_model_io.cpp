@@ -273,3 +273,65 @@ TEST(ModelIO, FailedWriteLeavesNothingBehind) {
   EXPECT_FALSE(fs::exists(path + ".tmp"));
   EXPECT_THROW(pd::write_model((dir / "no/such/dir/m.h5").string(), full_model()), geom::InputError);
 }
+
+TEST(ModelIO, FlippedDataIsNamedACorruptedFile) {
+  // Every dataset carries a Fletcher32 checksum (h5.cpp): a flipped byte in /points/x's chunk
+  // is an error naming the file and the dataset, not a model with a moved point.
+  auto dir = test::scratch_dir("model_io_corrupted");
+  std::string path = (dir / "m.h5").string();
+  auto m = full_model();
+  m.info.creator = "cement 0: cement packing.h5 -o m.h5";
+  pd::write_model(path, m);
+  haddr_t addr = HADDR_UNDEF;
+  hsize_t size = 0;
+  {
+    hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t ds = H5Dopen2(f, "/points/x", H5P_DEFAULT);
+    const hsize_t first[2] = {0, 0};  // one chunk: the whole [7,3] dataset
+    unsigned mask = 0;
+    ASSERT_GE(H5Dget_chunk_info_by_coord(ds, first, &mask, &addr, &size), 0);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  ASSERT_NE(addr, HADDR_UNDEF);
+  ASSERT_EQ(size, 7 * 3 * sizeof(double) + 4);  // the data and its 4-byte checksum
+  {
+    std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekg(static_cast<std::streamoff>(addr + 20));
+    char c = 0;
+    io.read(&c, 1);
+    c = static_cast<char>(~c);
+    io.seekp(static_cast<std::streamoff>(addr + 20));
+    io.write(&c, 1);
+  }
+  std::string e = error_of([&] { pd::read_model(path); });
+  EXPECT_NE(e.find("m.h5: dataset /points/x failed its checksum: the file is corrupted; "
+                   "regenerate it with cement"),
+            std::string::npos)
+      << e;
+}
+
+TEST(ModelIO, VariableLengthNamesOfEarlierFilesRead) {
+  // Files written before 2026-12-24 hold /bodies/name as variable-length strings (now
+  // fixed-length, to carry the checksum); the reader takes both.
+  auto dir = test::scratch_dir("model_io_vlen_names");
+  std::string path = (dir / "m.h5").string();
+  auto m = full_model();
+  pd::write_model(path, m);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  H5Ldelete(f, "/bodies/name", H5P_DEFAULT);
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  hsize_t n = m.bodies.name.size();
+  hid_t sp = H5Screate_simple(1, &n, nullptr);
+  hid_t ds = H5Dcreate2(f, "/bodies/name", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  std::vector<const char*> p;
+  for (const auto& s : m.bodies.name) p.push_back(s.c_str());
+  H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
+  H5Dclose(ds);
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Fclose(f);
+  EXPECT_EQ(pd::read_model(path).bodies.name, m.bodies.name);
+}
