@@ -16,6 +16,7 @@ packages=(
   gnuplot-nox fonts-dejavu-core                     # PNG plots in postproc
   slurm-wlm munge                                   # SCHEDULER=slurm pipelines and their test
   libopenmpi-dev openmpi-bin                        # pdsolve under MPI (docs/mpi.md)
+  python3-paraview                                  # ParaView's XDMF readers: tests/cli/xdmf_reader.sh
 )
 
 missing=()
