@@ -39,9 +39,12 @@ wait_for() {  # wait_for FILE: until it exists (at most 20 s)
   return 1
 }
 
-# Frames every 150 steps (before: only at steps that were also history rows, every 300).
+# Frames every 150 steps (before: only at steps that were also history rows, every 300), the
+# last step, and the frame at the peak (the /history row of the highest stress).
 last="$(h5dump -a /history/steps ref.h5 | awk '/\(0\)/{print $2}')"
-want="$( (seq 0 150 "$last"; echo "$last") | uniq)"
+col() { h5dump -d "/history/$2" -y -w 0 "$1" | sed -n '/DATA {/,/}/p' | tr -s ', ' '\n' | grep -E '^[-+]?[0-9]'; }
+peak="$(paste <(col ref.h5 step) <(col ref.h5 stress) | sort -k2 -g | tail -1 | cut -f1)"
+want="$( (seq 0 150 "$last"; echo "$last"; echo "${peak%.*}") | sort -n | uniq)"
 [ "$(frame_steps ref.h5)" = "$want" ] || fail "frame steps $(frame_steps ref.h5 | tr '\n' ' '), expected $(echo $want)"
 
 # SIGTERM: the run finishes its step, checkpoints, removes its temporary output, exits 3 and
