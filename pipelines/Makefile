@@ -18,7 +18,8 @@
 #               any other target uses the committed one for its resolution or makes it first
 #   scheme1 scheme2 scheme3
 #               the paper's sweeps: SCHEMEn_FRACTIONS × REPLICATES samples → $(OUT)/schemeN/report/
-#   paper       the three sweeps and the cylinder in one report → $(OUT)/paper/report/
+#   paper       the three sweeps and the cylinder in one report → $(OUT)/paper/report/, with
+#               the paper's figure types and its claims checked (paper_check.txt)
 #   rate-study  the cylinder at RATES strain rates → $(OUT)/rate-study/rate_study.csv
 #   convergence the quickstart's samples at CONV_SPACINGS, recalibrated at each
 #               → $(OUT)/convergence/convergence.{csv,png}
@@ -290,8 +291,9 @@ $(OUT)/scheme2/report/summary.csv: $(SCHEME2_RESULTS)
 	$(call report,$^)
 $(OUT)/scheme3/report/summary.csv: $(SCHEME3_RESULTS)
 	$(call report,$^)
+# The paper's report also checks the paper's claims (paper_check.txt, docs/postproc.md).
 $(OUT)/paper/report/summary.csv: $(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3_RESULTS) $(CYLINDER_RESULT)
-	$(call report,$^)
+	$(call report,$^) --paper-check
 
 calibrate_vars = BIN=$(BIN) STRAIN_RATE=$(STRAIN_RATE) CYL_SPACING=$(CYL_SPACING) CYL_SIZE=$(CYL_SIZE) \
   CYL_METHOD=$(CYL_METHOD) HORIZON=$(HORIZON) KEY=$(CAL_KEY) THREADS=$(THREADS)

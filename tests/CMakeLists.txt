@@ -40,6 +40,11 @@ foreach(_suite geom pd physics tools)
   endif()
 endforeach()
 
+# The result files of a small made-up campaign for tests/cli/postproc.sh (written with the
+# library, as pdsolve writes them: real samples cost minutes each).
+add_executable(synthetic_campaign ${CMAKE_CURRENT_SOURCE_DIR}/support/synthetic_campaign.cpp)
+target_link_libraries(synthetic_campaign PRIVATE pdcore)
+
 # Command-line tests: each tests/cli/<name>.sh runs the installed-tree tools from the build dir.
 file(GLOB _cli CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(_script ${_cli})

@@ -54,18 +54,13 @@ ExtensometerOptions extensometer_options(const Model& model) {
   if (!(H > 0) || !std::isfinite(H))
     throw geom::InputError("extensometer: the sample's height between the platens, platen_top − platen_bottom = " +
                            num(H) + " m, must be positive; re-run cement");
-  std::vector<double> spacing;
-  for (std::size_t i = 0; i < model.points.size(); ++i)
-    if (model.bodies.kind[model.points.body[i]] != static_cast<int>(BodyKind::platen))
-      spacing.push_back(std::cbrt(model.points.volume[i]));
-  if (spacing.empty()) throw geom::InputError("extensometer: the sample has no rock or cement points");
-  auto mid = spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2);
-  std::nth_element(spacing.begin(), mid, spacing.end());
+  const double h = sample_point_spacing(model);
+  if (std::isnan(h)) throw geom::InputError("extensometer: the sample has no rock or cement points");
   ExtensometerOptions o;
   o.axis = s.axis;
   o.bottom_plane = s.platen_bottom + 0.25 * H;
   o.top_plane = s.platen_bottom + 0.75 * H;
-  o.half_thickness = 0.55 * *mid;
+  o.half_thickness = 0.55 * h;
   return o;
 }
 

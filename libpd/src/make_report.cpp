@@ -1,15 +1,18 @@
 #include "pd/make_report.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <string>
 #include <utility>
 
 #include "geom/error.hpp"
+#include "pd/damage_raster.hpp"
 #include "pd/report_csv.hpp"
 #include "pd/report_names.hpp"
 #include "pd/result_file.hpp"
@@ -255,6 +258,149 @@ void keep_physics(std::vector<GroupRow>& groups) {
   }
 }
 
+/// A scheme's name as part of a file name: letters, digits, '.', '-' and '_' kept, anything
+/// else '_'.
+std::string file_safe(const std::string& s) {
+  std::string out = s.empty() ? "unnamed" : s;
+  for (char& c : out)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_')) c = '_';
+  return out;
+}
+
+/// The cemented schemes of the report, in the campaign's order.
+std::vector<std::string> cemented_schemes(const std::vector<CampaignRow>& campaign) {
+  std::vector<std::string> out;
+  for (const CampaignRow& c : campaign)
+    if (c.scheme != "none" && std::find(out.begin(), out.end(), c.scheme) == out.end()) out.push_back(c.scheme);
+  return out;
+}
+
+/// stress_strain_<scheme>.png per cemented scheme (paper Figs. 16, 19): a colour per
+/// fraction, each curve labelled by its fraction and, where the sweep point has several
+/// results, its seed (its name where seeds repeat), a dash pattern per seed.
+void plot_scheme_curves(const std::vector<CurveSeries>& curves, const std::vector<SampleInfo>& samples,
+                        const fs::path& out, const PlotOptions& opt, Report& rep) {
+  for (const std::string& scheme : cemented_schemes(rep.campaign)) {
+    std::vector<std::size_t> mine;
+    for (std::size_t i = 0; i < rep.rows.size(); ++i)
+      if (rep.rows[i].scheme == scheme) mine.push_back(i);
+    std::stable_sort(mine.begin(), mine.end(), [&](std::size_t a, std::size_t b) {
+      if (rep.rows[a].cement_fraction != rep.rows[b].cement_fraction)
+        return rep.rows[a].cement_fraction < rep.rows[b].cement_fraction;
+      return samples[a].seed < samples[b].seed;
+    });
+    std::vector<CurveSeries> drawn;
+    for (std::size_t i : mine) {
+      std::size_t n = 0, same_seed = 0;
+      for (std::size_t j : mine)
+        if (rep.rows[j].cement_fraction == rep.rows[i].cement_fraction) {
+          ++n;
+          same_seed += samples[j].seed == samples[i].seed;
+        }
+      CurveSeries c = curves[i];
+      c.family = "φ = " + percent(rep.rows[i].cement_fraction);
+      c.label = c.family;
+      if (n > 1) c.label += same_seed > 1 ? ", " + rep.names[i] : ", seed " + std::to_string(samples[i].seed);
+      drawn.push_back(std::move(c));
+    }
+    const std::string png = "stress_strain_" + file_safe(scheme) + ".png";
+    plot_stress_strain((out / png).string(), drawn, opt, scheme_label(scheme) + ": stress–strain curves");
+    rep.files.push_back(png);
+  }
+}
+
+/// The damage pictures of one frame of a result: seen through and in the section.
+struct FramePictures {
+  DamageRaster projection, section;
+};
+
+/// Renders frame k of a result's sample points (rock and cement bodies) at their displaced
+/// positions, h the sample's point spacing.
+FramePictures frame_pictures(const std::string& file, const Model& model, std::size_t k, double h) {
+  const Frame f = read_frame(file, k);
+  std::vector<double> x, damage;
+  for (std::size_t i = 0; i < model.points.size(); ++i) {
+    if (model.bodies.kind[std::size_t(model.points.body[i])] == static_cast<int>(BodyKind::platen)) continue;
+    for (int c = 0; c < 3; ++c) x.push_back(model.points.x[3 * i + c] + f.u[3 * i + c]);
+    damage.push_back(f.damage[i]);
+  }
+  DamageRasterOptions o;
+  o.spacing = h;
+  FramePictures p;
+  p.projection = render_damage(x, damage, *model.sample, o);
+  o.view = DamageView::section;
+  p.section = render_damage(x, damage, *model.sample, o);
+  return p;
+}
+
+/// "ε 0.312 %, σ 3.21 MPa", the state a picture shows.
+std::string caption(const State& s) {
+  return format("ε %.3g %%", 100 * s.strain) + ", σ " + format("%.3g MPa", 1e-6 * s.stress);
+}
+
+/// The sheet's title: what it shows, and the slab of its sections.
+std::string damage_sheet_title(const std::string& scheme, double h, bool one_h) {
+  return scheme_label(scheme) + ": damage at the peak and at the end\nfirst seed of each fraction; section: points within ±" +
+         (one_h ? format("%.3g mm", 1e3 * h) : std::string("h")) + " of the axial plane";
+}
+
+/// damage_<scheme>.png per cemented scheme (paper Fig. 20): a column per cement fraction,
+/// the result of its smallest seed among those with frames (the first given where seeds
+/// tie); rows: at the peak frame (as <name>_peak.xmf: the nearest where none is at the peak)
+/// seen through and in the section, and the same at the last frame.
+void plot_damage_sheets(const std::vector<std::string>& results, const std::vector<SampleInfo>& samples,
+                        const std::vector<Frames>& frames, const std::vector<CurveAnalysis>& analyses,
+                        const fs::path& out, const PlotOptions& opt, Report& rep) {
+  for (const std::string& scheme : cemented_schemes(rep.campaign)) {
+    std::map<double, std::size_t> chosen;  // cement fraction -> result
+    for (std::size_t i = 0; i < rep.rows.size(); ++i) {
+      if (rep.rows[i].scheme != scheme || frames[i].frame_times.empty()) continue;
+      if (!(samples[i].diameter > 0 && samples[i].height > 0)) {
+        rep.warnings.push_back(results[i] + ": the sample has no cylinder (diameter, height); no damage picture of it");
+        continue;
+      }
+      const auto [it, added] = chosen.emplace(rep.rows[i].cement_fraction, i);
+      if (!added && samples[i].seed < samples[it->second].seed) it->second = i;
+    }
+    if (chosen.empty()) continue;
+    DamageSheet sheet;
+    sheet.row_titles = {"at the peak: seen through", "at the peak: section", "at the end: seen through",
+                        "at the end: section"};
+    std::vector<FramePictures> peak, end;
+    std::vector<std::string> peak_caption, end_caption;
+    double h_first = 0;
+    bool one_h = true;
+    for (const auto& [phi, i] : chosen) {
+      const ResultData d = read_result(results[i]);
+      const double h = sample_point_spacing(d.model);
+      if (h_first == 0) h_first = h;
+      one_h = one_h && std::abs(h - h_first) <= 1e-9 * h_first;
+      const Frames& fr = frames[i];
+      const State at_peak = peak_state(fr.history, analyses[i].peak_index);
+      const std::size_t kp = peak_frame(fr.frame_times, at_peak.t), ke = fr.frame_times.size() - 1;
+      peak.push_back(frame_pictures(results[i], d.model, kp, h));
+      end.push_back(frame_pictures(results[i], d.model, ke, h));
+      const State shown = frame_state(fr, kp), last = frame_state(fr, ke);
+      peak_caption.push_back(caption(shown) + (fr.frame_times[kp] == at_peak.t ? "" : "\n(frame nearest the peak)"));
+      end_caption.push_back(format("ε %.3g %%", 100 * last.strain) + ", σ/σ_c " + format("%.2g", last.stress / at_peak.stress));
+      sheet.column_titles.push_back("φ = " + percent(phi) + "\n" +
+                                    (samples[i].seed > 0 ? "seed " + std::to_string(samples[i].seed) : rep.names[i]));
+    }
+    sheet.title = damage_sheet_title(scheme, h_first, one_h);
+    const std::size_t cols = chosen.size();
+    for (int row = 0; row < 4; ++row)
+      for (std::size_t c = 0; c < cols; ++c) {
+        const FramePictures& p = row < 2 ? peak[c] : end[c];
+        sheet.pictures.push_back(row % 2 == 0 ? p.projection : p.section);
+        // The state once per frame, above its seen-through picture.
+        sheet.captions.push_back(row % 2 == 1 ? "" : row < 2 ? peak_caption[c] : end_caption[c]);
+      }
+    const std::string png = "damage_" + file_safe(scheme) + ".png";
+    plot_damage_sheet((out / png).string(), sheet, opt);
+    rep.files.push_back(png);
+  }
+}
+
 }  // namespace
 
 Report make_report(const std::vector<std::string>& results, const std::string& dir,
@@ -286,7 +432,7 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
     if (!d.frame_times.empty() && rel.back().find(':') != std::string::npos)
       throw geom::InputError(file + ": its path holds ':', which XDMF cannot refer to; rename it");
     rep.rows.push_back(summary_row(d, analyses.back(), extensometer_analysis(d.history, stress, co), rel.back()));
-    curves.push_back({"", strain, stress});
+    curves.push_back({"", strain, stress, ""});
     samples.push_back(d.model.sample.value_or(SampleInfo{}));
     frames.push_back({d.model.points.size(), std::move(d.history), std::move(d.frame_steps),
                       std::move(d.frame_times)});
@@ -303,7 +449,9 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
   const fs::path out(dir);
   write_summary_csv((out / "summary.csv").string(), rep.rows);
   write_groups_csv((out / "groups.csv").string(), opt.group_by, rep.groups);
-  rep.files.insert(rep.files.begin(), {"summary.csv", "groups.csv"});
+  rep.campaign = campaign_table(rep.rows);
+  write_campaign_csv((out / "campaign.csv").string(), rep.campaign);
+  rep.files.insert(rep.files.begin(), {"summary.csv", "groups.csv", "campaign.csv"});
   if (opt.plots) {
     plot_stress_strain((out / "stress_strain.png").string(), curves, opt.plot);
     rep.files.push_back("stress_strain.png");
@@ -312,6 +460,13 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
                    measured, opt.plot);
     rep.files.push_back("ucs_vs_cement.png");
     rep.files.push_back("modulus_vs_cement.png");
+    plot_scheme_curves(curves, samples, out, opt.plot, rep);
+    plot_damage_sheets(results, samples, frames, analyses, out, opt.plot, rep);
+  }
+  if (opt.paper_check) {
+    rep.claims = paper_check(rep.campaign);
+    write_paper_check((out / "paper_check.txt").string(), rep.claims);
+    rep.files.push_back("paper_check.txt");
   }
   return rep;
 }

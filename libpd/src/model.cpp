@@ -1,7 +1,9 @@
 #include "pd/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "geom/error.hpp"
@@ -173,6 +175,17 @@ void Model::check(const std::string& what) const {
               "/sample platen_mode '" + s.platen_mode + "' (expected rigid, body or none)");
     }
   }
+}
+
+double sample_point_spacing(const Model& model) {
+  std::vector<double> spacing;
+  for (std::size_t i = 0; i < model.points.size(); ++i)
+    if (model.bodies.kind[std::size_t(model.points.body[i])] != static_cast<int>(BodyKind::platen))
+      spacing.push_back(std::cbrt(model.points.volume[i]));
+  if (spacing.empty()) return std::numeric_limits<double>::quiet_NaN();
+  auto mid = spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2);
+  std::nth_element(spacing.begin(), mid, spacing.end());
+  return *mid;
 }
 
 }  // namespace pd

@@ -134,4 +134,23 @@ std::vector<GroupRow> group_results(const std::vector<ResultRow>& rows,
   return out;
 }
 
+std::vector<CampaignRow> campaign_table(const std::vector<ResultRow>& rows) {
+  std::vector<CampaignRow> out;
+  for (const GroupRow& g : group_results(rows, {"scheme", "cement_fraction"})) {
+    CampaignRow c;
+    c.scheme = g.key[0];
+    c.cement_fraction = rows[g.members.front()].cement_fraction;
+    c.n = g.members.size();
+    c.ucs = g.ucs;
+    c.youngs_modulus = g.youngs_modulus;
+    for (const auto& [name, s] : g.extra) {
+      if (name == "youngs_modulus_extensometer_pa") c.youngs_modulus_extensometer = s;
+      if (name == "youngs_modulus_tangent50_pa") c.youngs_modulus_tangent50 = s;
+      if (name == "youngs_modulus_tangent50_extensometer_pa") c.youngs_modulus_tangent50_extensometer = s;
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 }  // namespace pd

@@ -214,6 +214,33 @@ void write_groups_csv(const std::string& path, const std::vector<std::string>& k
   detail::write_file_atomic(path, out);
 }
 
+void write_campaign_csv(const std::string& path, const std::vector<CampaignRow>& campaign) {
+  std::string out = join({"scheme", "cement_fraction", "n", "ucs_mean_pa", "ucs_std_pa",
+                          "youngs_modulus_mean_pa", "youngs_modulus_std_pa",
+                          "youngs_modulus_extensometer_mean_pa", "youngs_modulus_extensometer_std_pa",
+                          "youngs_modulus_extensometer_n", "youngs_modulus_tangent50_mean_pa",
+                          "youngs_modulus_tangent50_std_pa", "youngs_modulus_tangent50_n",
+                          "youngs_modulus_tangent50_extensometer_mean_pa",
+                          "youngs_modulus_tangent50_extensometer_std_pa",
+                          "youngs_modulus_tangent50_extensometer_n"});
+  for (const CampaignRow& c : campaign) {
+    std::vector<std::string> cells{c.scheme, format_g10(c.cement_fraction), std::to_string(c.n)};
+    for (const Statistic* s : {&c.ucs, &c.youngs_modulus}) {
+      cells.push_back(format_g10(s->mean));
+      cells.push_back(format_g10(s->stddev));
+    }
+    // The moduli a result may lack (no extensometer strain, no tangent) say their own n.
+    for (const Statistic* s : {&c.youngs_modulus_extensometer, &c.youngs_modulus_tangent50,
+                               &c.youngs_modulus_tangent50_extensometer}) {
+      cells.push_back(format_g10(s->mean));
+      cells.push_back(format_g10(s->stddev));
+      cells.push_back(std::to_string(s->n));
+    }
+    out += join(cells);
+  }
+  detail::write_file_atomic(path, out);
+}
+
 std::vector<MeasuredPoint> read_measured_csv(const std::string& path) {
   const Table t = read_table(path, "the measured points");
   const int c_phi = t.required({"cement_fraction"}, "cement volume fraction in [0, 1]");

@@ -274,3 +274,53 @@ TEST(Report, ShippedPaperMeasurementsRead) {
   EXPECT_DOUBLE_EQ(m[0].ucs, 85e6);
   EXPECT_DOUBLE_EQ(m[0].youngs_modulus, 20e9);
 }
+
+// campaign.csv: per (scheme, cement fraction) whatever --group-by says, UCS and the four
+// moduli; a modulus some results lack (an older file's extensometer, a curve without a
+// tangent) is averaged over the others and says its own n.
+TEST(Report, CampaignTableHasEveryModulusWithItsOwnCount) {
+  auto rows = sweep();
+  // bonds 15 %: b1, b2, b3 (rows 1, 3, 5); extensometer E on b1 and b3 only, tangents on all.
+  rows[1].extra = {{"youngs_modulus_extensometer_pa", 3e9}, {"youngs_modulus_tangent50_pa", 1.1e9},
+                   {"youngs_modulus_tangent50_extensometer_pa", 3.3e9}};
+  rows[3].extra = {{"youngs_modulus_extensometer_pa", kNaN}, {"youngs_modulus_tangent50_pa", 2.1e9},
+                   {"youngs_modulus_tangent50_extensometer_pa", kNaN}};
+  rows[5].extra = {{"youngs_modulus_extensometer_pa", 5e9}, {"youngs_modulus_tangent50_pa", 4.1e9},
+                   {"youngs_modulus_tangent50_extensometer_pa", 5.3e9}};
+  const auto c = pd::campaign_table(rows);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[1].scheme, "bonds");
+  EXPECT_DOUBLE_EQ(c[1].cement_fraction, 0.15);
+  EXPECT_EQ(c[1].n, 3u);
+  // UCS 10, 12, 14 MPa → 12 ± 2; E 1, 2, 4 GPa → 7/3 ± sqrt(7/3) (as the groups).
+  EXPECT_NEAR(c[1].ucs.mean, 12e6, 1e-12 * 12e6);
+  EXPECT_NEAR(c[1].ucs.stddev, 2e6, 1e-12 * 2e6);
+  EXPECT_NEAR(c[1].youngs_modulus.stddev, std::sqrt(7.0 / 3.0) * 1e9, 1e-12 * 1e9);
+  // Extensometer 3, 5 GPa → 4 ± sqrt(2) over n = 2; tangents 1.1, 2.1, 4.1 → 2.433… over 3.
+  EXPECT_EQ(c[1].youngs_modulus_extensometer.n, 2u);
+  EXPECT_NEAR(c[1].youngs_modulus_extensometer.mean, 4e9, 1e-12 * 4e9);
+  EXPECT_NEAR(c[1].youngs_modulus_extensometer.stddev, std::sqrt(2.0) * 1e9, 1e-12 * 1e9);
+  EXPECT_EQ(c[1].youngs_modulus_tangent50.n, 3u);
+  EXPECT_NEAR(c[1].youngs_modulus_tangent50.mean, 7.3e9 / 3, 1e-12 * 7.3e9);
+  EXPECT_EQ(c[1].youngs_modulus_tangent50_extensometer.n, 2u);
+  EXPECT_NEAR(c[1].youngs_modulus_tangent50_extensometer.mean, 4.3e9, 1e-12 * 4.3e9);
+  // Rows without the columns: n 0, no mean.
+  EXPECT_EQ(c[2].youngs_modulus_extensometer.n, 0u);
+  EXPECT_TRUE(std::isnan(c[2].youngs_modulus_extensometer.mean));
+
+  const auto dir = test::scratch_dir("report_campaign");
+  pd::write_campaign_csv((dir / "campaign.csv").string(), c);
+  const auto text = lines(slurp(dir / "campaign.csv"));
+  ASSERT_EQ(text.size(), 4u);
+  EXPECT_EQ(text[0],
+            "scheme,cement_fraction,n,ucs_mean_pa,ucs_std_pa,youngs_modulus_mean_pa,youngs_modulus_std_pa,"
+            "youngs_modulus_extensometer_mean_pa,youngs_modulus_extensometer_std_pa,youngs_modulus_extensometer_n,"
+            "youngs_modulus_tangent50_mean_pa,youngs_modulus_tangent50_std_pa,youngs_modulus_tangent50_n,"
+            "youngs_modulus_tangent50_extensometer_mean_pa,youngs_modulus_tangent50_extensometer_std_pa,"
+            "youngs_modulus_tangent50_extensometer_n");
+  // A sweep point of one: no std cells; the moduli it lacks: n 0, empty cells.
+  EXPECT_EQ(text[1], "bonds,0.05,1,5000000,,500000000,,,,0,,,0,,,0");
+  // sqrt(2) GPa = 1414213562.37…, std of 1.1, 2.1, 4.1 GPa = 1527525232 (as E's: same spread).
+  EXPECT_EQ(text[2], "bonds,0.15,3,12000000,2000000,2333333333,1527525232,4000000000,1414213562,2,"
+                     "2433333333,1527525232,3,4300000000,1414213562,2");
+}

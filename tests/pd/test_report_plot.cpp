@@ -195,3 +195,28 @@ TEST(ReportPlot, MissingOrFailingGnuplotIsANamedError) {
                   }),
                   "nothing to plot"));
 }
+
+// A scheme's curves (stress_strain_<scheme>.png): a colour per family (fraction), a dash
+// pattern per seed within it, each seed its own legend entry, the title above the axes; a
+// legend of more than two rows makes the image taller instead of squeezing the axes.
+TEST(ReportPlot, CurvesOfAFamilyShareAColourAndDifferInDash) {
+  if (!pd::gnuplot_available()) GTEST_SKIP() << "gnuplot not installed (gnuplot-nox)";
+  const auto dir = test::scratch_dir("report_plot_families");
+  std::vector<pd::CurveSeries> curves;
+  for (const char* phi : {"10", "20", "30"})
+    for (int seed = 1; seed <= 3; ++seed) {
+      pd::CurveSeries c = curve(std::string("φ = ") + phi + " %, seed " + std::to_string(seed), 1e6 * seed, 1e-3);
+      c.family = std::string("φ = ") + phi + " %";
+      curves.push_back(c);
+    }
+  pd::plot_stress_strain((dir / "s.png").string(), curves, {}, "scheme 1: bonds");
+  const std::string gp = slurp(dir / "s.gp");
+  EXPECT_TRUE(has(gp, "set title \"scheme 1: bonds\"")) << gp;
+  EXPECT_TRUE(has(gp, "index 0 using 1:2 with lines linetype 1 dashtype 1 title 'φ = 10 %, seed 1'")) << gp;
+  EXPECT_TRUE(has(gp, "index 2 using 1:2 with lines linetype 1 dashtype 3 title 'φ = 10 %, seed 3'")) << gp;
+  EXPECT_TRUE(has(gp, "index 4 using 1:2 with lines linetype 2 dashtype 2 title 'φ = 20 %, seed 2'")) << gp;
+  // 9 entries: 3 rows, one more than fits the default height.
+  const auto size = png_size(dir / "s.png");
+  EXPECT_EQ(size.first, 1200u);
+  EXPECT_EQ(size.second, 900u + 26u);
+}

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
                  "modulus window: upper stress bound as a fraction of UCS")
       ->capture_default_str();
   app.add_flag("--no-plots", [&](std::int64_t) { opt.plots = false; }, "write no PNGs");
+  app.add_flag("--paper-check", opt.paper_check,
+               "check the paper's claims on campaign.csv (UCS and E against the cement fraction, "
+               "per scheme): print a line per claim, also with --quiet, and write paper_check.txt");
   cli::add_common(app, common, false);
   return cli::run(app, common, argc, argv, [&] {
     opt.group_by.clear();
@@ -36,6 +39,8 @@ int main(int argc, char** argv) {
     pd::Report rep = pd::make_report(inputs, output, opt);
     // Warnings are not progress: --quiet keeps them.
     for (const auto& w : rep.warnings) std::cerr << "postproc: warning: " << w << "\n";
+    // The claims are what --paper-check asks for: --quiet keeps them too.
+    for (const auto& c : rep.claims) std::printf("paper check: %s\n", c.line().c_str());
     if (common.quiet) return;
     std::printf("%-40s %-14s %8s %10s %10s %10s\n", "name", "scheme", "cement", "UCS [MPa]",
                 "E [GPa]", "eps_peak");

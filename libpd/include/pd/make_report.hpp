@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "pd/curve_analysis.hpp"
+#include "pd/paper_check.hpp"
 #include "pd/plot.hpp"
 #include "pd/report.hpp"
 
@@ -16,6 +17,8 @@ struct ReportOptions {
   CurveOptions curve;    ///< UCS / modulus window (DESIGN §3.6)
   PlotOptions plot;      ///< look of the PNGs
   bool plots = true;     ///< draw the PNGs (needs gnuplot)
+  /// Check the paper's claims on campaign.csv (paper_check) and write paper_check.txt.
+  bool paper_check = false;
 };
 
 /// What make_report found and wrote.
@@ -29,13 +32,20 @@ struct Report {
   /// What a reader should know that did not stop the report, e.g. a result without a frame at
   /// its peak, whose _peak.xmf shows the nearest frame.
   std::vector<std::string> warnings;
+  std::vector<CampaignRow> campaign;  ///< campaign.csv: per scheme and cement fraction
+  std::vector<ClaimCheck> claims;     ///< with ReportOptions::paper_check: paper_check.txt
 };
 
 /// Analyses result files and writes the report folder (DESIGN §6, docs/postproc.md):
 /// summary.csv (file relative to the report folder, scheme, cement fraction, UCS, E, strain
 /// at peak, …; cement fraction the target one, for an uncemented body its material's cement
-/// share), groups.csv (n and mean, std of the physics per group), stress_strain.png, ucs_vs_cement.png,
-/// modulus_vs_cement.png (with their .dat/.gp), and per result <name>_peak.xmf /
+/// share), groups.csv (n and mean, std of the physics per group), campaign.csv (per scheme
+/// and cement fraction: n, UCS and the four moduli), stress_strain.png, ucs_vs_cement.png,
+/// modulus_vs_cement.png, per cemented scheme stress_strain_<scheme>.png (each curve by
+/// fraction and seed) and damage_<scheme>.png (the damage at the peak and end frames of the
+/// first seed of each fraction, seen through and in a section through the axis; results with
+/// frames only), all with their .dat (.raw)/.gp; with ReportOptions::paper_check
+/// paper_check.txt; and per result <name>_peak.xmf /
 /// <name>_end.xmf, <name> from result_names (distinct: no result's files overwrite
 /// another's): the damage and displacement fields of the frame at the peak row of /history
 /// (where the result has no frame there, the nearest one, titled as such, and a warning) and

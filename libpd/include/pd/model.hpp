@@ -145,4 +145,9 @@ struct Model {
   void check(const std::string& what) const;
 };
 
+/// The sample's point spacing h: the median V^(1/3) of the points of its rock and cement
+/// bodies (platens never count), as the extensometer's bands and the damage pictures use it.
+/// @return h [m]; NaN when the model has no such point
+double sample_point_spacing(const Model& model);
+
 }  // namespace pd

@@ -66,4 +66,27 @@ std::vector<GroupRow> group_results(const std::vector<ResultRow>& rows,
                                     const std::vector<std::string>& keys = {"scheme",
                                                                             "cement_fraction"});
 
+/// One sweep point of the campaign: a row of campaign.csv, the paper-facing table
+/// (docs/postproc.md). Always grouped by scheme and cement fraction, whatever `--group-by`
+/// says; UCS and Young's modulus both ways from both strains, nothing else.
+struct CampaignRow {
+  std::string scheme;  ///< none | bonds | clogs | clogs-defects
+  double cement_fraction = std::numeric_limits<double>::quiet_NaN();  ///< target fraction [-]
+  std::size_t n = 0;   ///< results of the sweep point (seeds)
+  Statistic ucs;                             ///< σ_c [Pa]
+  Statistic youngs_modulus;                  ///< Ē, 0.4–0.6 σ_c band fit, platen strain [Pa]
+  Statistic youngs_modulus_extensometer;     ///< Ē, band fit, extensometer strain [Pa]
+  Statistic youngs_modulus_tangent50;        ///< tangent at 0.5 σ_c, platen strain [Pa]
+  Statistic youngs_modulus_tangent50_extensometer;  ///< tangent at 0.5 σ_c, extensometer [Pa]
+};
+
+/// The campaign table: the rows grouped by (scheme, cement fraction), ordered as
+/// group_results orders them (scheme, then fraction numerically). The moduli come from the
+/// rows' extra columns `youngs_modulus_extensometer_pa`, `youngs_modulus_tangent50_pa` and
+/// `youngs_modulus_tangent50_extensometer_pa` (make_report's names); a row without one, or
+/// with NaN, is left out of that statistic (its n is smaller than the group's).
+/// @param[in] rows  #R analysed results
+/// @return #G sweep points
+std::vector<CampaignRow> campaign_table(const std::vector<ResultRow>& rows);
+
 }  // namespace pd

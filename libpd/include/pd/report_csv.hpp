@@ -40,6 +40,17 @@ std::vector<ResultRow> read_summary_csv(const std::string& path);
 void write_groups_csv(const std::string& path, const std::vector<std::string>& keys,
                       const std::vector<GroupRow>& groups);
 
+/// Writes campaign.csv, the paper-facing table of the sweep points: `scheme,
+/// cement_fraction,n,ucs_mean_pa,ucs_std_pa,youngs_modulus_mean_pa,youngs_modulus_std_pa`, then
+/// for each of `youngs_modulus_extensometer`, `youngs_modulus_tangent50` and
+/// `youngs_modulus_tangent50_extensometer` its `_mean_pa`, `_std_pa` and `_n` (the results
+/// that have the value; less than n for results without an extensometer strain or tangent).
+/// Std cells are empty where fewer than two values entered.
+/// @param[in] path      output file, e.g. "report/campaign.csv"
+/// @param[in] campaign  #G sweep points (campaign_table)
+/// @throws geom::InputError when the file cannot be written
+void write_campaign_csv(const std::string& path, const std::vector<CampaignRow>& campaign);
+
 /// A measured point (an experiment) to plot next to the simulations.
 struct MeasuredPoint {
   double cement_fraction = 0;  ///< cement volume fraction [-], in [0, 1]
