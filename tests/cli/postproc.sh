@@ -30,6 +30,10 @@ for png in stress_strain ucs_vs_cement modulus_vs_cement stress_strain_bonds str
   [ -s "report/$png.gp" ] || fail "no script report/$png.gp"
 done
 [ -s report/damage_bonds.raw ] || fail "no pictures report/damage_bonds.raw"
+# The sheet shows a column per fraction, each of its first seed, 4 pictures a column.
+grep -q '"φ = 10 %\\nseed 1"' report/damage_bonds.gp && grep -q '"φ = 20 %\\nseed 1"' report/damage_bonds.gp &&
+  ! grep -q 'seed 2' report/damage_bonds.gp || fail "damage_bonds.gp does not show the first seed of each fraction"
+[ "$(grep -c 'with image' report/damage_bonds.gp)" = 8 ] || fail "damage_bonds.gp does not draw 2 × 4 pictures"
 
 # campaign.csv: a row per sweep point, n = 2 seeds, the paper's columns.
 [ -f report/campaign.csv ] || fail "no report/campaign.csv"
