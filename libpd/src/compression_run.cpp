@@ -210,7 +210,6 @@ void build(Run& r) {
     std::string missing;
     if (r.opt.use_contact && r.opt.contact.distribution != ContactDistribution::direct)
       missing = "the indirect contact distribution";
-    if (r.opt.solver.surface_correction != SurfaceCorrection::none) missing = "--surface-correction affine";
     if (missing.empty())
       r.dist = detail::DistributedRun::create(r.model, r.opt.solver, r.opt.use_contact ? &r.opt.contact : nullptr);
     else if (detail::mpi_world_size() > 1)

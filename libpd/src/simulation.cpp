@@ -92,9 +92,6 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
   const std::size_t N = model.points.size();
   if (subdomain_ && (subdomain_->owned().size() != N || subdomain_->global_index().size() != N))
     throw std::invalid_argument("Simulation: the subdomain does not describe the model's points");
-  if (subdomain_ && opt.surface_correction == SurfaceCorrection::affine)
-    throw geom::InputError("pdsolve under MPI: the affine surface correction is not distributed yet; run it "
-                           "on one process or with --surface-correction none");
   const std::size_t B = model.bodies.size();
   if (N == 0) throw geom::InputError("pdsolve input: the model has no points");
   if (!(opt.safety_factor > 0 && opt.safety_factor <= 1))
@@ -267,10 +264,21 @@ Simulation::Simulation(const Model& model, const SolverOptions& opt, const BondF
   if (subdomain_) subdomain_->update_ghosts(P.weighted_volume.data(), sizeof(double), sizeof(double));
   stable_bulk_modulus_ = P.bulk_modulus;
   if (opt.surface_correction == SurfaceCorrection::affine) {
+    // Over the local rows: an owned row is the serial one (same neighbours, |ξ|, weights and
+    // double positions), so P⁻¹, the mode and κ are the serial run's; a ghost's empty row
+    // leaves it in plain LPS here and takes its owner's below.
     AffineLps a = affine_lps_setup(P.x, bonds_, P.weighted_volume);
     for (std::size_t i = 0; i < N; ++i) stable_bulk_modulus_[i] *= a.stiffness_factor[i];
     affine_lps_mode_ = std::move(a.lps_mode);
     affine_p_inv_ = std::move(a.p_inv);
+    if (subdomain_) {
+      // A ghost's setup is its owner's, as its m is. The bond passes never read it (a ghost
+      // takes its owner's force coefficients every step, which carry the owner's choice of
+      // fit or plain LPS), but every per-point constant of a ghost is then its owner's.
+      subdomain_->update_ghosts(affine_lps_mode_.data(), 1, 1);
+      subdomain_->update_ghosts(affine_p_inv_.data(), 21 * sizeof(double), 21 * sizeof(double));
+      subdomain_->update_ghosts(stable_bulk_modulus_.data(), sizeof(double), sizeof(double));
+    }
   }
   strain_.assign(6 * N, 0.0);
 
@@ -608,7 +616,9 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
         }, vec);
       }
     }
-    // Ghosts' coefficients come from their owners (their rows are empty here).
+    // Ghosts' coefficients come from their owners (their rows are empty here): a, b in
+    // plain LPS; T and b in the affine model, computed over the owner's full row, so they
+    // carry its choice between the fit and plain LPS (uses_affine_fit) as well.
     if (subdomain_) subdomain_->update_ghosts(coef.data(), sizeof(coef[0]), sizeof(coef[0]));
     PhaseTimer timer(times_.bond_pass2);
     detail::force_pass(rec.data(), coef.data(), bonds_, f_internal_, vec);

@@ -49,7 +49,8 @@ AffineLps affine_lps_setup(std::span<const double> x, const Bonds& bonds,
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::size_t i = 0; i < N; ++i) {
     const double m = weighted_volume[i];
-    if (!(m > 0)) continue;
+    // No bonds here (m > 0 only for a subdomain's ghost, whose row is its owner's): plain LPS.
+    if (!(m > 0) || bonds.intact_count[i] == 0) continue;
     Mat6 P = Mat6::Zero();
     for (std::uint64_t k = bonds.offset[i]; k < bonds.offset[i] + bonds.intact_count[i]; ++k) {
       const std::size_t j = bonds.neighbor[k];

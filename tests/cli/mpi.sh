@@ -2,9 +2,9 @@
 # pdsolve under MPI (docs/mpi.md): a small cement cylinder with damage between rigid platens,
 # run on 1, 2 and 3 ranks (oversubscribed), must give the serial run's /history and /frames
 # bit for bit; a checkpoint written on 2 ranks restarts on 3 ranks (and on one process) to
-# the same result; the same for a cemented granular sample with contact and PD platens; a
-# run that is not distributed yet is refused on several ranks. Skips when
-# pdsolve was built without MPI or mpirun is missing.
+# the same result; the same for a cemented granular sample with contact and PD platens, and
+# for both with the affine surface correction. Skips when pdsolve was built without MPI or
+# mpirun is missing.
 set -u
 bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
 bin="$bindir/pdsolve"
@@ -22,6 +22,20 @@ fi
 # Ranks yield the core while they wait (ctest runs other tests beside this one).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_mpi_yield_when_idle=1
 mpi() { local np="$1"; shift; mpirun --oversubscribe -np "$np" "$@"; }
+# on_ranks SERIAL NAME WHAT EVERY CMD...: CMD -o NAME<np>.h5 on 1, 2 and 3 ranks, each identical
+# to the serial result SERIAL in every dataset; with EVERY > 0 the 2-rank run also keeps its
+# checkpoint NAME_ck2.h5 every EVERY steps (writing one does not change the run).
+on_ranks() {
+  local serial="$1" name="$2" what="$3" every="$4" np ck
+  shift 4
+  for np in 1 2 3; do
+    ck=()
+    [ "$np" -eq 2 ] && [ "$every" -gt 0 ] &&
+      ck=(--checkpoint-every "$every" --keep-checkpoint --checkpoint "${name}_ck2.h5")
+    run mpi "$np" "$@" -o "$name$np.h5" "${ck[@]}"
+    same "$serial" "$name$np.h5" "$what, $np ranks"
+  done
+}
 
 # The cylinder of tests/cli/pdsolve.sh: 10 × 20 mm, lattice 1.25 mm, horizon 3.75 mm, loaded
 # fast enough that bonds break within the run.
@@ -37,20 +51,16 @@ run "${solve[@]}" -o serial.h5
 broken="$(h5dump -d /history/broken_bonds serial.h5 | grep -o '[0-9.e+]*' | tail -1)"
 awk -v b="$broken" 'BEGIN { exit !(b + 0 > 0) }' || fail "the serial run broke no bond (b = $broken): damage untested"
 
-# The 2-rank run also keeps a checkpoint (writing one does not change the run).
-run mpi 1 "${solve[@]}" -o np1.h5
-run mpi 2 "${solve[@]}" -o np2.h5 --checkpoint-every 400 --keep-checkpoint --checkpoint ck2.h5
-run mpi 3 "${solve[@]}" -o np3.h5
-for np in 1 2 3; do same serial.h5 "np$np.h5" "$np ranks"; done
+on_ranks serial.h5 np "cylinder" 400 "${solve[@]}"
 h5dump -a /history/mpi_ranks np3.h5 2>/dev/null | grep -q "3" || fail "np3.h5 lacks /history@mpi_ranks = 3"
 h5dump -a /history/mpi_communication_share np2.h5 >/dev/null 2>&1 || fail "np2.h5 lacks /history@mpi_communication_share"
 
 # Restart across rank counts: the 2-rank run's checkpoint, continued on 3 ranks and on one
 # process.
-[ -f ck2.h5 ] || fail "the 2-rank run kept no checkpoint ck2.h5"
-run mpi 3 "$bin" --restart ck2.h5 -o restart3.h5 --threads 1 -q
+[ -f np_ck2.h5 ] || fail "the 2-rank run kept no checkpoint np_ck2.h5"
+run mpi 3 "$bin" --restart np_ck2.h5 -o restart3.h5 --threads 1 -q
 same serial.h5 restart3.h5 "2-rank checkpoint restarted on 3 ranks"
-run "$bin" --restart ck2.h5 -o restart1.h5 --threads 1 -q
+run "$bin" --restart np_ck2.h5 -o restart1.h5 --threads 1 -q
 same serial.h5 restart1.h5 "2-rank checkpoint restarted on one process"
 
 # A cemented granular sample between PD platen bodies: rocks, clogs and interface bonds that
@@ -73,10 +83,7 @@ stop="$(h5dump -a /history/stop_reason cgm_serial.h5 | grep -o 'post-peak')"
 [ "$stop" = "post-peak" ] || fail "the serial CGM run did not reach its post-peak stop"
 awk -v c="$(h5dump -d /history/contacting_points cgm_serial.h5 | grep -o '[0-9]*' | sort -n | tail -1)" \
   'BEGIN { exit !(c + 0 > 0) }' || fail "no sample point touched a platen in the CGM run: contact untested"
-run mpi 1 "${cgm[@]}" -o cgm1.h5
-run mpi 2 "${cgm[@]}" -o cgm2.h5 --checkpoint-every 200 --keep-checkpoint --checkpoint cgm_ck2.h5
-run mpi 3 "${cgm[@]}" -o cgm3.h5
-for np in 1 2 3; do same cgm_serial.h5 "cgm$np.h5" "CGM sample with contact, $np ranks"; done
+on_ranks cgm_serial.h5 cgm "CGM sample with contact" 200 "${cgm[@]}"
 run mpi 3 "$bin" --restart cgm_ck2.h5 -o cgm_restart3.h5 --threads 1 -q
 same cgm_serial.h5 cgm_restart3.h5 "CGM 2-rank checkpoint restarted on 3 ranks"
 run "$bin" --restart cgm_ck2.h5 -o cgm_restart1.h5 --threads 1 -q
@@ -113,11 +120,28 @@ run mpi 2 "${relax[@]}" -o adr2.h5
 run mpi 3 "${relax[@]}" -o adr3.h5
 for np in 2 3; do same adr_serial.h5 "adr$np.h5" "adr, $np ranks"; done
 
-# What is not distributed yet is refused on several ranks, with the reason.
-mpi 2 "$bin" sample.h5 --no-contact --surface-correction affine -q -o affine.h5 >out.txt 2>err.txt
-[ $? -ne 0 ] || fail "a 2-rank run with the affine surface correction did not fail"
-grep -q "not distributed yet" err.txt || fail "the 2-rank affine run does not say why: $(head -3 err.txt)"
-[ ! -e affine.h5 ] || fail "the refused run left affine.h5"
+# The affine surface correction (docs/solver.md §3): P⁻¹ set up over the owned rows, the
+# ghosts' force tensors T from their owners each step, the fallback to plain LPS of a point
+# that lost a bond decided in its owner's row. The cylinder elastic (no bond breaks) and the
+# CGM sample with damage and contact, on 1, 2 and 3 ranks; the CGM sample's 2-rank checkpoint
+# (step 400, bonds broken: the fallback restored from the intact flags) continued on one
+# process and on 3 ranks.
+elastic=("$bin" sample.h5 --no-contact --no-damage --surface-correction affine --strain-rate 20
+         --max-strain 0.002 --history-every 20 --output-every 100 --threads 1 -q)
+run "${elastic[@]}" -o aff_serial.h5
+on_ranks aff_serial.h5 aff "elastic cylinder, affine correction" 0 "${elastic[@]}"
+affine=("${cgm[@]}" --surface-correction affine)
+run "${affine[@]}" -o cgm_aff_serial.h5
+stress() { h5dump -d /history/stress -y -w 0 "$1" | sed -n '/DATA {/,/}/p'; }
+[ "$(stress cgm_serial.h5)" != "$(stress cgm_aff_serial.h5)" ] ||
+  fail "the CGM sample's stress is the same with and without the affine correction: correction untested"
+awk -v b="$(h5dump -d /history/broken_bonds cgm_aff_serial.h5 | grep -o '[0-9.e+]*' | tail -1)" \
+  'BEGIN { exit !(b + 0 > 0) }' || fail "the affine CGM run broke no bond: the fallback to plain LPS untested"
+on_ranks cgm_aff_serial.h5 cgm_aff "CGM sample, affine correction" 400 "${affine[@]}"
+run "$bin" --restart cgm_aff_ck2.h5 -o cgm_aff_restart1.h5 --threads 1 -q
+same cgm_aff_serial.h5 cgm_aff_restart1.h5 "affine CGM 2-rank checkpoint restarted on one process"
+run mpi 3 "$bin" --restart cgm_aff_ck2.h5 -o cgm_aff_restart3.h5 --threads 1 -q
+same cgm_aff_serial.h5 cgm_aff_restart3.h5 "affine CGM 2-rank checkpoint restarted on 3 ranks"
 
 [ "$failures" -eq 0 ] && echo "pdsolve MPI: all checks passed"
 exit "$failures"

@@ -149,11 +149,11 @@ class Simulation {
   /// @param[in] subdomain   this rank's share of a distributed run (docs/mpi.md), or empty:
   ///                        `model` then holds the owned points and their ghosts in ascending
   ///                        global internal order (kept: no reordering), ghost rows stay
-  ///                        empty, ghosts take m, the force coefficients and a from their
-  ///                        owners, and the sums (energies, broken bonds, Δt) span all ranks
+  ///                        empty, ghosts take m (and the affine model's setup), the force
+  ///                        coefficients and a from their owners, and the sums (energies,
+  ///                        broken bonds, Δt) span all ranks
   /// @throws geom::InputError for an inconsistent model or bad parameters (NaN, E ≤ 0,
-  ///         ν ∉ (−1, 0.5), ρ ≤ 0, s_c < 0, a horizon not above the point spacing, …), or
-  ///         the affine surface correction in a subdomain (not distributed yet)
+  ///         ν ∉ (−1, 0.5), ρ ≤ 0, s_c < 0, a horizon not above the point spacing, …)
   Simulation(const Model& model, const SolverOptions& options = {}, const BondFilter& allow_bond = {},
              std::shared_ptr<Subdomain> subdomain = {});
   ~Simulation();
@@ -223,7 +223,10 @@ class Simulation {
   std::span<const double> external_force_density() const { return f_external_; }
   /// #N dilatation θ at the current state (affine-consistent points: tr ε̂).
   std::span<const double> dilatation() const { return theta_; }
-  /// Whether point i (internal order) uses the affine fit of the surface correction now.
+  /// Whether point i (internal order) uses the affine fit of the surface correction now: its
+  /// P was well conditioned at setup and its row has lost no bond. In a subdomain, for owned
+  /// points only: a ghost's row is not here, and it takes its owner's force coefficients,
+  /// which carry the owner's answer.
   bool uses_affine_fit(std::size_t i) const;
 
   /// #N inertia ρ' [kg/m³] the integration divides by: ρ, or more at mass-scaled points.

@@ -38,7 +38,7 @@ namespace pd {
 /// Per-point setup of the affine-consistent model.
 struct AffineLps {
   std::vector<double> p_inv;           ///< #N×21 P⁻¹ (Mandel), packed upper triangle by rows
-  std::vector<std::uint8_t> lps_mode;  ///< #N 1: plain LPS from the start (κ too large)
+  std::vector<std::uint8_t> lps_mode;  ///< #N 1: plain LPS from the start (κ too large, or no bonds)
   /// #N κ_i ≥ 1: how much stiffer than a full family the affine fit can make the point; the
   /// stable step scales K by it (1 for plain-LPS points)
   std::vector<double> stiffness_factor;
