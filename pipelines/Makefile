@@ -116,6 +116,12 @@ CYL_METHOD    ?= lattice
 # the interfacial zone is weaker than the paste; docs/validation.md measures its effect).
 INTERFACE_FACTOR ?= 0.5
 
+# --- the PD model (DESIGN §3.1) -------------------------------------------------------------
+# affine: LPS with the shape-tensor surface correction (pdsolve's default): the calibration
+# cylinders read E within 0.3 % of the material's, where plain LPS (none) reads them 8 % stiff;
+# 1.6× the loop time (docs/validation.md §1). Part of the calibration key.
+SURFACE_CORRECTION ?= affine
+
 # --- loading ------------------------------------------------------------------------------
 # 1/s: the rate study of the cylinder shows UCS within 0.5 % of 0.5/s (docs/pipelines.md);
 # the paper's 0.01/s costs 100× the steps.
@@ -126,12 +132,12 @@ RATES         ?= 4 2 1 0.5
 # --- calibration (paper §3, §4.2) ---------------------------------------------------------
 # CEMENT_SC and ROCK_SC: the critical stretches with which a cylinder of cement alone has the
 # measured UCS of 85 MPa and one of granite alone 150 MPa, at this resolution. A calibration
-# belongs to (spacing, horizon, strain rate, cylinder size, point method): its file is named
+# belongs to (spacing, horizon, strain rate, cylinder size, point method, PD model): its file is named
 # after them (CAL_KEY) and says which it is (<PREFIX>_SC_KEY), so another resolution never
 # silently reuses it. Used: the one made here by `make calibrate` (OUT/calibration/), else the
 # committed one (data/calibration/, made by the same script), else one is made here first
 # (make remakes an included file it has a rule for).
-CAL_KEY := h$(CYL_SPACING)-d$(HORIZON)-r$(STRAIN_RATE)-s$(subst :,x,$(CYL_SIZE))-$(CYL_METHOD)
+CAL_KEY := h$(CYL_SPACING)-d$(HORIZON)-r$(STRAIN_RATE)-s$(subst :,x,$(CYL_SIZE))-$(CYL_METHOD)-$(SURFACE_CORRECTION)
 calibration_file = $(firstword $(wildcard $(OUT)/calibration/$(1)-$(CAL_KEY).mk \
                      $(ROOT)/data/calibration/$(1)-$(CAL_KEY).mk) $(OUT)/calibration/$(1)-$(CAL_KEY).mk)
 CEMENT_CALIBRATION := $(call calibration_file,cement)
@@ -162,7 +168,8 @@ SMOKE_VARS ?= ROCKS=70 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MO
               DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=2 QUICK_SAMPLES="$(SMOKE_SAMPLES)"
 
 T := --threads $(THREADS)
-PDSOLVE = $(if $(filter-out 1,$(strip $(RANKS))),$(MPIRUN) -np $(RANKS) )$(BIN)/pdsolve
+PDSOLVE = $(if $(filter-out 1,$(strip $(RANKS))),$(MPIRUN) -np $(RANKS) )$(BIN)/pdsolve \
+  --surface-correction $(SURFACE_CORRECTION)
 # Steps run side by side under make -j: OpenMP threads must not spin-wait for a descheduled
 # partner (measured: 10× slower at 2 threads on a loaded 2-core machine).
 export OMP_WAIT_POLICY ?= passive
@@ -304,7 +311,7 @@ $(OUT)/paper/report/summary.csv: $(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3
 	$(call report,$^) --paper-check
 
 calibrate_vars = BIN=$(BIN) STRAIN_RATE=$(STRAIN_RATE) CYL_SPACING=$(CYL_SPACING) CYL_SIZE=$(CYL_SIZE) \
-  CYL_METHOD=$(CYL_METHOD) HORIZON=$(HORIZON) KEY=$(CAL_KEY) THREADS=$(THREADS)
+  CYL_METHOD=$(CYL_METHOD) HORIZON=$(HORIZON) SURFACE_CORRECTION=$(SURFACE_CORRECTION) KEY=$(CAL_KEY) THREADS=$(THREADS)
 # CAL_START_cement / CAL_START_rock: a first guess of s_c (calibrate.sh START), e.g. the value
 # at a neighbouring resolution; empty: the script's bracket.
 $(OUT)/calibration/%-$(CAL_KEY).mk:
@@ -354,7 +361,7 @@ $(OUT)/quick-sweep/report/summary.csv: $$(QUICK_SWEEP_RESULTS)
 	  > $(OUT)/quick-sweep/calibration.csv
 
 rate-study: $(OUT)/cylinder/sample.h5
-	BIN=$(BIN) THREADS=$(THREADS) MAX_STRAIN=$(MAX_STRAIN) \
+	BIN=$(BIN) THREADS=$(THREADS) MAX_STRAIN=$(MAX_STRAIN) SURFACE_CORRECTION=$(SURFACE_CORRECTION) \
 	  $(ROOT)/pipelines/rate_study.sh $< $(OUT)/rate-study $(RATES)
 
 clean:

@@ -10,8 +10,8 @@
 # fewer runs. START (e.g. the s_c of a neighbouring resolution) replaces the bracket's first pair
 # by START and START × target / UCS(START): two runs when UCS ∝ s_c holds to within TOL.
 #
-# A calibration belongs to its resolution: the lattice spacing, the horizon, the strain rate,
-# the cylinder's size and point method. They are written into the result, with KEY (the
+# A calibration belongs to its resolution and model: the lattice spacing, the horizon, the
+# strain rate, the cylinder's size and point method, and the surface correction. They are written into the result, with KEY (the
 # pipelines name the file after them and refuse one whose KEY is not theirs).
 #
 # usage: calibrate.sh OUTFILE.mk   (variables from the environment, defaults below)
@@ -32,6 +32,7 @@ spacing="${CYL_SPACING:-0.0033}" # [m]   must match the sweeps' spacing
 horizon="${HORIZON:-0.01}"       # [m]   must match the sweeps' horizon
 size="${CYL_SIZE:-0.05:0.1}"
 method="${CYL_METHOD:-lattice}"
+correction="${SURFACE_CORRECTION:-affine}"  # pdsolve --surface-correction: the PD model
 key="${KEY:-}"
 threads="${THREADS:-0}"
 max_iter="${MAX_ITER:-12}"
@@ -52,7 +53,7 @@ ucs() {
       --material "$material" --critical-stretch "$s" -o "$d/cylinder.h5" -q --threads "$threads"
     "$bin/cement" "$d/cylinder.h5" --scheme none --platens rigid -o "$d/sample.h5" -q
     "$bin/pdsolve" "$d/sample.h5" -o "$d/result.h5" --strain-rate "$rate" --max-strain 0.02 \
-      -q --threads "$threads"
+      --surface-correction "$correction" -q --threads "$threads"
     "$bin/postproc" "$d/result.h5" -o "$d/report" --no-plots -q
     echo "calibrate: $material run s_c = $s took $((SECONDS - t0)) s" >&2
   fi
@@ -127,6 +128,7 @@ u_best="$(awk -F, -v s="$best" '$1 == s {print $2}' "$csv" | tail -1)"
 {
   echo "# $material critical stretch calibrated by pipelines/calibrate.sh on $(date -u +%F):"
   echo "# $material cylinder $size m, $method spacing $spacing m, horizon $horizon m, strain rate $rate 1/s,"
+  echo "# surface correction $correction,"
   echo "# target UCS $target Pa ± $tol Pa; reached UCS $u_best Pa, E $e_best Pa (runs: $(basename "$csv"))."
   echo "${prefix}_SC := $best"
   echo "${prefix}_SC_KEY := $key"

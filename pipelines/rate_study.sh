@@ -18,7 +18,7 @@ results=()
 for r in "$@"; do
   f="$out/rate-$r.h5"
   [ -f "$f" ] || "$bin/pdsolve" "$sample" -o "$f" --strain-rate "$r" --max-strain "$max_strain" \
-    --threads "$threads" -q
+    --surface-correction "${SURFACE_CORRECTION:-affine}" --threads "$threads" -q
   results+=("$f")
 done
 "$bin/postproc" "${results[@]}" -o "$out/report" --group-by file -q

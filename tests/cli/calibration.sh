@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# A calibration belongs to its resolution (issue 18): the pipelines use the committed
-# calibration of their (spacing, horizon, rate, cylinder, method), make a new one for another
+# A calibration belongs to its resolution and model (issue 18): the pipelines use the committed
+# calibration of their (spacing, horizon, rate, cylinder, method, surface correction), make a new one for another
 # resolution instead of reusing it, and refuse a calibration file made for another one.
 # shellcheck source=pipeline_common.bash
 source "$(dirname "${BASH_SOURCE[0]}")/pipeline_common.bash"
 mk=(make -C "$root/pipelines" BIN="$bindir" OUT="$work/out")
-key="h0.0033-d0.01-r1-s0.05x0.1-lattice"
+key="h0.0033-d0.01-r1-s0.05x0.1-lattice-affine"
 
 # The default resolution: the committed values reach the cylinders' and the samples' commands.
 cement_sc="$(sed -n 's/^CEMENT_SC := //p' "$root/data/calibration/cement-$key.mk")"
@@ -17,6 +17,14 @@ grep -A1 -- "--material cement" "$work/default.log" | grep -q -- "--critical-str
 grep -A1 -- "--material rock" "$work/default.log" | grep -q -- "--critical-stretch $rock_sc " ||
   fail "the granite cylinder does not use the committed s_c $rock_sc"
 grep -q "calibrate.sh" "$work/default.log" && fail "the default resolution recalibrated"
+grep -q -- "--surface-correction affine" "$work/default.log" || fail "the cylinders do not run the affine model"
+# The model is part of the key: plain LPS takes its own committed calibration, never the affine one.
+none_sc="$(sed -n 's/^CEMENT_SC := //p' "$root/data/calibration/cement-${key%-affine}-none.mk")"
+[ "$none_sc" != "$cement_sc" ] || fail "the plain-LPS and affine calibrations hold the same s_c"
+"${mk[@]}" -n cylinder SURFACE_CORRECTION=none > "$work/none.log" 2>&1 || fail "make -n cylinder SURFACE_CORRECTION=none failed"
+grep -A1 -- "--material cement" "$work/none.log" | grep -q -- "--critical-stretch $none_sc " ||
+  fail "SURFACE_CORRECTION=none does not use the plain-LPS calibration $none_sc"
+grep -q -- "--surface-correction none" "$work/none.log" || fail "SURFACE_CORRECTION=none does not reach pdsolve"
 "${mk[@]}" -n "$work/out/samples/bonds/0.15/seed1/sample.h5" > "$work/sample.log" 2>&1
 grep -q -- "--cement-critical-stretch $cement_sc --rock-critical-stretch $rock_sc" "$work/sample.log" ||
   fail "cement does not get both calibrated s_c: $(grep -m1 'cement ' "$work/sample.log")"
@@ -28,15 +36,15 @@ mkdir -p "$fake"
 for t in rockgen mesh2points cement pdsolve postproc; do printf '#!/bin/sh\nexit 1\n' > "$fake/$t"; chmod +x "$fake/$t"; done
 make -C "$root/pipelines" BIN="$fake" OUT="$work/out" SPACING=0.005 cylinder > "$work/other.log" 2>&1 &&
   fail "a run at another spacing went on without a calibration"
-grep -E -q "calibrate.sh $work/out/calibration/(cement|rock)-h0.005-d0.01-r1-s0.05x0.1-lattice.mk" "$work/other.log" ||
+grep -E -q "calibrate.sh $work/out/calibration/(cement|rock)-h0.005-d0.01-r1-s0.05x0.1-lattice-affine.mk" "$work/other.log" ||
   fail "no calibration was attempted for SPACING=0.005: $(tail -3 "$work/other.log")"
 
 # A calibration file for another resolution under this one's name is refused, naming both.
 mkdir -p "$work/out/calibration"
-sed "s/^CEMENT_SC_KEY := .*/CEMENT_SC_KEY := h0.005-d0.01-r1-s0.05x0.1-lattice/" \
+sed "s/^CEMENT_SC_KEY := .*/CEMENT_SC_KEY := h0.005-d0.01-r1-s0.05x0.1-lattice-affine/" \
   "$root/data/calibration/cement-$key.mk" > "$work/out/calibration/cement-$key.mk"
 "${mk[@]}" -n cylinder > "$work/stale.log" 2>&1 && fail "a stale calibration was used"
-grep -q "is a calibration for 'h0.005-d0.01-r1-s0.05x0.1-lattice', not for this run's $key" "$work/stale.log" ||
+grep -q "is a calibration for 'h0.005-d0.01-r1-s0.05x0.1-lattice-affine', not for this run's $key" "$work/stale.log" ||
   fail "the stale calibration's message: $(tail -2 "$work/stale.log")"
 # The search itself, on tools whose cylinder has UCS = 1.2e11 × s_c + OFFSET (a known root):
 # START and its proportional step find a law through the origin in two runs; with an offset

@@ -36,17 +36,24 @@ check_summary() {
 # granite 150 MPa) within ±2 MPa: the calibration stops within ±1 MPa, and a rerun of the
 # same file is deterministic, so more than that means the calibration no longer holds (the
 # solver or the point set changed since it was made: recalibrate, pipelines/calibrate.sh).
+# Their E (platen strain, 0.4–0.6 σc) is the material's (paper Tables 1–2: 20 and 55 GPa)
+# within 3 % (issue 18): the affine surface correction's +0.2 % at the pipelines' 3.3 mm and
+# −1.8 % at the smoke's 2 mm (plain LPS: +8 %).
 check_cylinders() {
   local rep="$1"
   [ -f "$rep/summary.csv" ] || { fail "no $rep/summary.csv"; return; }
   awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
-    { n = $1; sub(/.*\//, "", n); sub(/\.h5$/, "", n); u = $col["ucs_pa"] / 1e6;
+    { n = $1; sub(/.*\//, "", n); sub(/\.h5$/, "", n); u = $col["ucs_pa"] / 1e6; e = $col["youngs_modulus_pa"] / 1e9;
       want = n == "pure-cement" ? 85 : n == "granite" ? 150 : -1;
+      e_want = n == "pure-cement" ? 20 : 55;
       if (want < 0) { print "FAIL: unexpected cylinder " $1; bad = 1; next }
       seen[n] = 1;
       if (u < want - 2 || u > want + 2) {
         printf "FAIL: %s: UCS %.2f MPa, calibrated to %g ± 2 MPa\n", n, u, want; bad = 1 }
-      else printf "%s: UCS %.2f MPa (calibrated to %g ± 2)\n", n, u, want }
+      else printf "%s: UCS %.2f MPa (calibrated to %g ± 2)\n", n, u, want
+      if (e < 0.97 * e_want || e > 1.03 * e_want) {
+        printf "FAIL: %s: E %.3f GPa, the material has %g GPa (± 3 %%)\n", n, e, e_want; bad = 1 }
+      else printf "%s: E %.3f GPa (the material: %g ± 3 %%)\n", n, e, e_want }
     END { if (!seen["pure-cement"] || !seen["granite"]) { print "FAIL: a cylinder is missing"; bad = 1 }
           exit bad }' "$rep/summary.csv" || failures=$((failures + 1))
 }

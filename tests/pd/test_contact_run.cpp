@@ -35,8 +35,13 @@ std::string stacked_sample(const std::filesystem::path& dir) {
   return path;
 }
 
+// Plain LPS: in blocks three layers thick every point is a surface point, where the affine
+// correction stiffens the bonds most; there, at the measured bound's Δt, the response still moves
+// by 1.4 % between safety factors 0.7 and 0.175 (plain LPS: 0.25 %; measured 2026-12-24), which is
+// the explicit step's error and not what these tests check.
 pd::CompressionOptions fast_run() {
   pd::CompressionOptions o;
+  o.solver.surface_correction = pd::SurfaceCorrection::none;
   o.strain_rate = 20;
   o.ramp_time = 2e-6;
   o.max_strain = 6e-4;

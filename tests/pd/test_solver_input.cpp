@@ -93,13 +93,19 @@ TEST(SolverInput, BadParametersNameTheProblem) {
 // step, with the share it would take; the same target under a cap that covers it runs.
 TEST(SolverInput, MassScalingBeyondItsCapIsRefused) {
   pd::SolverOptions o;
+  // Plain LPS: its points' own stable steps are nearly uniform, so the closed form below holds
+  // for the stiffest point; under the affine correction the block's surface points step lower
+  // and a 1.2× target needs 128 % more mass.
+  o.surface_correction = pd::SurfaceCorrection::none;
   o.mass_scaling.enabled = true;
   o.mass_scaling.time_step = 1e-6;  // ~10× the bonds' stable step: every point needs ~100× its mass
   pd::Simulation capped(good_model(), o);
   const std::string msg = error_of([&] { capped.time_step(); });
   EXPECT_NE(msg.find("heavier in all (the cap is 30 %)"), std::string::npos) << msg;
   o.mass_scaling.max_added_mass = 1;
-  o.mass_scaling.time_step = 1.2 * o.safety_factor * pd::Simulation(good_model()).bonds_only_time_step();
+  pd::SolverOptions plain;
+  plain.surface_correction = o.surface_correction;
+  o.mass_scaling.time_step = 1.2 * o.safety_factor * pd::Simulation(good_model(), plain).bonds_only_time_step();
   pd::Simulation sim(good_model(), o);
   EXPECT_EQ(sim.time_step(), o.mass_scaling.time_step);
   EXPECT_GT(sim.mass_scaled_points(), 0u);

@@ -33,6 +33,9 @@ Curve compress(double h, double horizon, double s_c, bool damage, double max_str
   pd::Model model = test::cylinder_sample(D, H, h, test::cement(horizon, s_c));
   pd::SolverOptions so;
   so.damage = damage;
+  // Plain LPS: the committed slow reference and the numbers quoted here are of it, and the
+  // integrators' agreement does not depend on the bond model.
+  so.surface_correction = pd::SurfaceCorrection::none;
   so.mass_scaling.enabled = mass_scaling;
   so.mass_scaling.max_added_mass = 1;
   pd::Simulation sim(model, so);

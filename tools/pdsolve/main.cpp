@@ -45,10 +45,10 @@ int main(int argc, char** argv) {
   install_stop_handlers();
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
-  std::string input, output, restart, influence = "unit", correction = "none", precision = "single",
-              contact_direction = "centre-line", integrator = "verlet", step_bound = "measured",
-              mass_scaling = "off";
+  std::string input, output, restart, influence = "unit", precision = "single", contact_direction = "centre-line",
+              integrator = "verlet", step_bound = "measured", mass_scaling = "off";
   pd::CompressionOptions opt;
+  std::string correction = opt.solver.surface_correction == pd::SurfaceCorrection::affine ? "affine" : "none";
   bool no_damage = false, no_partial = false, no_filter = false, no_contact = false, keep_overlap = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
   app.add_option("-o,--output", output, "result.h5 (with result.xmf for ParaView)")->required();
@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-partial-volumes", no_partial, "count neighbours cut by the horizon in full");
   app.add_option("--surface-correction", correction,
-                 "none (plain LPS) or affine (exact for homogeneous deformation at every point, "
-                 "1.5x cost; docs/solver.md)")
+                 "affine (exact for homogeneous deformation at every point: a cylinder's E within 0.3 % of "
+                 "the material's) or none (plain LPS, 8 % stiff at the surface, 1.6x faster; docs/solver.md)")
       ->check(CLI::IsMember({"none", "affine"}))
       ->capture_default_str();
   app.add_option("--interface-critical-stretch", opt.solver.interface_critical_stretch,

@@ -61,7 +61,10 @@ struct SolverOptions {
   double horizon = 0;
   Influence influence = Influence::unit;  ///< ω (DESIGN §3.1)
   bool partial_volumes = true;            ///< DESIGN §3.1, see BondOptions
-  SurfaceCorrection surface_correction = SurfaceCorrection::none;
+  /// affine: the bond-based LPS of DESIGN §3.1 with the shape-tensor correction, exact for a
+  /// homogeneous deformation at every point, so a cylinder's E is the material's within 0.3 %
+  /// where plain LPS reads it 8 % stiff (docs/validation.md §1); none: plain LPS, 1.6× faster.
+  SurfaceCorrection surface_correction = SurfaceCorrection::affine;
   bool damage = true;  ///< false: no bond ever breaks (--no-damage)
   /// s_c of rock–cement bonds; < 0: the sample's /sample@interface_critical_stretch, and for a
   /// sample without one the smaller s_c of the two materials (DESIGN §3.3), where a material
