@@ -20,6 +20,8 @@
 #               the paper's sweeps: SCHEMEn_FRACTIONS × REPLICATES samples → $(OUT)/schemeN/report/
 #   paper       the three sweeps and the cylinder in one report → $(OUT)/paper/report/, with
 #               the paper's figure types and its claims checked (paper_check.txt)
+#   smoke-paper `paper` at the smoke's size, two fractions per scheme, two replicates
+#               → $(OUT)/smoke/paper/report/ (CI's test of the campaign's whole path)
 #   rate-study  the cylinder at RATES strain rates → $(OUT)/rate-study/rate_study.csv
 #   convergence the quickstart's samples at CONV_SPACINGS, recalibrated at each
 #               → $(OUT)/convergence/convergence.{csv,png}
@@ -192,13 +194,20 @@ CYLINDER_RESULT = $(OUT)/cylinder/pure-cement.h5
 GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
-        rate-study convergence quick-sweep clean
+        rate-study convergence quick-sweep smoke-paper clean
 .DELETE_ON_ERROR:
 .SECONDARY:
 .SECONDEXPANSION:
 
 smoke:
 	$(MAKE) quickstart OUT=$(OUT)/smoke $(SMOKE_VARS)
+# The campaign reduced to CI's size: it shares OUT/smoke (the packing, the calibration, the
+# cylinder and the samples the smoke already made) and adds packing 2 and nine samples.
+# Scheme 3 stops at 26.5 % here: the smoke's small samples hold at most ≈ 34.5 % of it.
+SMOKE_PAPER_VARS ?= SCHEME1_FRACTIONS="0.1 0.15" SCHEME2_FRACTIONS="0.165 0.265" \
+                    SCHEME3_FRACTIONS="0.165 0.265" REPLICATES=2 FILL_SAMPLES=
+smoke-paper:
+	$(MAKE) paper OUT=$(OUT)/smoke $(SMOKE_VARS) $(SMOKE_PAPER_VARS)
 
 particles: $(OUT)/particles/particles.h5
 packing: $(OUT)/packings/seed1/packing.h5
@@ -334,10 +343,13 @@ calibrate:
 # the finer. → $(OUT)/convergence/convergence.{csv,png} (pipelines/convergence.sh)
 CONV_SPACINGS ?= 0.0033 0.0022 0.00165
 CONV_RATIO    ?= $(shell awk 'BEGIN{printf "%.6g", $(HORIZON) / $(SPACING)}')
+# CONV_HORIZON=δ: one horizon at every spacing instead (the paper's δ = 10 mm arm; the bonds
+# per point grow as (δ/h)³).
+CONV_HORIZON  ?=
 CONV_SEEDS    ?= 3
 CONV_COARSE   ?= 2
 CONV_PACKING  ?= 1
-conv_horizon   = $(shell awk 'BEGIN{printf "%.4g", $(1) * $(CONV_RATIO)}')
+conv_horizon   = $(or $(CONV_HORIZON),$(shell awk 'BEGIN{printf "%.4g", $(1) * $(CONV_RATIO)}'))
 conv_seeds     = $(if $(filter $(1),$(wordlist 1,$(CONV_COARSE),$(CONV_SPACINGS))),$(CONV_SEEDS),1)
 CONV_POINTS    = $(foreach h,$(CONV_SPACINGS),$(OUT)/convergence/h$(h)/quick-sweep/report/summary.csv)
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The smoke pipeline end to end (issue 7): generated rocks → mesh2points → pack → cement (one
 # sample per scheme) → pdsolve → postproc, and the pure-cement cylinder. Asserts a finite,
-# positive UCS and Young's modulus for every sample, one row per sample, and the PNGs.
+# positive UCS and Young's modulus for every sample, one row per sample, and the PNGs; then
+# the reduced paper campaign (smoke-paper) and its figures and claim lines.
 # With SLURM_CONF set (a running Slurm, scripts/slurm-local.sh), the clogs sample of the same
 # sweep goes through sbatch job arrays into a second folder and must give the same row of
 # summary.csv; where pdsolve has MPI, its task there runs it on 2 MPI ranks (RANKS=2), which
@@ -19,6 +20,36 @@ check_cylinders "$work/local/smoke/cylinder/report"
 # relative to them as the quickstart's (PACK_BALL_SPACING; 0.503-0.521 over seeds 1-3).
 check_rock_fraction "$work/local/smoke/samples" 0.48 0.54
 cat "$work/local/smoke/quickstart/report/summary.csv" 2>/dev/null | cut -d, -f1-6
+
+# The campaign's whole path at CI size (issue 19): `paper` with two fractions per scheme and
+# two replicates (smoke-paper, sharing the smoke's packing, cylinder and samples). Its report
+# must hold every figure, campaign.csv with n = 2 per point, and a verdict line per claim; a
+# claim that does not hold is not a failure here (docs/validation.md §7 reads the full campaign).
+make -C "$root/pipelines" smoke-paper OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 > "$work/paper.log" 2>&1 ||
+  fail "make smoke-paper exited $?: $(tail -5 "$work/paper.log")"
+paper="$work/local/smoke/paper/report"
+for f in summary.csv campaign.csv paper_check.txt ucs_vs_cement.png modulus_vs_cement.png \
+         stress_strain_bonds.png stress_strain_clogs.png stress_strain_clogs-defects.png \
+         damage_bonds.png damage_clogs.png damage_clogs-defects.png; do
+  [ -s "$paper/$f" ] || fail "the reduced campaign's report has no $f"
+done
+for f in "$paper"/*.png; do
+  [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a ] || fail "$f is not a PNG"
+done
+# campaign.csv: the six sweep points, each of two samples (n is the third column).
+points="$(awk -F, 'NR > 1 && $1 != "none" && $3 == 2' "$paper/campaign.csv" 2>/dev/null | wc -l)"
+[ "$points" -eq 6 ] || fail "campaign.csv has $points sweep points of n = 2, expected 6: $(cat "$paper/campaign.csv")"
+claims=("UCS rises with φ in scheme 1" "UCS rises with φ in scheme 2" "UCS rises with φ in scheme 3"
+        "E rises with φ in scheme 1" "E rises with φ in scheme 2" "E rises with φ in scheme 3"
+        "scheme 1 (bonds) is the strongest" "lies above scheme 3 (clogs-defects) in 16.5–36.5 %, UCS"
+        "lies above scheme 3 (clogs-defects) in 16.5–36.5 %, E" "steepest rise is in 11.5–26.5 % (stage DE), UCS"
+        "steepest rise is in 11.5–26.5 % (stage DE), E" "slope jumps beyond 36.5 % (stage FC), UCS"
+        "slope jumps beyond 36.5 % (stage FC), E")
+for c in "${claims[@]}"; do
+  grep -F -- "$c" "$paper/paper_check.txt" 2>/dev/null | grep -Eq ': (HOLDS|DOES NOT HOLD|CANNOT TELL) — ' ||
+    fail "paper_check.txt has no verdict line for \"$c\""
+done
+grep -v '^#' "$paper/paper_check.txt" 2>/dev/null | cut -c1-160
 
 if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
   # The particles and packing are deterministic: reuse them, and the calibration cylinders
