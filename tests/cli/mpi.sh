@@ -77,7 +77,9 @@ run "$bindir/pack" particles.h5 -o packing.h5 --count 24 --mould-diameter 0.02 -
 run "$bindir/cement" packing.h5 -o cgm.h5 --scheme clogs --cement-fraction 0.165 --diameter 0.02 --height 0.02 \
   --spacing 0.002 --cement-method lattice --rock-method lattice --cement-horizon 0.006 --platens body \
   --min-point-distance 0.5 --platen-thickness 0.004 --interface-factor 1 -q
-cgm=("$bin" cgm.h5 --strain-rate 20 --max-strain 0.01 --history-every 10 --output-every 200 --threads 1 -q)
+# Plain LPS for the contact and mass-scaling checks (their thin bodies step at the bonds'
+# bound under the affine correction); the affine runs below switch it on.
+cgm=("$bin" cgm.h5 --surface-correction none --strain-rate 20 --max-strain 0.01 --history-every 10 --output-every 200 --threads 1 -q)
 run "${cgm[@]}" -o cgm_serial.h5
 stop="$(h5dump -a /history/stop_reason cgm_serial.h5 | grep -o 'post-peak')"
 [ "$stop" = "post-peak" ] || fail "the serial CGM run did not reach its post-peak stop"
@@ -130,7 +132,7 @@ elastic=("$bin" sample.h5 --no-contact --no-damage --surface-correction affine -
          --max-strain 0.002 --history-every 20 --output-every 100 --threads 1 -q)
 run "${elastic[@]}" -o aff_serial.h5
 on_ranks aff_serial.h5 aff "elastic cylinder, affine correction" 0 "${elastic[@]}"
-affine=("${cgm[@]}" --surface-correction affine)
+affine=("${cgm[@]/#none/affine}")
 run "${affine[@]}" -o cgm_aff_serial.h5
 stress() { h5dump -d /history/stress -y -w 0 "$1" | sed -n '/DATA {/,/}/p'; }
 [ "$(stress cgm_serial.h5)" != "$(stress cgm_aff_serial.h5)" ] ||

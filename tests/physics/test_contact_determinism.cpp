@@ -32,6 +32,9 @@ struct ImpactRun {
   explicit ImpactRun(const pd::Model& m, pd::ContactStepBound bound = pd::ContactStepBound::estimate,
                      bool mass_scaling = false) {
     pd::SolverOptions so;
+    // Plain LPS: these blocks are a few points thick, where the affine correction lowers the
+    // bonds' stable step below the contacts' and the measured bound would never act.
+    so.surface_correction = pd::SurfaceCorrection::none;
     so.mass_scaling.enabled = mass_scaling;
     // A cap the impact spends within its first steps: Δt is lowered for the rest.
     so.mass_scaling.max_added_mass = 0.01;

@@ -35,6 +35,9 @@ struct BlockOnPlaten {
                    pd::BodyKind::rock);
     pd::SolverOptions so;
     so.precision = pd::Precision::double_precision;
+    // Plain LPS: in a block four points thick the affine correction lowers the bonds' stable
+    // step below the contact's, and the measured bound this file tests would never act.
+    so.surface_correction = pd::SurfaceCorrection::none;
     sim = std::make_unique<pd::Simulation>(mb.m, so);
     pd::ContactOptions co;
     co.friction = mu;
