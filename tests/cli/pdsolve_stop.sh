@@ -18,10 +18,7 @@ fi
 # The cylinder of tests/cli/pdsolve.sh, run to a fixed strain (about 2000 steps, 1-2 s).
 # Neither the frame interval (150) nor the checkpoint intervals (70, 130) are multiples of the
 # history's (20).
-run "$bindir/rockgen" --cylinder 0.01:0.02 -o cyl.stl
-run "$bindir/mesh2points" cyl.stl --method lattice --spacing 0.00125 --material cement \
-  --horizon 0.00375 -o cyl.h5 -q
-run "$bindir/cement" cyl.h5 --platens rigid -o sample.h5 -q
+cylinder_sample
 solve=("$bin" sample.h5 --strain-rate 20 --max-strain 0.008 --stop-after-peak 0 --history-every 20
        --output-every 150 --threads 2 -q)
 run "${solve[@]}" -o ref.h5
@@ -33,11 +30,6 @@ frame_steps() {  # frame_steps FILE: the step of each frame, one a line
   done
 }
 ckpt_step() { h5dump -d /state/u8/step "$1" | awk '/\(0\)/{print $2}'; }
-wait_for() {  # wait_for FILE: until it exists (at most 20 s)
-  local i
-  for i in $(seq 400); do [ -e "$1" ] && return 0; sleep 0.05; done
-  return 1
-}
 
 # Frames every 150 steps (before: only at steps that were also history rows, every 300), the
 # last step, and the frame at the peak (the /history row of the highest stress).
@@ -49,12 +41,9 @@ want="$( (seq 0 150 "$last"; echo "$last"; echo "${peak%.*}") | sort -n | uniq)"
 
 # SIGTERM: the run finishes its step, checkpoints, removes its temporary output, exits 3 and
 # says how to continue; that command gives the uninterrupted result.
-"${solve[@]}" -o t.h5 --checkpoint-every 70 >t.log 2>&1 &
-pid=$!
-wait_for t.h5.ckpt.h5 || fail "SIGTERM run: no checkpoint appeared"
-kill -TERM "$pid"
-wait "$pid"
+signal_after TERM t.h5.ckpt.h5 t.log "${solve[@]}" -o t.h5 --checkpoint-every 70
 rc=$?
+[ "$rc" -ne 124 ] || fail "SIGTERM run: no checkpoint appeared"
 [ "$rc" -eq 3 ] || fail "SIGTERM: exit status $rc, expected 3 ($(cat t.log))"
 [ ! -e t.h5.tmp ] || fail "SIGTERM: the temporary output t.h5.tmp was left behind"
 [ ! -e t.h5 ] || fail "SIGTERM: t.h5 was written by a stopped run"
@@ -85,11 +74,8 @@ same ref.h5 i.h5 "stopped by SIGINT and continued with --continue"
 
 # --checkpoint-every 130: checkpoints at multiples of 130; SIGKILL (nothing runs) leaves a
 # stale k.h5.tmp, which the restart from the last checkpoint replaces.
-"${solve[@]}" -o k.h5 --checkpoint-every 130 --keep-checkpoint >k.log 2>&1 &
-pid=$!
-wait_for k.h5.ckpt.h5 || fail "SIGKILL run: no checkpoint appeared"
-kill -KILL "$pid"
-wait "$pid" 2>/dev/null
+signal_after KILL k.h5.ckpt.h5 k.log "${solve[@]}" -o k.h5 --checkpoint-every 130 --keep-checkpoint
+[ $? -ne 124 ] || fail "SIGKILL run: no checkpoint appeared"
 [ ! -e k.h5 ] || fail "SIGKILL: the run finished before the kill; the test proves nothing"
 [ -e k.h5.tmp ] || fail "SIGKILL: no stale k.h5.tmp (the test expects one)"
 at="$(ckpt_step k.h5.ckpt.h5)"

@@ -32,3 +32,36 @@ same() {
   h5diff "$1" "$2" /frames /frames >/dev/null || fail "$3: /frames differ"
   h5diff "$1" "$2" /points /points >/dev/null || fail "$3: /points differ"
 }
+
+# cylinder_sample: the 10 × 20 mm cement cylinder of the pdsolve tests (lattice 1.25 mm,
+# horizon 3.75 mm, 832 points) between rigid platens, as sample.h5; needs `bindir` and `run`.
+cylinder_sample() {
+  run "$bindir/rockgen" --cylinder 0.01:0.02 -o cyl.stl
+  run "$bindir/mesh2points" cyl.stl --method lattice --spacing 0.00125 --material cement \
+    --horizon 0.00375 -o cyl.h5 -q
+  run "$bindir/cement" cyl.h5 --platens rigid -o sample.h5 -q
+}
+
+# wait_for FILE: returns once FILE exists, or with status 1 after 20 s.
+wait_for() {
+  local k
+  for k in $(seq 400); do [ -e "$1" ] && return 0; sleep 0.05; done
+  return 1
+}
+
+# signal_after SIGNAL FILE LOG CMD...: runs CMD in the background (its output in LOG), sends it
+# SIGNAL (TERM, INT, KILL) once FILE exists, and returns CMD's exit status; 124 where FILE did
+# not appear within 20 s (CMD is then killed).
+signal_after() {
+  local sig="$1" file="$2" log="$3" pid
+  shift 3
+  "$@" >"$log" 2>&1 &
+  pid=$!
+  if ! wait_for "$file"; then
+    kill -KILL "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    return 124
+  fi
+  kill "-$sig" "$pid"
+  wait "$pid" 2>/dev/null
+}
