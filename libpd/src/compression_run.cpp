@@ -17,6 +17,7 @@
 #include "pd/body_platens.hpp"
 #include "pd/contact_force.hpp"
 #include "pd/extensometer.hpp"
+#include "pd/frame_schedule.hpp"
 #include "pd/platens.hpp"
 #include "pd/read_model.hpp"
 #include "pd/result_file.hpp"
@@ -197,6 +198,8 @@ struct Run {
   /// written among the frames at the end; its stress. Under MPI the arrays are rank 0's.
   std::optional<Frame> peak_frame;
   double peak_row_stress = -std::numeric_limits<double>::infinity();
+  /// Which steps get a frame (--output-every; adaptive by default); the same on every rank.
+  FrameSchedule frames;
   bool root() const { return !dist || dist->root(); }
 };
 
@@ -265,7 +268,7 @@ void build(Run& r) {
   // (adr: load steps).
   double steps = (0.5 * platens->ramp_time() + r.opt.max_strain / r.opt.strain_rate) / dt;
   if (r.opt.integrator == Integrator::adr) {
-    // Every load step a row (they are few), ≈ 20 frames.
+    // Every load step a row (they are few).
     steps = r.opt.max_strain / r.opt.relaxation.strain_increment;
     if (r.opt.history_every == 0) r.opt.history_every = 1;
   } else if (r.opt.max_steps > 0) {
@@ -273,9 +276,9 @@ void build(Run& r) {
   }
   if (r.opt.history_every == 0)
     r.opt.history_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(steps / 2000));
-  if (r.opt.output_every == 0)
-    r.opt.output_every = std::max<std::uint64_t>(
-        1, static_cast<std::uint64_t>(steps / 20 / r.opt.history_every)) * r.opt.history_every;
+  // Adaptive frames (output_every 0, kept 0 in the options) start at the history interval:
+  // each frame then falls on a /history row, whose strain and stress the report gives it.
+  r.frames = FrameSchedule(r.opt.output_every, r.opt.history_every);
   uo.history_every = r.opt.history_every;
   r.test->set_options(uo);
   r.setup_time = seconds_since(t0);
@@ -355,6 +358,12 @@ CheckpointState to_state(const Run& r, double loop_time) {
     st.f8["peak_frame_time"] = {f.t};
     st.u8["peak_frame_step"] = {static_cast<std::uint64_t>(f.step)};
   }
+  // The adaptive frame schedule: its interval and the clocks of the frames the checkpoint
+  // holds, so that a restart drops and writes the frames the uninterrupted run does.
+  if (r.frames.adaptive()) {
+    st.u8["frame_interval"] = {r.frames.interval()};
+    st.u8["frame_clocks"] = r.frames.clocks();
+  }
   return st;
 }
 
@@ -410,7 +419,25 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
     f.step = static_cast<std::int64_t>(u8("peak_frame_step"));
     r.peak_frame = std::move(f);
   }
+  // A checkpoint of an adaptive schedule; one without it (before 2026-12-24) stored its
+  // resolved interval in the run options, and continues with it fixed.
+  if (st.u8.count("frame_interval")) {
+    const auto clocks = st.u8.find("frame_clocks");
+    r.frames.restore(u8("frame_interval"), clocks == st.u8.end() ? std::vector<std::uint64_t>{} : clocks->second,
+                     file);
+  } else if (r.frames.adaptive()) {
+    throw InputError(file + ": checkpoint of adaptive frames lacks /state/u8/frame_interval");
+  }
   return f8("loop_wall_time").at(0);
+}
+
+// The frame the schedule wants after the step of `clock`, on every rank (make_frame gathers
+// under MPI); where the adaptive interval doubles, the frames between its new multiples go.
+void write_scheduled_frame(Run& r, ResultWriter* writer, std::uint64_t clock) {
+  const Frame f = make_frame(*r.sim, r.dist.get());
+  if (writer) writer->write_frame(f);
+  const std::vector<std::size_t> drop = r.frames.add(clock);
+  if (writer) writer->drop_frames(drop);
 }
 
 /// Steps the run to its end, writing rows, frames and checkpoints; then finishes the file.
@@ -429,7 +456,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   };
   if (last_frame < 0) {
     append_row(history, r.test->measure(true));
-    write_frame();
+    write_scheduled_frame(r, writer, 0);
     last_frame = 0;
   }
   if (dist) dist->mark_loop_start();
@@ -482,8 +509,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   // rows: an interval that is not a multiple of the history's would otherwise never fire.
   auto after_step = [&](std::uint64_t clock) {
     const auto t_out = Clock::now();
-    if (clock % o.output_every == 0) {
-      write_frame();
+    if (r.frames.due(clock)) {
+      write_scheduled_frame(r, writer, clock);
       last_frame = static_cast<std::int64_t>(sim.state().step);
     }
     bool stop = stop_requested && stop_requested();
@@ -663,6 +690,9 @@ CompressionSummary resume_compression(const std::string& checkpoint, const std::
   check_options(r.opt);
   build(r);
   const double loop_before = restore_state(r, read_state(checkpoint), checkpoint);
+  if (r.frames.adaptive() && r.frames.clocks().size() != d.frame_steps.size())
+    throw InputError(checkpoint + ": its frame schedule lists " + std::to_string(r.frames.clocks().size()) +
+                     " frames, the file holds " + std::to_string(d.frame_steps.size()) + " (damaged?)");
   std::unique_ptr<ResultWriter> writer;
   if (r.root()) writer = ResultWriter::resume(output, checkpoint, creator);
   History history = d.history;

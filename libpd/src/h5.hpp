@@ -71,6 +71,13 @@ Id open_group(const File& f, const std::string& path);
 void remove(hid_t loc, const std::string& path);
 /// Names of the links directly under `path`, in creation order if tracked, else by name.
 std::vector<std::string> list(const File& f, const std::string& path);
+/// Copies the objects that the root's links reach (recursively, with their attributes and
+/// links in creation order) and the root's attributes from the file `from` into a new file
+/// `to` (File::create's format). The copy holds no space of deleted objects: HDF5 reuses the
+/// space of a deleted object only while the file stays open (its default free-space tracking
+/// is not persistent) and never shrinks a file around it, so only a copy of the live objects
+/// sheds it (as h5repack does).
+void copy_live(const std::string& from, const std::string& to);
 
 // --- datasets: `dims` are the row-major extents; writing creates parent groups. Each is
 // chunked with a Fletcher32 checksum (empty ones excepted: no data); strings are stored

@@ -66,6 +66,23 @@ struct ResultWriter::Impl {
   std::size_t n = 0;                   // points
   std::vector<double> times;           // t of each frame, for the XDMF sidecar
   std::vector<bool> has_contact_force; // per frame
+
+  /// Replaces the temporary file by a copy of its live objects (h5::copy_live), shedding the
+  /// space of deleted ones; the file is closed meanwhile (write_checkpoint says why) and
+  /// open again after, also when the copy fails.
+  void compact() {
+    const std::string temp = out->temp_path();
+    file.close();
+    try {
+      AtomicOutput copy(temp);
+      h5::copy_live(temp, copy.temp_path());
+      copy.commit();
+    } catch (...) {
+      file = h5::File::open(temp, true);
+      throw;
+    }
+    file = h5::File::open(temp, true);
+  }
 };
 
 namespace {
@@ -115,6 +132,9 @@ std::unique_ptr<ResultWriter> ResultWriter::resume(const std::string& path,
   h5::remove(f, "/state");
   h5::remove(f, "/history");
   h5::attr(f, "/", "creator", creator);
+  // Without the checkpoint's /state and /history: a continued run's file is the size of the
+  // uninterrupted run's.
+  w->impl_->compact();
   w->impl_->n = d.model.points.size();
   w->frames_ = d.frame_steps.size();
   w->impl_->times = d.frame_times;
@@ -178,6 +198,39 @@ void ResultWriter::insert_frame(const Frame& fr) {
   impl_->has_contact_force.insert(impl_->has_contact_force.begin() + static_cast<std::ptrdiff_t>(p),
                                   !fr.contact_force.empty());
   ++frames_;
+}
+
+void ResultWriter::drop_frames(const std::vector<std::size_t>& positions) {
+  for (std::size_t j = 0; j < positions.size(); ++j)
+    if (positions[j] >= frames_ || (j > 0 && positions[j] <= positions[j - 1]))
+      throw geom::InputError(impl_->out->temp_path() + ": cannot drop frame " + std::to_string(positions[j]) +
+                             " of " + std::to_string(frames_) + " (positions must ascend, each below the count)");
+  if (positions.empty()) return;
+  const hid_t f = impl_->file.id();
+  auto frame = [](std::size_t k) { return "/frames/" + std::to_string(k); };
+  for (std::size_t k : positions)
+    if (H5Ldelete(f, frame(k).c_str(), H5P_DEFAULT) < 0)
+      throw geom::InputError(impl_->out->temp_path() + ": could not delete " + frame(k));
+  // Renumber the kept frames upwards: frame k moves to its rank j ≤ k among the kept, a name
+  // that a dropped frame or a kept one moved before it has just freed.
+  std::vector<double> times;
+  std::vector<bool> contact;
+  std::size_t next_drop = 0;
+  for (std::size_t k = 0; k < frames_; ++k) {
+    if (next_drop < positions.size() && positions[next_drop] == k) {
+      ++next_drop;
+      continue;
+    }
+    const std::size_t j = times.size();
+    if (j != k && H5Lmove(f, frame(k).c_str(), f, frame(j).c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+      throw geom::InputError(impl_->out->temp_path() + ": could not renumber " + frame(k) + " to " + frame(j));
+    times.push_back(impl_->times[k]);
+    contact.push_back(impl_->has_contact_force[k]);
+  }
+  impl_->times = std::move(times);
+  impl_->has_contact_force = std::move(contact);
+  frames_ = impl_->times.size();
+  impl_->compact();
 }
 
 void ResultWriter::write_checkpoint(const std::string& checkpoint, const History& h,

@@ -38,20 +38,22 @@ on_ranks() {
 }
 
 # The cylinder of tests/cli/pdsolve.sh: 10 × 20 mm, lattice 1.25 mm, horizon 3.75 mm, loaded
-# fast enough that bonds break within the run.
+# fast enough that bonds break within the run (post-peak stop at step 931). Its frames are the
+# adaptive default (every 20 steps, doubled to 40 at step 640 with every other frame dropped,
+# pd/frame_schedule.hpp): the 2-rank checkpoint, at step 500, is restarted across that thinning.
 run "$bindir/rockgen" --cylinder 0.01:0.02 -o cyl.stl
 run "$bindir/mesh2points" cyl.stl --method lattice --spacing 0.00125 --material cement \
   --horizon 0.00375 -o cyl.h5 -q
 run "$bindir/cement" cyl.h5 --platens rigid -o sample.h5 -q
 solve=("$bin" sample.h5 --no-contact --strain-rate 20 --max-strain 0.004 --history-every 20
-       --output-every 200 --threads 1 -q)
+       --threads 1 -q)
 run "${solve[@]}" -o serial.h5
 
 
 broken="$(h5dump -d /history/broken_bonds serial.h5 | grep -o '[0-9.e+]*' | tail -1)"
 awk -v b="$broken" 'BEGIN { exit !(b + 0 > 0) }' || fail "the serial run broke no bond (b = $broken): damage untested"
 
-on_ranks serial.h5 np "cylinder" 400 "${solve[@]}"
+on_ranks serial.h5 np "cylinder" 500 "${solve[@]}"
 h5dump -a /history/mpi_ranks np3.h5 2>/dev/null | grep -q "3" || fail "np3.h5 lacks /history@mpi_ranks = 3"
 h5dump -a /history/mpi_communication_share np2.h5 >/dev/null 2>&1 || fail "np2.h5 lacks /history@mpi_communication_share"
 

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "geom/error.hpp"
 #include "pd/result_file.hpp"
@@ -157,4 +160,79 @@ TEST(ResultFile, InsertedFrameTakesItsPlaceInTimeOrder) {
   EXPECT_EQ(d.frame_steps, (std::vector<std::int64_t>{0, 7, 10, 20, 30}));
   for (std::size_t k = 0; k < d.frame_steps.size(); ++k)
     EXPECT_EQ(pd::read_frame(path, k).u, frame(n, static_cast<int>(d.frame_steps[k])).u) << k;
+}
+
+namespace {
+
+// A frame of n points whose fields are pseudo-random (a fixed LCG): they do not deflate, so
+// that a frame's bytes, not the file's metadata, set the file's size.
+pd::Frame noisy_frame(int n, int step) {
+  pd::Frame f = frame(n, step);
+  std::uint64_t x = 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(step + 1);
+  auto next = [&] {
+    x = 6364136223846793005ull * x + 1442695040888963407ull;
+    return static_cast<double>(x >> 11) * 0x1.0p-53;
+  };
+  for (auto* a : {&f.u, &f.v, &f.damage, &f.contact_force})
+    for (double& value : *a) value = next();
+  return f;
+}
+
+// A sample with two materials whose creation order ("rock", "cement") is not their name order:
+// the material index of /bodies/material refers to it.
+pd::Model two_material_sample(int n) {
+  pd::Model m = tiny_sample(n);
+  m.materials.push_back(pd::default_material("cement"));
+  return m;
+}
+
+}  // namespace
+
+// drop_frames (pdsolve's adaptive frames, pd/frame_schedule.hpp): the kept frames are
+// renumbered in order with their data, the sidecar lists only them, and the file holds no
+// space of the dropped ones: it is the size of a file written with the kept frames alone.
+TEST(ResultFile, DroppedFramesLeaveNeitherTraceNorSpace) {
+  auto dir = test::scratch_dir("result_drop");
+  const std::string thinned = (dir / "thinned.h5").string(), direct = (dir / "direct.h5").string();
+  const int n = 4000;  // 10 numbers a point: 320 kB a frame
+  pd::History h;
+  h.append({{"t", 0.0}});
+  {
+    pd::ResultWriter w(thinned, two_material_sample(n), "pdsolve test");
+    for (int k = 0; k < 9; ++k) w.write_frame(noisy_frame(n, 10 * k));
+    w.drop_frames({1, 3, 5, 7});
+    EXPECT_EQ(w.frames(), 5u);
+    w.write_frame(noisy_frame(n, 90));
+    w.drop_frames({1});  // a second thinning, after frames were written into the copy
+    EXPECT_THROW(w.drop_frames({2, 1}), geom::InputError);
+    EXPECT_THROW(w.drop_frames({5}), geom::InputError);
+    w.finish(h, {});
+  }
+  {
+    pd::ResultWriter w(direct, two_material_sample(n), "pdsolve test");
+    for (int step : {0, 40, 60, 80, 90}) w.write_frame(noisy_frame(n, step));
+    w.finish(h, {});
+  }
+  const pd::ResultData d = pd::read_result(thinned);
+  EXPECT_EQ(d.frame_steps, (std::vector<std::int64_t>{0, 40, 60, 80, 90}));
+  for (std::size_t k = 0; k < d.frame_steps.size(); ++k) {
+    const pd::Frame got = pd::read_frame(thinned, k), want = noisy_frame(n, static_cast<int>(d.frame_steps[k]));
+    EXPECT_EQ(got.u, want.u) << k;
+    EXPECT_EQ(got.contact_force, want.contact_force) << k;
+  }
+  ASSERT_EQ(d.model.materials.size(), 2u);  // the copy keeps the creation order
+  EXPECT_EQ(d.model.materials[0].name, "rock");
+  EXPECT_EQ(d.model.materials[1].name, "cement");
+  EXPECT_EQ(d.model.info.creator, "pdsolve test");  // the root's attributes came along
+  EXPECT_EQ(d.model.points.x, tiny_sample(n).points.x);
+  // The dropped frames (5 × 320 kB) would stay as free space, less what the one frame written
+  // after the first thinning reused; the copy packs the metadata tighter than writing frame
+  // by frame, so it may be a little smaller.
+  const double a = static_cast<double>(fs::file_size(thinned)), b = static_cast<double>(fs::file_size(direct));
+  EXPECT_LE(a, 1.01 * b) << "thinned " << a << " B, direct " << b << " B";
+  EXPECT_GE(a, 0.9 * b) << "thinned " << a << " B, direct " << b << " B";
+  std::ifstream xmf(dir / "thinned.xmf");
+  const std::string text((std::istreambuf_iterator<char>(xmf)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("/frames/4/damage"), std::string::npos);
+  EXPECT_EQ(text.find("/frames/5/"), std::string::npos) << "the sidecar lists a dropped frame";
 }

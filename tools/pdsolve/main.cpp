@@ -128,7 +128,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--history-every", opt.history_every, "steps per /history row (0: about 2000 rows)")
       ->capture_default_str();
-  app.add_option("--output-every", opt.output_every, "steps per output frame (0: about 20 frames)")
+  app.add_option("--output-every", opt.output_every,
+                 "steps per output frame (0: 17-32 frames at equal steps over the steps the run reaches, "
+                 "the interval doubling from the history's; docs/pdsolve.md). Either way also a frame at "
+                 "the peak row and at the last step")
       ->capture_default_str();
   app.add_option("--checkpoint", opt.checkpoint, "checkpoint file (default: OUTPUT.ckpt.h5)");
   app.add_option("--checkpoint-every", opt.checkpoint_every, "steps between checkpoints (0: by time)")

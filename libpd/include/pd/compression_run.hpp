@@ -40,7 +40,10 @@ struct CompressionOptions {
   double stop_after_peak = 0.7;  ///< stop when σ < this × peak after the peak; 0: never
   /// steps (adr: load steps) per /history row; 0: ≈ 2000 rows per run (adr: every load step)
   std::uint64_t history_every = 0;
-  std::uint64_t output_every = 0;   ///< steps (adr: load steps) per frame; 0: ≈ 20 frames per run
+  /// steps (adr: load steps) per frame; 0: adaptive, 17–32 frames evenly spread over the steps
+  /// the run reaches, from the history interval up (FrameSchedule); either way also the frame
+  /// at the peak row and the last step's
+  std::uint64_t output_every = 0;
   bool bond_filter = true;       ///< no bond through void (Embree segment query, DESIGN §3.3)
   std::string checkpoint;        ///< checkpoint file; "" = "<output>.ckpt.h5"
   std::uint64_t checkpoint_every = 0;  ///< steps (adr: load steps) between checkpoints; 0: by time only

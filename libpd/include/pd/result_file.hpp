@@ -57,7 +57,8 @@ class ResultWriter {
   /// Starts a new result: writes `sample` (its stage becomes `result`, creator replaced).
   ResultWriter(const std::string& path, const Model& sample, const std::string& creator);
   /// Continues a run from a checkpoint file: its frames are kept, its state and history are
-  /// returned through read_checkpoint() by the caller.
+  /// returned through read_checkpoint() by the caller (and left out of the new file, with the
+  /// space they held).
   static std::unique_ptr<ResultWriter> resume(const std::string& path,
                                               const std::string& checkpoint,
                                               const std::string& creator);
@@ -73,6 +74,11 @@ class ResultWriter {
   /// up), e.g. the frame at the peak once the run knows it was the peak; does nothing where a
   /// frame of the same time exists.
   void insert_frame(const Frame& f);
+  /// Deletes the frames at `positions` (ascending, each < frames()), numbers the others
+  /// 0, 1, … in their order, and rewrites the file without the space the dropped ones held
+  /// (h5::copy_live): pdsolve's adaptive frames (FrameSchedule) thin themselves so.
+  /// @throws geom::InputError for positions out of order or range, or an I/O failure
+  void drop_frames(const std::vector<std::size_t>& positions);
   /// Writes a checkpoint: a copy of the result so far plus /history, summary and /state,
   /// atomically replacing `checkpoint`.
   void write_checkpoint(const std::string& checkpoint, const History& h, const Summary& s,
