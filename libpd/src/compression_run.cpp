@@ -68,7 +68,6 @@ std::string encode(const CompressionOptions& o) {
       << "\ncontact_radius_factor=" << num(o.contact.contact_radius_factor) << "\ncontact_skin=" << num(o.contact.skin)
       << "\ncontact_repulsion=" << o.contact.repulsion
       << "\ncontact_touch_free_reference=" << o.contact.touch_free_reference
-      << "\ncontact_distribution=" << static_cast<int>(o.contact.distribution)
       << "\ncontact_direction=" << static_cast<int>(o.contact.direction)
       << "\ncontact_stiffness_cap=" << num(o.contact.stiffness_cap)
       << "\ncontact_step_bound=" << static_cast<int>(o.contact.step_bound)
@@ -133,7 +132,9 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
   o.contact.skin = d("contact_skin");
   o.contact.repulsion = b("contact_repulsion");
   o.contact.touch_free_reference = kv.count("contact_touch_free_reference") ? b("contact_touch_free_reference") : false;
-  o.contact.distribution = static_cast<ContactDistribution>(std::stoi(get("contact_distribution")));
+  // Removed later: the indirect distribution (1) is a test's now; pdsolve never offered it.
+  if (kv.count("contact_distribution") && get("contact_distribution") != "0")
+    throw InputError(file + ": the checkpoint ran the indirect contact distribution, which pdcgm no longer has");
   // Added later: a checkpoint without them ran with the surface-normal direction and full radii.
   o.contact.direction = kv.count("contact_direction")
                             ? static_cast<ContactDirection>(std::stoi(get("contact_direction")))
@@ -213,17 +214,9 @@ void build(Run& r) {
   if (s.platen_mode == "body" && !r.opt.use_contact)
     throw InputError("the sample has PD platen bodies, which load it through the contact: drop "
                      "--no-contact, or re-run cement with --platens rigid");
-  if (detail::mpi_active()) {
-    // docs/mpi.md: what runs distributed; anything else runs on one rank as before.
-    std::string missing;
-    if (r.opt.use_contact && r.opt.contact.distribution != ContactDistribution::direct)
-      missing = "the indirect contact distribution";
-    if (missing.empty())
-      r.dist = detail::DistributedRun::create(r.model, r.opt.solver, r.opt.use_contact ? &r.opt.contact : nullptr);
-    else if (detail::mpi_world_size() > 1)
-      throw InputError("pdsolve under MPI with " + std::to_string(detail::mpi_world_size()) + " ranks: " + missing +
-                       " is not distributed yet; run it on one rank (without mpirun or with -np 1)");
-  }
+  // docs/mpi.md: every option runs distributed.
+  if (detail::mpi_active())
+    r.dist = detail::DistributedRun::create(r.model, r.opt.solver, r.opt.use_contact ? &r.opt.contact : nullptr);
   BondFilter filter;
   if (r.opt.bond_filter) {
     double horizon = r.opt.solver.horizon;
@@ -440,6 +433,92 @@ void write_scheduled_frame(Run& r, ResultWriter* writer, std::uint64_t clock) {
   if (writer) writer->drop_frames(drop);
 }
 
+// The loop's wall time by phase since `before`.
+LoopTimes loop_times(const Run& r, const PhaseTimes& before, double loop, double output_time) {
+  const PhaseTimes& t = r.sim->phase_times();
+  LoopTimes l;
+  l.bonds = t.bond_pass1 + t.bond_pass2 - before.bond_pass1 - before.bond_pass2;
+  l.energy = t.energy - before.energy;
+  l.integration = t.integration - before.integration;
+  // The external forces: the platens are the last one (UniaxialTest adds them); with rigid
+  // platens the contact, if any, comes before them; body platens carry the contact.
+  for (std::size_t k = 0; k < t.external.size(); ++k) {
+    const double dt = t.external[k] - before.external[k];
+    const bool last = k + 1 == t.external.size();
+    const bool rigid = dynamic_cast<const RigidPlatens*>(r.platens.get()) != nullptr;
+    (last && rigid ? l.platens : l.contact) += dt;
+  }
+  l.output = output_time;
+  l.other = loop - l.bonds - l.energy - l.integration - l.contact - l.platens - l.output;
+  return l;
+}
+
+// The run's numbers at its end that the simulation and the test hold (collective under MPI:
+// every rank calls it at the same point).
+void read_run(const Run& r, CompressionSummary& out) {
+  Simulation& sim = *r.sim;
+  out.points = r.model.points.size();
+  out.steps = sim.state().step;
+  out.time_step = sim.time_step();
+  out.initial_time_step = sim.initial_time_step();
+  out.time_step_changes = sim.time_step_changes();
+  out.added_mass_fraction = sim.added_mass() / sim.model_mass();
+  out.mass_scaled_points = sim.mass_scaled_points();
+  out.stable_time_step = sim.stable_time_step();
+  out.stable_time_step_bonds = sim.bonds_only_time_step();
+  out.setup_wall_time = r.setup_time;
+  out.peak_memory = r.dist ? r.dist->max(peak_memory_bytes()) : peak_memory_bytes();
+  out.peak_stress = r.test->state().peak_stress;
+  out.peak_strain = r.test->state().peak_strain;
+}
+
+// The result's /history attributes: the run's summary numbers, stop reason and options.
+Summary summary_attributes(const CompressionSummary& out, const CompressionOptions& o, bool adr, bool dist) {
+  Summary s;
+  s.numbers = {{"points", static_cast<double>(out.points)},
+               {"bonds", static_cast<double>(out.bonds)},
+               {"steps", static_cast<double>(out.steps)},
+               {"time_step", out.time_step},
+               {"stable_time_step", out.stable_time_step},
+               {"stable_time_step_bonds", out.stable_time_step_bonds},
+               {"initial_time_step", out.initial_time_step},
+               {"time_step_changes", static_cast<double>(out.time_step_changes)},
+               {"added_mass_fraction", out.added_mass_fraction},
+               {"mass_scaled_points", static_cast<double>(out.mass_scaled_points)},
+               {"loop_wall_time", out.loop_wall_time},
+               {"bond_updates_per_second", out.bond_updates_per_second},
+               {"setup_wall_time", out.setup_wall_time},
+               {"peak_memory", out.peak_memory},
+               {"peak_stress", out.peak_stress},
+               {"peak_strain", out.peak_strain},
+               {"loop_time_bonds", out.loop_times.bonds},
+               {"loop_time_contact", out.loop_times.contact},
+               {"loop_time_platens", out.loop_times.platens},
+               {"loop_time_integration", out.loop_times.integration},
+               {"loop_time_energy", out.loop_times.energy},
+               {"loop_time_output", out.loop_times.output},
+               {"loop_time_other", out.loop_times.other}};
+  if (adr) {
+    s.numbers["adr_load_steps"] = static_cast<double>(out.relaxation.load_steps);
+    s.numbers["adr_relaxations"] = static_cast<double>(out.relaxation.relaxations);
+    s.numbers["adr_unconverged"] = static_cast<double>(out.relaxation.unconverged);
+    s.numbers["adr_break_cycles"] = static_cast<double>(out.relaxation.break_cycles);
+  }
+  if (dist) {
+    const ParallelSummary& p = out.parallel;
+    s.numbers["mpi_ranks"] = p.ranks;
+    s.numbers["mpi_work_imbalance"] = p.work_imbalance;
+    s.numbers["mpi_time_imbalance"] = p.time_imbalance;
+    s.numbers["mpi_communication_share"] = p.communication_share;
+    s.numbers["mpi_communication_share_max"] = p.communication_share_max;
+    s.numbers["mpi_ghost_points"] = p.ghost_points;
+    s.numbers["mpi_messages_per_step"] = p.messages_per_step;
+    s.numbers["mpi_ghost_bytes_per_step"] = p.ghost_bytes_per_step;
+  }
+  s.texts = {{"stop_reason", to_string(out.reason)}, {"run_options", encode(o)}};
+  return s;
+}
+
 /// Steps the run to its end, writing rows, frames and checkpoints; then finishes the file.
 /// @param last_frame step of the last frame already written, or -1 for a new run
 /// @param writer  the result file; null on the ranks other than 0 under MPI
@@ -530,42 +609,14 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   out.interrupted = interrupted;
   out.relaxation = r.test->relaxation_totals();
   const double loop = seconds_since(t0);
-  {
-    const PhaseTimes& t = sim.phase_times();
-    LoopTimes& l = out.loop_times;
-    l.bonds = t.bond_pass1 + t.bond_pass2 - times_before.bond_pass1 - times_before.bond_pass2;
-    l.energy = t.energy - times_before.energy;
-    l.integration = t.integration - times_before.integration;
-    // The external forces: the platens are the last one (UniaxialTest adds them); with rigid
-    // platens the contact, if any, comes before them; body platens carry the contact.
-    for (std::size_t k = 0; k < t.external.size(); ++k) {
-      const double dt = t.external[k] - times_before.external[k];
-      const bool last = k + 1 == t.external.size();
-      const bool rigid = dynamic_cast<const RigidPlatens*>(r.platens.get()) != nullptr;
-      (last && rigid ? l.platens : l.contact) += dt;
-    }
-    l.output = output_time;
-    l.other = loop - l.bonds - l.energy - l.integration - l.contact - l.platens - l.output;
-  }
+  out.loop_times = loop_times(r, times_before, loop, output_time);
   if (!interrupted && last_frame != static_cast<std::int64_t>(sim.state().step)) write_frame();
   if (!interrupted && writer && r.peak_frame) writer->insert_frame(*r.peak_frame);
 
-  out.points = r.model.points.size();
+  read_run(r, out);
   out.bonds = static_cast<std::size_t>(directed);
-  out.steps = sim.state().step;
-  out.time_step = sim.time_step();
-  out.initial_time_step = sim.initial_time_step();
-  out.time_step_changes = sim.time_step_changes();
-  out.added_mass_fraction = sim.added_mass() / sim.model_mass();
-  out.mass_scaled_points = sim.mass_scaled_points();
-  out.stable_time_step = sim.stable_time_step();
-  out.stable_time_step_bonds = sim.bonds_only_time_step();
   out.loop_wall_time = loop_time_before + loop;
   out.bond_updates_per_second = loop > 0 ? updates / loop : 0;
-  out.setup_wall_time = r.setup_time;
-  out.peak_memory = dist ? dist->max(peak_memory_bytes()) : peak_memory_bytes();
-  out.peak_stress = r.test->state().peak_stress;
-  out.peak_strain = r.test->state().peak_strain;
   out.frames = writer ? writer->frames() : 0;
   if (dist) {
     const detail::RankBalance b = dist->balance(sim, loop, sim.state().step - first_step);
@@ -581,48 +632,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   }
   out.checkpoint = checkpoint;
 
-  Summary s;
-  s.numbers = {{"points", static_cast<double>(out.points)},
-               {"bonds", static_cast<double>(out.bonds)},
-               {"steps", static_cast<double>(out.steps)},
-               {"time_step", out.time_step},
-               {"stable_time_step", out.stable_time_step},
-               {"stable_time_step_bonds", out.stable_time_step_bonds},
-               {"initial_time_step", out.initial_time_step},
-               {"time_step_changes", static_cast<double>(out.time_step_changes)},
-               {"added_mass_fraction", out.added_mass_fraction},
-               {"mass_scaled_points", static_cast<double>(out.mass_scaled_points)},
-               {"loop_wall_time", out.loop_wall_time},
-               {"bond_updates_per_second", out.bond_updates_per_second},
-               {"setup_wall_time", out.setup_wall_time},
-               {"peak_memory", out.peak_memory},
-               {"peak_stress", out.peak_stress},
-               {"peak_strain", out.peak_strain},
-               {"loop_time_bonds", out.loop_times.bonds},
-               {"loop_time_contact", out.loop_times.contact},
-               {"loop_time_platens", out.loop_times.platens},
-               {"loop_time_integration", out.loop_times.integration},
-               {"loop_time_energy", out.loop_times.energy},
-               {"loop_time_output", out.loop_times.output},
-               {"loop_time_other", out.loop_times.other}};
-  if (adr) {
-    s.numbers["adr_load_steps"] = static_cast<double>(out.relaxation.load_steps);
-    s.numbers["adr_relaxations"] = static_cast<double>(out.relaxation.relaxations);
-    s.numbers["adr_unconverged"] = static_cast<double>(out.relaxation.unconverged);
-    s.numbers["adr_break_cycles"] = static_cast<double>(out.relaxation.break_cycles);
-  }
-  if (dist) {
-    const ParallelSummary& p = out.parallel;
-    s.numbers["mpi_ranks"] = p.ranks;
-    s.numbers["mpi_work_imbalance"] = p.work_imbalance;
-    s.numbers["mpi_time_imbalance"] = p.time_imbalance;
-    s.numbers["mpi_communication_share"] = p.communication_share;
-    s.numbers["mpi_communication_share_max"] = p.communication_share_max;
-    s.numbers["mpi_ghost_points"] = p.ghost_points;
-    s.numbers["mpi_messages_per_step"] = p.messages_per_step;
-    s.numbers["mpi_ghost_bytes_per_step"] = p.ghost_bytes_per_step;
-  }
-  s.texts = {{"stop_reason", to_string(out.reason)}, {"run_options", encode(o)}};
+  const Summary s = summary_attributes(out, o, adr, dist != nullptr);
   // Interrupted: the checkpoint is the run's only record; the caller drops the writer, which
   // removes the temporary output.
   if (writer && !interrupted) {

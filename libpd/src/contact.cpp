@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 #include <string>
 
 #include "geom/error.hpp"
+#include "pd/contact_law.hpp"
 #include "parallel.hpp"
 #include "format_number.hpp"
 
@@ -18,6 +18,10 @@ namespace {
 using geom::InputError;
 
 using detail::num;
+
+// The other bodies a point can touch at once: a point near more keeps the first eight its
+// touch candidates (ascending point index) reach.
+constexpr int kMaxBodies = 8;
 
 double dist2(const double* a, const double* b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
@@ -231,11 +235,6 @@ TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, 
   if (!finite_nonneg(opt.stiffness_cap))
     throw InputError("contact: stiffness cap " + num(opt.stiffness_cap) +
                      " must be ≥ 0 (a multiple of the PD bond stiffness; 0 = no cap)");
-  if (opt.stiffness_cap > 0 && opt.distribution != ContactDistribution::direct)
-    throw InputError("contact: the stiffness cap needs the direct distribution");
-  if (opt.step_bound == ContactStepBound::measured && opt.distribution != ContactDistribution::direct)
-    throw InputError("contact: the measured time-step bound needs the direct distribution (the indirect one "
-                     "spreads a contact over many points; use the estimate)");
   if (!finite_nonneg(opt.skin)) throw InputError("contact: skin " + num(opt.skin) + " m must be ≥ 0 (0 = automatic)");
   if (!(horizon > 0) || !std::isfinite(horizon))
     throw InputError("contact: horizon " + num(horizon) + " m must be positive");
@@ -267,8 +266,7 @@ TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, 
   if (!(rc_ > 2 * r_max_))
     throw InputError("contact: contact radius " + num(rc_) + " m must exceed the largest touch distance 2 r_max = " +
                      num(2 * r_max_) + " m (raise the contact radius or its factor)");
-  // DESIGN §3.4 / paper eq. 12: c = 18 s/(π δ⁴).
-  c_ = 18.0 * opt.stiffness / (std::numbers::pi * std::pow(horizon, 4));
+  c_ = contact_law::micromodulus(opt.stiffness, horizon);
   springs_.assign(n_ * kSlots * 4, 0.0);
   for (std::size_t s = 0; s < n_ * kSlots; ++s) springs_[4 * s + 3] = -1;
   force_.assign(3 * n_, 0.0);
@@ -277,9 +275,6 @@ TouchAwareContact::TouchAwareContact(const ContactOptions& opt, double horizon, 
 }
 
 void TouchAwareContact::distribute(std::shared_ptr<ContactExchange> exchange) {
-  if (exchange && opt_.distribution != ContactDistribution::direct)
-    throw InputError("contact: a distributed run needs the direct distribution (the indirect one spreads a "
-                     "contact over points other processes own)");
   if (exchange && exchange->owned().size() != n_)
     throw InputError("contact: the exchange describes " + std::to_string(exchange->owned().size()) +
                      " points, the contact has " + std::to_string(n_));
@@ -394,21 +389,38 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   stats_.neighbourhood_candidates = near_.size();
 }
 
+// A contact's evaluation is the sequence of steps below; each reads what the ones before
+// left in the members (the candidate lists of the last search, contacts_, force_).
 void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& f, const NormalFunction& normals,
                                  double dt, ContactSearch when) {
-  const std::size_t N = p.size();
-  if (N != n_) throw InputError("contact: evaluated with " + std::to_string(N) + " points, built for " + std::to_string(n_));
+  if (p.size() != n_)
+    throw InputError("contact: evaluated with " + std::to_string(p.size()) + " points, built for " +
+                     std::to_string(n_));
   ++stats_.evaluations;
-  const bool never_searched = y_search_.size() != p.y.size();
-  // The repulsion and the `indirect` rows read points beyond the watched ones: no skip there.
-  if (when == ContactSearch::skip && (opt_.repulsion || opt_.distribution != ContactDistribution::direct))
-    when = ContactSearch::automatic;
-  bool search_now =
-      never_searched || when == ContactSearch::now || (when == ContactSearch::automatic && needs_search(p, f));
-  // Every point moved as on its owner: the processes search when the single process would.
-  if (exchange_) search_now = exchange_->any(search_now);
-  if (search_now) search(p, f);
+  if (search_due(p, f, when)) search(p, f);
+  refresh_bonds(f);
+  find_touching(p, f);
+  const double max_overlap = make_contacts(p, normals);
+  const PairCounts counts = pair_terms(p, f, dt);
+  release_springs(p.size(), dt);
+  if (exchange_) trade_contacts();
+  scatter();
+  const std::size_t repulsion = opt_.repulsion ? repel(p, f) : 0;
+  sum_bodies(p);
+  record(counts, repulsion, max_overlap);
+}
 
+bool TouchAwareContact::search_due(const ContactPoints& p, const ContactFamilies& f, ContactSearch when) {
+  const bool never_searched = y_search_.size() != p.y.size();
+  // The repulsion reads points beyond the watched ones: no skip there.
+  if (when == ContactSearch::skip && opt_.repulsion) when = ContactSearch::automatic;
+  bool due = never_searched || when == ContactSearch::now || (when == ContactSearch::automatic && needs_search(p, f));
+  // Every point moved as on its owner: the processes search when the single process would.
+  if (exchange_) due = exchange_->any(due);
+  return due;
+}
+
+void TouchAwareContact::refresh_bonds(const ContactFamilies& f) {
   // Bonds only break: re-check the cached "bonded" flags of the points that lost bonds.
 #pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
   for (std::size_t a = 0; a < active_.size(); ++a) {
@@ -425,21 +437,21 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
     }
     fam_count_[a] = keep;
   }
+}
 
+void TouchAwareContact::find_touching(const ContactPoints& p, const ContactFamilies& f) {
   // Direct contact points (eq. 11): per point i and other body B, the nearest capable point
   // j* not bonded to i; in touch when d = |y_i − y_j*| < R = r_i + r_j*. Ties go to the
   // lower index (lists ascend). The overlap is measured between the points (not along the
   // normal): a gap along n would jump where curved surfaces tilt against each other
   // (docs/contact.md).
-  constexpr int kMaxBodies = 8;
-  using Found = Candidate;
   found_.resize(active_.size() * kMaxBodies);
   nfound_.assign(active_.size(), 0);
 #pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
   for (std::size_t a = 0; a < active_.size(); ++a) {
     const std::uint32_t i = active_[a];
     if (!capable(p, f, i)) continue;
-    Found* best = &found_[a * kMaxBodies];
+    Candidate* best = &found_[a * kMaxBodies];
     int nb = 0;
     for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e) {
       const std::uint32_t j = touch_[e];
@@ -460,46 +472,46 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
       if (best[s].d2 < R * R && best[s].d2 > 0) best[keep++] = best[s];
     }
     // Bodies in ascending order: the contacts of a point in a fixed order.
-    std::sort(best, best + keep, [](const Found& x, const Found& y) { return x.body < y.body; });
+    std::sort(best, best + keep, [](const Candidate& x, const Candidate& y) { return x.body < y.body; });
     nfound_[a] = static_cast<std::uint8_t>(keep);
   }
-  std::vector<std::uint32_t> cand_points;  // direct contact points, ascending
-  std::vector<std::uint32_t> cand_active;
+}
+
+double TouchAwareContact::make_contacts(const ContactPoints& p, const NormalFunction& normals) {
+  std::vector<std::uint32_t> cand_active;  // the direct contact points' index in active_
+  cpoints_.clear();
   for (std::size_t a = 0; a < active_.size(); ++a)
-    if (nfound_[a]) cand_points.push_back(active_[a]), cand_active.push_back(static_cast<std::uint32_t>(a));
-  std::vector<double> n_buf(3 * cand_points.size(), 0.0);
+    if (nfound_[a]) cpoints_.push_back(active_[a]), cand_active.push_back(static_cast<std::uint32_t>(a));
+  std::vector<double> n_buf(3 * cpoints_.size(), 0.0);
   // Only the surface_normal direction needs the normals (their cost is ~20 % of the contact).
-  if (!cand_points.empty() && normals && opt_.direction == ContactDirection::surface_normal) {
-    std::vector<std::uint64_t> nb_offset(cand_points.size() + 1, 0);
+  if (!cpoints_.empty() && normals && opt_.direction == ContactDirection::surface_normal) {
+    std::vector<std::uint64_t> nb_offset(cpoints_.size() + 1, 0);
     std::vector<std::uint32_t> nb;
-    for (std::size_t u = 0; u < cand_points.size(); ++u) {
+    for (std::size_t u = 0; u < cpoints_.size(); ++u) {
       const std::size_t a = cand_active[u];
       nb.insert(nb.end(), fam_.begin() + static_cast<std::ptrdiff_t>(fam_offset_[a]),
                 fam_.begin() + static_cast<std::ptrdiff_t>(fam_offset_[a] + fam_count_[a]));
       nb_offset[u + 1] = nb.size();
     }
-    normals(NormalRequest{cand_points, nb_offset, nb}, n_buf);
+    normals(NormalRequest{cpoints_, nb_offset, nb}, n_buf);
   }
-  // The contacts, ascending in (point, body); the distinct points with their first contact.
+  // The contacts, ascending in (point, body), and where each point's first one is.
   contacts_.clear();
-  std::vector<std::uint32_t> upoints;  // distinct contact points, ascending
-  std::vector<std::uint32_t> ufirst;   // their first contact
+  cfirst_.clear();
   double max_overlap = 0;
-  for (std::size_t u = 0; u < cand_points.size(); ++u) {
-    const std::uint32_t i = cand_points[u];
+  for (std::size_t u = 0; u < cpoints_.size(); ++u) {
+    const std::uint32_t i = cpoints_[u];
     const std::size_t a = cand_active[u];
     const double* n = &n_buf[3 * u];
     const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    upoints.push_back(i);
-    ufirst.push_back(static_cast<std::uint32_t>(contacts_.size()));
+    cfirst_.push_back(static_cast<std::uint32_t>(contacts_.size()));
     for (int s = 0; s < nfound_[a]; ++s) {
-      const Found& b = found_[a * kMaxBodies + s];
+      const Candidate& b = found_[a * kMaxBodies + s];
       Contact c;
       c.point = i;
       c.partner = b.partner;
       c.body = b.body;
       c.active = static_cast<std::uint32_t>(a);
-      c.unique = static_cast<std::uint32_t>(upoints.size() - 1);
       c.d = std::sqrt(b.d2);
       c.R = p.radius[i] + p.radius[b.partner];
       // The force's direction: the line from i to j* (centre_line), or the outward normal of A
@@ -510,355 +522,280 @@ void TouchAwareContact::evaluate(const ContactPoints& p, const ContactFamilies& 
       contacts_.push_back(c);
     }
   }
-  ufirst.push_back(static_cast<std::uint32_t>(contacts_.size()));
-  // `indirect` buffers: S for k = i and every intact entry of row i; L bounded by i's
-  // candidates.
-  std::uint64_t s_total = 0, l_total = 0;
-  if (opt_.distribution == ContactDistribution::indirect)
-    for (Contact& c : contacts_) {
-      c.s_off = s_total;
-      s_total += 1 + f.intact_count[c.point];
-      c.l_off = l_total;
-      l_total += near_offset_[c.active + 1] - near_offset_[c.active];
-    }
-  std::vector<double> s_buf(s_total), l_q(l_total);
-  std::vector<std::uint32_t> l_point(l_total);
+  cfirst_.push_back(static_cast<std::uint32_t>(contacts_.size()));
+  return max_overlap;
+}
 
-  // Pass 1, one task per direct contact point (its friction slots are its own).
-  const double half_c = 0.5 * c_;
-  const double rc2 = rc_ * rc_;
-  const double zeta = opt_.damping_ratio;
-  std::uint64_t pair_terms = 0, pair_checks = 0;
+// Scratch of one thread in pair_terms: L_i of the contact at hand, and its k within 2 r_c.
+struct TouchAwareContact::PairScratch {
+  std::vector<double> lx, ly, lz, lv;
+  std::vector<std::uint32_t> lj;
+  std::vector<double> kx, ky, kz, kv;
+  std::vector<std::uint32_t> kk;
+};
+
+TouchAwareContact::PairCounts TouchAwareContact::pair_terms(const ContactPoints& p, const ContactFamilies& f,
+                                                            double dt) {
+  // One task per direct contact point: its friction slots are its own.
+  std::uint64_t terms = 0, checks = 0;
   std::size_t exhausted = 0;
-  const std::size_t U = upoints.size();
+  const std::size_t U = cpoints_.size();
 #pragma omp parallel if (U >= 64)
   {
-  std::vector<double> lx, ly, lz, lv, lq;  // L_i of the contact at hand
-  std::vector<std::uint32_t> lj;
-  std::vector<double> kx, ky, kz, kv;      // its k within 2 r_c (`direct`)
-  std::vector<std::uint32_t> kk;
-#pragma omp for schedule(dynamic, 4) reduction(+ : pair_terms, pair_checks, exhausted)
-  for (std::size_t u = 0; u < U; ++u) {
-    const std::uint32_t i = upoints[u];
-    const int A = p.body[i];
-    const double* yi = &p.y[3 * i];
-    bool slot_used[kSlots] = {};
-    for (std::uint32_t ci = ufirst[u]; ci < ufirst[u + 1]; ++ci) {
-      Contact& c = contacts_[ci];
-      // L_i: points of B within r_c of i.
-      lx.clear(), ly.clear(), lz.clear(), lv.clear(), lj.clear();
-      for (std::uint64_t e = near_offset_[c.active]; e < near_offset_[c.active + 1]; ++e) {
-        const std::uint32_t j = near_[e];
-        if (p.body[j] != c.body || dist2(yi, &p.y[3 * j]) >= rc2) continue;
-        lx.push_back(p.y[3 * j]), ly.push_back(p.y[3 * j + 1]), lz.push_back(p.y[3 * j + 2]);
-        lv.push_back(p.volume[j]), lj.push_back(j);
+    PairScratch scratch;
+#pragma omp for schedule(dynamic, 4) reduction(+ : terms, checks, exhausted)
+    for (std::size_t u = 0; u < U; ++u) {
+      const std::uint32_t i = cpoints_[u];
+      bool slot_used[kSlots] = {};
+      for (std::uint32_t ci = cfirst_[u]; ci < cfirst_[u + 1]; ++ci) {
+        Contact& c = contacts_[ci];
+        const double S = contact_sum(p, f, c, scratch, terms, checks);
+        c.G[0] = c.G[1] = c.G[2] = 0;
+        c.normal_force = 0;
+        if (S > 0) apply_law(p, c, S, dt, slot_used, exhausted);
       }
-      const std::size_t nl = lj.size();
-      if (opt_.distribution == ContactDistribution::indirect) lq.assign(nl, 0.0);
-      const bool check_bonds = bondable(A, c.body);
-      // Terms (k, j), k ∈ {i} ∪ H_i, j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13):
-      // S_ik = Σ_j V_j/|y_k − y_j|, Q_ij = Σ_k V_k/|y_k − y_j|.
-      double S_tot = 0, vA[3] = {0, 0, 0}, mA = 0;
-      // `direct` needs only the sum S = Σ_k V_k S_ik, over the family cached by the search;
-      // `indirect` every S_ik by row position (and Q_ij), over the whole row.
-      const bool track = opt_.distribution == ContactDistribution::indirect;
-      if (!track) {
-        // k ∈ {i} ∪ H_i within 2 r_c of i (no j lies within r_c of both i and a farther k),
-        // gathered once; then S = Σ_j V_j Σ_k V_k/|y_k − y_j|, the k sum vectorised.
-        kx.clear(), ky.clear(), kz.clear(), kv.clear(), kk.clear();
-        const std::uint32_t* fam = &fam_[fam_offset_[c.active]];
-        for (std::uint32_t t = 0; t <= fam_count_[c.active]; ++t) {
-          const std::uint32_t k = t == 0 ? i : fam[t - 1];
-          if (t > 0 && !(dist2(&p.y[3 * k], yi) < 4 * rc2)) continue;
-          kx.push_back(p.y[3 * k]), ky.push_back(p.y[3 * k + 1]), kz.push_back(p.y[3 * k + 2]);
-          kv.push_back(p.volume[k]), kk.push_back(k);
-        }
-        const std::size_t nk = kk.size();
-        for (std::size_t l = 0; l < nl; ++l) {
-          const double jx = lx[l], jy = ly[l], jz = lz[l];
-          double Q = 0;
-          std::uint64_t terms = 0;
-          if (check_bonds) {
-            for (std::size_t q = 0; q < nk; ++q) {
-              const double dx = kx[q] - jx, dy = ky[q] - jy, dz = kz[q] - jz;
-              const double d2 = dx * dx + dy * dy + dz * dz;
-              if (d2 >= rc2 || intact_bond(f, kk[q], lj[l])) continue;
-              Q += kv[q] / std::sqrt(d2);
-              ++terms;
-            }
-          } else {
-#pragma omp simd reduction(+ : Q, terms)
-            for (std::size_t q = 0; q < nk; ++q) {
-              const double dx = kx[q] - jx, dy = ky[q] - jy, dz = kz[q] - jz;
-              const double d2 = dx * dx + dy * dy + dz * dz;
-              const bool in = d2 < rc2;
-              Q += in ? kv[q] / std::sqrt(d2) : 0.0;
-              terms += in ? 1 : 0;
-            }
+      // Springs of bodies i no longer touches go.
+      if (dt > 0)
+        for (int s = 0; s < kSlots; ++s)
+          if (!slot_used[s]) {
+            double* sp = &springs_[(static_cast<std::size_t>(i) * kSlots + s) * 4];
+            sp[0] = sp[1] = sp[2] = 0;
+            sp[3] = -1;
           }
-          S_tot += lv[l] * Q;
-          pair_terms += terms;
-          pair_checks += nk;
-        }
-      }
-      const std::uint32_t* row = f.neighbor.data() + f.offset[i];
-      const std::uint32_t nrow = track ? f.intact_count[i] : 0;
-      for (std::uint32_t t = 0; track && t <= nrow; ++t) {
-        const std::uint32_t k = t == 0 ? i : row[t - 1];
-        double S = 0;
-        // No j lies within r_c of both i and a k farther than 2 r_c from i.
-        if ((t == 0 || p.body[k] == A) && dist2(&p.y[3 * k], yi) < 4 * rc2) {
-          const double kx0 = p.y[3 * k], ky0 = p.y[3 * k + 1], kz0 = p.y[3 * k + 2], Vk = p.volume[k];
-          std::uint64_t terms = 0;
-          if (check_bonds) {
-            for (std::size_t l = 0; l < nl; ++l) {
-              const double dx = lx[l] - kx0, dy = ly[l] - ky0, dz = lz[l] - kz0;
-              const double d2 = dx * dx + dy * dy + dz * dz;
-              if (d2 >= rc2 || intact_bond(f, k, lj[l])) continue;
-              const double w = 1.0 / std::sqrt(d2);
-              S += lv[l] * w;
-              lq[l] += Vk * w;
-              ++terms;
-            }
-          } else {
-#pragma omp simd reduction(+ : S, terms)
-            for (std::size_t l = 0; l < nl; ++l) {
-              const double dx = lx[l] - kx0, dy = ly[l] - ky0, dz = lz[l] - kz0;
-              const double d2 = dx * dx + dy * dy + dz * dz;
-              const bool in = d2 < rc2;
-              const double w = in ? 1.0 / std::sqrt(d2) : 0.0;
-              S += lv[l] * w;
-              lq[l] += Vk * w;
-              terms += in ? 1 : 0;
-            }
-          }
-          pair_terms += terms;
-          pair_checks += nl;
-          const double VS = Vk * S;
-          S_tot += VS;
-          for (int q = 0; q < 3; ++q) vA[q] += VS * p.v[3 * k + q];
-          mA += VS * VS / (p.density[k] * Vk);
-        }
-        s_buf[c.s_off + t] = S;
-      }
-      double vB[3] = {0, 0, 0}, mB = 0;
-      c.l_count = 0;
-      for (std::size_t l = 0; l < nl && track; ++l) {
-        if (lq[l] == 0) continue;
-        const std::uint32_t j = lj[l];
-        const double VQ = p.volume[j] * lq[l];
-        for (int q = 0; q < 3; ++q) vB[q] += VQ * p.v[3 * j + q];
-        mB += VQ * VQ / (p.density[j] * p.volume[j]);
-        l_point[c.l_off + c.l_count] = j;
-        l_q[c.l_off + c.l_count] = lq[l];
-        ++c.l_count;
-      }
-      c.G[0] = c.G[1] = c.G[2] = 0;
-      c.normal_force = 0;
-      if (!(S_tot > 0)) continue;
-
-      const bool direct = opt_.distribution == ContactDistribution::direct;
-      if (direct) {
-        // The direct pair carries the contact: its relative velocity and reduced mass.
-        const std::uint32_t j = c.partner;
-        for (int q = 0; q < 3; ++q) vA[q] = S_tot * (p.v[3 * i + q] - p.v[3 * j + q]), vB[q] = 0;
-        const double mi = p.density[i] * p.volume[i], mj = p.density[j] * p.volume[j];
-        mA = S_tot * S_tot * (1.0 / mi + 1.0 / mj);
-        mB = 0;
-      }
-      // The contact as a whole, along the normal n of i (outward of A).
-      const double* n = c.n;
-      const double delta = (c.R - c.d) / c.d;   // eq. 11, d along the normal
-      // The stiffness cap scales c by the smaller factor of the pair (cap_stiffness).
-      const double half_c_ij = factor_.empty() ? half_c : half_c * std::min(factor_[i], factor_[c.partner]);
-      const double Fn = half_c_ij * delta * S_tot;  // Σ_kj F_kj
-      const double kn = half_c_ij * S_tot * c.R / (c.d * c.d);  // dFn/d(overlap)
-      c.kn = kn;
-      // Relative velocity of A w.r.t. B and effective mass of the contact mode, both with the
-      // terms' weights w_k = V_k S_ik/S, w_j = V_j Q_ij/S: v̄ = Σ w_k v_k − Σ w_j v_j,
-      // 1/m* = Σ w_k²/m_k + Σ w_j²/m_j.
-      double vr[3];
-      for (int q = 0; q < 3; ++q) vr[q] = (vA[q] - vB[q]) / S_tot;
-      const double m_eff = S_tot * S_tot / (mA + mB);
-      const double vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];  // > 0: approaching
-      // Damping (eq. 14): dashpot 2ζ sqrt(m* k_n) on the normal relative speed; no pull.
-      const double N_total = std::max(0.0, Fn + 2.0 * zeta * std::sqrt(m_eff * kn) * vn);
-      // Friction (eq. 15): stick spring of stiffness k_n on the tangential slip v̄_t dt,
-      // capped by Coulomb's μ N (stick–slip). A slot holds the spring of the contact of i
-      // with one body; dt = 0 applies the stored spring unchanged (exact restarts).
-      double t[3] = {0, 0, 0};
-      const double mu_c = mu(A, c.body);
-      if (mu_c > 0) {
-        double* slot = nullptr;
-        int free_slot = -1;
-        for (int s = 0; s < kSlots; ++s) {
-          double* sp = &springs_[(static_cast<std::size_t>(i) * kSlots + s) * 4];
-          if (sp[3] == c.body) {
-            slot = sp;
-            slot_used[s] = true;
-            break;
-          }
-          if (sp[3] < 0 && !slot_used[s] && free_slot < 0) free_slot = s;
-        }
-        if (!slot && dt > 0 && free_slot >= 0) {
-          slot = &springs_[(static_cast<std::size_t>(i) * kSlots + free_slot) * 4];
-          slot[0] = slot[1] = slot[2] = 0;
-          slot[3] = c.body;
-          slot_used[free_slot] = true;
-        }
-        if (slot) {
-          for (int q = 0; q < 3; ++q) t[q] = slot[q];
-        } else {
-          ++exhausted;
-        }
-        if (dt > 0) {
-          // Rotate the spring into the current tangent plane (keep its length), add the slip.
-          const double tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
-          const double len0 = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-          for (int q = 0; q < 3; ++q) t[q] -= tn * n[q];
-          const double len1 = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-          if (len1 > 0)
-            for (double& q : t) q *= len0 / len1;
-          for (int q = 0; q < 3; ++q) t[q] -= kn * (vr[q] - vn * n[q]) * dt;
-          const double cap = mu_c * N_total;
-          const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-          if (len > cap) {
-            const double scale = len > 0 ? cap / len : 0.0;
-            for (double& q : t) q *= scale;
-          }
-          if (slot)
-            for (int q = 0; q < 3; ++q) slot[q] = t[q];
-        }
-      }
-      // Force on A: −N n + t; `indirect`: shared by the terms in proportion to V_k S_ik (and
-      // −V_j Q_ij); `direct`: on i (and −it on j*), G then holds the force itself.
-      for (int q = 0; q < 3; ++q) c.G[q] = (-N_total * n[q] + t[q]) / (direct ? 1.0 : S_tot);
-      c.normal_force = N_total;
     }
-    // Springs of bodies i no longer touches go.
-    if (dt > 0)
-      for (int s = 0; s < kSlots; ++s)
-        if (!slot_used[s]) {
-          double* sp = &springs_[(static_cast<std::size_t>(i) * kSlots + s) * 4];
-          sp[0] = sp[1] = sp[2] = 0;
-          sp[3] = -1;
-        }
   }
-  }  // omp parallel
-  // Springs of points that touch nothing now go (upoints ascends: merge). Only the points of
+  return {terms, checks, exhausted};
+}
+
+double TouchAwareContact::contact_sum(const ContactPoints& p, const ContactFamilies& f, const Contact& c,
+                                      PairScratch& s, std::uint64_t& terms, std::uint64_t& checks) const {
+  const std::uint32_t i = c.point;
+  const double* yi = &p.y[3 * i];
+  const double rc2 = rc_ * rc_;
+  // L_i: points of B within r_c of i.
+  s.lx.clear(), s.ly.clear(), s.lz.clear(), s.lv.clear(), s.lj.clear();
+  for (std::uint64_t e = near_offset_[c.active]; e < near_offset_[c.active + 1]; ++e) {
+    const std::uint32_t j = near_[e];
+    if (p.body[j] != c.body || dist2(yi, &p.y[3 * j]) >= rc2) continue;
+    s.lx.push_back(p.y[3 * j]), s.ly.push_back(p.y[3 * j + 1]), s.lz.push_back(p.y[3 * j + 2]);
+    s.lv.push_back(p.volume[j]), s.lj.push_back(j);
+  }
+  // k ∈ {i} ∪ H_i within 2 r_c of i (no j lies within r_c of both i and a farther k), from
+  // the family cached by the search.
+  s.kx.clear(), s.ky.clear(), s.kz.clear(), s.kv.clear(), s.kk.clear();
+  const std::uint32_t* fam = &fam_[fam_offset_[c.active]];
+  for (std::uint32_t t = 0; t <= fam_count_[c.active]; ++t) {
+    const std::uint32_t k = t == 0 ? i : fam[t - 1];
+    if (t > 0 && !(dist2(&p.y[3 * k], yi) < 4 * rc2)) continue;
+    s.kx.push_back(p.y[3 * k]), s.ky.push_back(p.y[3 * k + 1]), s.kz.push_back(p.y[3 * k + 2]);
+    s.kv.push_back(p.volume[k]), s.kk.push_back(k);
+  }
+  // The terms (k, j), j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13): S = Σ_j V_j Σ_k V_k/|y_k − y_j|,
+  // the k sum vectorised where no pair of the two bodies can be bonded.
+  const bool check_bonds = bondable(p.body[i], c.body);
+  const std::size_t nl = s.lj.size(), nk = s.kk.size();
+  double S = 0;
+  for (std::size_t l = 0; l < nl; ++l) {
+    const double jx = s.lx[l], jy = s.ly[l], jz = s.lz[l];
+    double Q = 0;
+    std::uint64_t in_reach = 0;
+    if (check_bonds) {
+      for (std::size_t q = 0; q < nk; ++q) {
+        const double dx = s.kx[q] - jx, dy = s.ky[q] - jy, dz = s.kz[q] - jz;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 >= rc2 || intact_bond(f, s.kk[q], s.lj[l])) continue;
+        Q += s.kv[q] / std::sqrt(d2);
+        ++in_reach;
+      }
+    } else {
+      const double* kx = s.kx.data();
+      const double* ky = s.ky.data();
+      const double* kz = s.kz.data();
+      const double* kv = s.kv.data();
+#pragma omp simd reduction(+ : Q, in_reach)
+      for (std::size_t q = 0; q < nk; ++q) {
+        const double dx = kx[q] - jx, dy = ky[q] - jy, dz = kz[q] - jz;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const bool in = d2 < rc2;
+        Q += in ? kv[q] / std::sqrt(d2) : 0.0;
+        in_reach += in ? 1 : 0;
+      }
+    }
+    S += s.lv[l] * Q;
+    terms += in_reach;
+    checks += nk;
+  }
+  return S;
+}
+
+void TouchAwareContact::apply_law(const ContactPoints& p, Contact& c, double S, double dt, bool* slot_used,
+                                  std::size_t& exhausted) {
+  const std::uint32_t i = c.point, j = c.partner;
+  // The contact's total force acts on the direct pair (i, j*) (docs/contact.md §2), with the
+  // pair's relative velocity and reduced mass, written as the terms' weighted means
+  // v̄ = (S Δv)/S and m* = S²/(S² (1/m_i + 1/m_j)): not Δv and m_i m_j/(m_i + m_j) to the last
+  // bit, and the results on record were made with these.
+  double vr[3];
+  for (int q = 0; q < 3; ++q) vr[q] = S * (p.v[3 * i + q] - p.v[3 * j + q]) / S;
+  const double mi = p.density[i] * p.volume[i], mj = p.density[j] * p.volume[j];
+  const double m_eff = S * S / (S * S * (1.0 / mi + 1.0 / mj));
+  // Along the normal n of i (outward of A); the stiffness cap scales c by the smaller factor
+  // of the pair (cap_stiffness).
+  const double* n = c.n;
+  const double half_c = factor_.empty() ? 0.5 * c_ : 0.5 * c_ * std::min(factor_[i], factor_[j]);
+  const double delta = contact_law::overlap_ratio(c.R, c.d);
+  const double Fn = contact_law::normal_force(half_c, delta, S);
+  c.kn = contact_law::normal_stiffness(half_c, S, c.R, c.d);
+  const double vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];  // > 0: approaching
+  const double N = contact_law::damped_normal_force(Fn, opt_.damping_ratio, m_eff * c.kn, vn);
+  // Friction: the stick spring of the contact of i with B (its slot), stretched by the slip;
+  // dt = 0 applies the stored spring unchanged (exact restarts).
+  double t[3] = {0, 0, 0};
+  const double mu_c = mu(p.body[i], c.body);
+  if (mu_c > 0) {
+    double* slot = friction_slot(i, c.body, dt, slot_used);
+    if (slot) {
+      for (int q = 0; q < 3; ++q) t[q] = slot[q];
+    } else {
+      ++exhausted;
+    }
+    if (dt > 0) {
+      contact_law::stick_slip(t, n, vr, vn, c.kn, dt, mu_c * N);
+      if (slot)
+        for (int q = 0; q < 3; ++q) slot[q] = t[q];
+    }
+  }
+  // Force on i: −N n + t (−it on j*).
+  for (int q = 0; q < 3; ++q) c.G[q] = -N * n[q] + t[q];
+  c.normal_force = N;
+}
+
+double* TouchAwareContact::friction_slot(std::uint32_t i, int body, double dt, bool* slot_used) {
+  // A slot holds the spring of the contact of i with one body; a new contact takes a free
+  // slot only when time advances (dt > 0), so a re-evaluation leaves the history as it was.
+  int free_slot = -1;
+  for (int s = 0; s < kSlots; ++s) {
+    double* sp = &springs_[(static_cast<std::size_t>(i) * kSlots + s) * 4];
+    if (sp[3] == body) {
+      slot_used[s] = true;
+      return sp;
+    }
+    if (sp[3] < 0 && !slot_used[s] && free_slot < 0) free_slot = s;
+  }
+  if (!(dt > 0) || free_slot < 0) return nullptr;
+  double* slot = &springs_[(static_cast<std::size_t>(i) * kSlots + free_slot) * 4];
+  slot[0] = slot[1] = slot[2] = 0;
+  slot[3] = body;
+  slot_used[free_slot] = true;
+  return slot;
+}
+
+void TouchAwareContact::release_springs(std::size_t N, double dt) {
+  // Springs of points that touch nothing now go (cpoints_ ascends: merge). Only the points of
   // the last such clean-up's contacts can hold one (slots are taken only at dt > 0), unless
   // history() handed the springs out since: then all points are looked at.
-  if (dt > 0) {
-    auto clear = [&](std::size_t i) {
-      for (int s = 0; s < kSlots; ++s) {
-        double* sp = &springs_[(i * kSlots + s) * 4];
-        if (sp[3] >= 0) sp[0] = sp[1] = sp[2] = 0, sp[3] = -1;
-      }
-    };
-    std::size_t u = 0;
-    const std::size_t M = sprung_valid_ ? sprung_.size() : N;
-    for (std::size_t m = 0; m < M; ++m) {
-      const std::size_t i = sprung_valid_ ? sprung_[m] : m;
-      while (u < U && upoints[u] < i) ++u;
-      if (u < U && upoints[u] == i) continue;
-      clear(i);
+  if (!(dt > 0)) return;
+  auto clear = [&](std::size_t i) {
+    for (int s = 0; s < kSlots; ++s) {
+      double* sp = &springs_[(i * kSlots + s) * 4];
+      if (sp[3] >= 0) sp[0] = sp[1] = sp[2] = 0, sp[3] = -1;
     }
-    sprung_.assign(upoints.begin(), upoints.end());
-    sprung_valid_ = true;
+  };
+  const std::size_t U = cpoints_.size();
+  std::size_t u = 0;
+  const std::size_t M = sprung_valid_ ? sprung_.size() : N;
+  for (std::size_t m = 0; m < M; ++m) {
+    const std::size_t i = sprung_valid_ ? sprung_[m] : m;
+    while (u < U && cpoints_[u] < i) ++u;
+    if (u < U && cpoints_[u] == i) continue;
+    clear(i);
   }
+  sprung_.assign(cpoints_.begin(), cpoints_.end());
+  sprung_valid_ = true;
+}
 
-  if (exchange_) trade_contacts();
+void TouchAwareContact::load(std::uint32_t k, double s, const double* G) {
+  for (int q = 0; q < 3; ++q) force_[3 * k + q] += s * G[q];
+  if (!loaded_mark_[k]) loaded_mark_[k] = 1, loaded_.push_back(k);
+}
 
-  // Forces: every term once on each side, in contact order (serial: the same sums for any
-  // thread count).
+void TouchAwareContact::scatter() {
+  // Every contact once on each side, in contact order (serial: the same sums for any thread
+  // count).
   for (std::uint32_t k : loaded_) {
     force_[3 * k] = force_[3 * k + 1] = force_[3 * k + 2] = 0;
     loaded_mark_[k] = 0;
   }
   loaded_.clear();
-  auto add = [&](std::uint32_t k, double s, const double* G) {
-    for (int q = 0; q < 3; ++q) force_[3 * k + q] += s * G[q];
-    if (!loaded_mark_[k]) loaded_mark_[k] = 1, loaded_.push_back(k);
-  };
   for (const Contact& c : contacts_) {
     if (c.normal_force == 0 && c.G[0] == 0 && c.G[1] == 0 && c.G[2] == 0) continue;
-    const std::uint32_t i = c.point;
-    if (opt_.distribution == ContactDistribution::direct) {
-      add(i, 1.0, c.G);
-      add(c.partner, -1.0, c.G);
-      continue;
-    }
-    const int A = p.body[i];
-    if (s_buf[c.s_off] != 0) add(i, p.volume[i] * s_buf[c.s_off], c.G);
-    for (std::uint32_t t = 0; t < f.intact_count[i]; ++t) {
-      const double S = s_buf[c.s_off + 1 + t];
-      const std::uint32_t k = f.neighbor[f.offset[i] + t];
-      if (S != 0 && p.body[k] == A) add(k, p.volume[k] * S, c.G);
-    }
-    for (std::uint32_t l = 0; l < c.l_count; ++l) {
-      const std::uint32_t j = l_point[c.l_off + l];
-      add(j, -p.volume[j] * l_q[c.l_off + l], c.G);
-    }
+    load(c.point, 1.0, c.G);
+    load(c.partner, -1.0, c.G);
   }
+}
 
-  // Repulsion across broken bonds of one body: F = c_b V_i V_j (d_r − d)/|ξ| along the pair
-  // when d < d_r = min(r_i + r_j, |ξ|), c_b = 18K/(πδ⁴) (the bond's own stiffness, which the
-  // stable step already holds), with a dashpot of ratio ζ. Each point gathers over its own
-  // row; the pair's two forces are exact negatives.
-  std::size_t repulsion = 0;
-  if (opt_.repulsion) {
-    std::vector<std::uint32_t> broken;
-    for (std::size_t i = 0; i < N; ++i)
-      if (f.intact_count[i] < f.offset[i + 1] - f.offset[i]) broken.push_back(static_cast<std::uint32_t>(i));
-    std::vector<double> rep(3 * broken.size(), 0.0);
-    const double cb_per_K = 18.0 / (std::numbers::pi * std::pow(horizon_, 4));
-#pragma omp parallel for schedule(static) reduction(+ : repulsion) if (broken.size() >= 1024)
-    for (std::size_t b = 0; b < broken.size(); ++b) {
-      const std::uint32_t i = broken[b];
-      for (std::uint64_t e = f.offset[i] + f.intact_count[i]; e < f.offset[i + 1]; ++e) {
-        const std::uint32_t j = f.neighbor[e];
-        if (p.body[j] != p.body[i]) continue;
-        const double xi = std::sqrt(dist2(&p.x[3 * i], &p.x[3 * j]));
-        const double dr = std::min(p.radius[i] + p.radius[j], xi);
-        const double d2 = dist2(&p.y[3 * i], &p.y[3 * j]);
-        if (!(d2 < dr * dr) || !(d2 > 0)) continue;
-        const double d = std::sqrt(d2);
-        double e_ij[3], vn = 0;
-        for (int q = 0; q < 3; ++q) {
-          e_ij[q] = (p.y[3 * i + q] - p.y[3 * j + q]) / d;  // from j to i
-          vn += (p.v[3 * i + q] - p.v[3 * j + q]) * e_ij[q];   // < 0: approaching
-        }
-        // Products grouped so that the rows of i and j compute the same bits.
-        const double k = cb_per_K * p.bulk_modulus[i] * (p.volume[i] * p.volume[j]) / xi;
-        const double mi = p.density[i] * p.volume[i], mj = p.density[j] * p.volume[j];
-        const double F = std::max(0.0, k * (dr - d) - 2.0 * zeta * std::sqrt(k * mi * mj / (mi + mj)) * vn);
-        for (int q = 0; q < 3; ++q) rep[3 * b + q] += F * e_ij[q];
-        ++repulsion;
+std::size_t TouchAwareContact::repel(const ContactPoints& p, const ContactFamilies& f) {
+  // Repulsion across broken bonds of one body (pd/contact_law.hpp): F = k (d_r − d) along the
+  // pair when d < d_r, with a dashpot of ratio ζ. Each point gathers over its own row; the
+  // pair's two forces are exact negatives.
+  const std::size_t N = p.size();
+  std::vector<std::uint32_t> broken;
+  for (std::size_t i = 0; i < N; ++i)
+    if (f.intact_count[i] < f.offset[i + 1] - f.offset[i]) broken.push_back(static_cast<std::uint32_t>(i));
+  std::vector<double> rep(3 * broken.size(), 0.0);
+  const double c_per_K = contact_law::micromodulus(1.0, horizon_);
+  const double zeta = opt_.damping_ratio;
+  std::size_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs) if (broken.size() >= 1024)
+  for (std::size_t b = 0; b < broken.size(); ++b) {
+    const std::uint32_t i = broken[b];
+    for (std::uint64_t e = f.offset[i] + f.intact_count[i]; e < f.offset[i + 1]; ++e) {
+      const std::uint32_t j = f.neighbor[e];
+      if (p.body[j] != p.body[i]) continue;
+      const double xi = std::sqrt(dist2(&p.x[3 * i], &p.x[3 * j]));
+      const double dr = contact_law::repulsion_distance(p.radius[i] + p.radius[j], xi);
+      const double d2 = dist2(&p.y[3 * i], &p.y[3 * j]);
+      if (!(d2 < dr * dr) || !(d2 > 0)) continue;
+      const double d = std::sqrt(d2);
+      double e_ij[3], vn = 0;
+      for (int q = 0; q < 3; ++q) {
+        e_ij[q] = (p.y[3 * i + q] - p.y[3 * j + q]) / d;  // from j to i
+        vn += (p.v[3 * i + q] - p.v[3 * j + q]) * e_ij[q];   // < 0: approaching
       }
-    }
-    for (std::size_t b = 0; b < broken.size(); ++b) {
-      if (rep[3 * b] == 0 && rep[3 * b + 1] == 0 && rep[3 * b + 2] == 0) continue;
-      add(broken[b], 1.0, &rep[3 * b]);
+      const double k = contact_law::repulsion_stiffness(c_per_K, p.bulk_modulus[i], p.volume[i], p.volume[j], xi);
+      const double mi = p.density[i] * p.volume[i], mj = p.density[j] * p.volume[j];
+      const double F = contact_law::damped_normal_force(k * (dr - d), zeta, k * mi * mj / (mi + mj), -vn);
+      for (int q = 0; q < 3; ++q) rep[3 * b + q] += F * e_ij[q];
+      ++pairs;
     }
   }
+  for (std::size_t b = 0; b < broken.size(); ++b) {
+    if (rep[3 * b] == 0 && rep[3 * b + 1] == 0 && rep[3 * b + 2] == 0) continue;
+    load(broken[b], 1.0, &rep[3 * b]);
+  }
+  return pairs;
+}
 
+void TouchAwareContact::sum_bodies(const ContactPoints& p) {
   // Loaded points ascending, body sums in that order.
   std::sort(loaded_.begin(), loaded_.end());
   std::fill(body_force_.begin(), body_force_.end(), 0.0);
   for (std::uint32_t k : loaded_)
     for (int q = 0; q < 3; ++q) body_force_[3 * p.body[k] + q] += force_[3 * k + q];
+}
 
+void TouchAwareContact::record(const PairCounts& counts, std::size_t repulsion, double max_overlap) {
   direct_.resize(contacts_.size());
   for (std::size_t k = 0; k < contacts_.size(); ++k)
     direct_[k] = {contacts_[k].point, contacts_[k].partner, contacts_[k].body, contacts_[k].normal_force,
                   contacts_[k].kn};
   stats_.direct_contacts = contacts_.size();
-  stats_.contact_points = U;
-  stats_.pair_terms = pair_terms;
-  stats_.pair_checks = pair_checks;
-  stats_.total_pair_terms += pair_terms;
+  stats_.contact_points = cpoints_.size();
+  stats_.pair_terms = counts.terms;
+  stats_.pair_checks = counts.checks;
+  stats_.total_pair_terms += counts.terms;
   stats_.repulsion_pairs = repulsion;
-  stats_.slots_exhausted = exhausted;
+  stats_.slots_exhausted = counts.exhausted;
   stats_.max_overlap_ratio = max_overlap;
 }
 
@@ -939,94 +876,64 @@ void TouchAwareContact::cap_stiffness(const ContactPoints& p, const ContactFamil
 void TouchAwareContact::estimate_stiffness(const ContactPoints& p, const ContactFamilies& f,
                                            std::span<const double> reference_normal, std::span<double> kappa) const {
   const std::size_t N = p.size();
-  const double rc = rc_, rc2 = rc_ * rc_;
+  const double rc2 = rc_ * rc_;
   // One body alone never touches another: its broken bonds' repulsion has the bond's own
   // stiffness, which the stable step holds already.
   bool several = false;
   for (std::size_t i = 1; i < N && !several; ++i) several = p.body[i] != p.body[0];
   if (!several) return;
-  if (opt_.distribution == ContactDistribution::direct) {
-    // The direct pair carries k_n = ½ c S_i R/d² (R/d² ≤ 1.1/R up to 5 % overlap). S_i is
-    // estimated at the reference configuration with the other body taken as the mirror image
-    // of i's own neighbourhood in the tangent plane r_i outside i (a flat contact of the same
-    // point density). A point carries its own contact and is the touching point j* of the
-    // other body's: kMultiplicity springs to points of its own mass, whose Gershgorin bound is
-    // 2 k/m each (docs/contact.md; the tangential spring acts in the orthogonal directions).
-    constexpr double kMultiplicity = 3;
-    const std::span<const std::uint8_t> owned = exchange_ ? exchange_->owned() : std::span<const std::uint8_t>{};
+  // The direct pair carries k_n = ½ c S_i R/d² (R/d² ≤ 1.1/R up to 5 % overlap). S_i is
+  // estimated at the reference configuration with the other body taken as the mirror image
+  // of i's own neighbourhood in the tangent plane r_i outside i (a flat contact of the same
+  // point density). A point carries its own contact and is the touching point j* of the
+  // other body's: kMultiplicity springs to points of its own mass, whose Gershgorin bound is
+  // 2 k/m each (docs/contact.md; the tangential spring acts in the orthogonal directions).
+  constexpr double kMultiplicity = 3;
+  const std::span<const std::uint8_t> owned = exchange_ ? exchange_->owned() : std::span<const std::uint8_t>{};
 #pragma omp parallel for schedule(dynamic, 64) if (N >= 1024)
-    for (std::size_t i = 0; i < N; ++i) {
-      // (a ghost's row is its owner's: its estimate is made there)
-      if (!capable(p, f, i) || (!owned.empty() && !owned[i])) continue;
-      const int A = p.body[i];
-      double n[3] = {0, 0, 0};
-      if (!reference_normal.empty()) {
-        const double* n0 = &reference_normal[3 * i];
-        const double len = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
-        if (len > 0)
-          for (int q = 0; q < 3; ++q) n[q] = n0[q] / len;
-      }
-      // Family of i within 2 r_c (farther points have no j within r_c of both).
-      std::vector<std::uint32_t> fam{static_cast<std::uint32_t>(i)};
-      for (std::uint64_t e = f.offset[i]; e < f.offset[i] + f.intact_count[i]; ++e) {
-        const std::uint32_t k = f.neighbor[e];
-        if (p.body[k] == A && dist2(&p.x[3 * k], &p.x[3 * i]) < 4 * rc2) fam.push_back(k);
-      }
-      const bool flat = n[0] != 0 || n[1] != 0 || n[2] != 0;
-      if (!flat) n[2] = 1;  // no normal: mirror in an arbitrary plane (any is as good)
-      // Mirror plane through x_i + r_i n, normal n: x' = x + 2 (s − (x − x_i)·n) n, s = r_i.
-      // Only the points at or behind i's tangent plane take part: on a curved surface the
-      // others stick out towards the plane, and their images would sit on top of them.
-      std::vector<double> mj;  // mirrored points within r_c of i: x, y, z, V, r
-      std::vector<std::uint32_t> behind;
-      for (std::uint32_t k : fam) {
-        double y[3];
-        double s = 0;
-        for (int q = 0; q < 3; ++q) s += (p.x[3 * k + q] - p.x[3 * i + q]) * n[q];
-        if (s > 0) continue;
-        behind.push_back(k);
-        for (int q = 0; q < 3; ++q) y[q] = p.x[3 * k + q] + 2 * (p.radius[i] - s) * n[q];
-        if (dist2(y, &p.x[3 * i]) < rc2) mj.insert(mj.end(), {y[0], y[1], y[2], p.volume[k], p.radius[k]});
-      }
-      double S = 0;
-      for (std::uint32_t k : behind)
-        for (std::size_t l = 0; l < mj.size(); l += 5) {
-          // No pair is closer than touching (less the 5 % overlap the stiffness allows).
-          const double touch = 0.95 * (p.radius[k] + mj[l + 4]);
-          const double d2 = std::max(dist2(&p.x[3 * k], &mj[l]), touch * touch);
-          if (d2 < rc2) S += p.volume[k] * mj[l + 3] / std::sqrt(d2);
-        }
-      const double kn = 0.5 * c_ * S * 1.1 / (2 * p.radius[i]);
-      kappa[i] += 2 * kMultiplicity * kn / p.volume[i];
+  for (std::size_t i = 0; i < N; ++i) {
+    // (a ghost's row is its owner's: its estimate is made there)
+    if (!capable(p, f, i) || (!owned.empty() && !owned[i])) continue;
+    const int A = p.body[i];
+    double n[3] = {0, 0, 0};
+    if (!reference_normal.empty()) {
+      const double* n0 = &reference_normal[3 * i];
+      const double len = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
+      if (len > 0)
+        for (int q = 0; q < 3; ++q) n[q] = n0[q] / len;
     }
-    return;
-  }
-  // `indirect`: Gershgorin row sum of the contact's stiffness at point k: a term set of
-  // contact i acts on k with V_k S_ik G; its normal part depends on y_i and y_j* through Δ_i
-  // (½ c S_ik R/d² each) and its stick spring k_n on the slip of both sides (c S_ik R/d²):
-  // 2 c S_ik R/d² per contact, and 2 c Q_ik R/d² where k is on the other side. Bound S_ik by
-  // the integral of 1/r over a flat body of the same point density beyond the surface at i,
-  // within r_c of k: π (r_c − z)², z the depth of that surface below k, and take the other
-  // side as the mirror image (the direct points of the other body within r_c of k).
-#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
-  for (std::size_t k = 0; k < N; ++k) {
-    double sum = 0;
-    const int A = p.body[k];
-    for (std::uint64_t e = f.offset[k]; e <= f.offset[k] + f.intact_count[k]; ++e) {
-      const std::uint32_t i = e == f.offset[k] + f.intact_count[k] ? static_cast<std::uint32_t>(k) : f.neighbor[e];
-      if (p.body[i] != A || !capable(p, f, i)) continue;
-      double z = p.radius[i];
-      if (!reference_normal.empty()) {
-        double s = 0;
-        for (int q = 0; q < 3; ++q) s += (p.x[3 * i + q] - p.x[3 * k + q]) * reference_normal[3 * i + q];
-        z += std::max(0.0, s);
-      }
-      if (z >= rc) continue;
-      const double term = std::numbers::pi * (rc - z) * (rc - z) * 1.1 / (2 * p.radius[i]);
-      sum += term;
-      if (dist2(&p.x[3 * i], &p.x[3 * k]) < rc2) sum += term;
+    // Family of i within 2 r_c (farther points have no j within r_c of both).
+    std::vector<std::uint32_t> fam{static_cast<std::uint32_t>(i)};
+    for (std::uint64_t e = f.offset[i]; e < f.offset[i] + f.intact_count[i]; ++e) {
+      const std::uint32_t k = f.neighbor[e];
+      if (p.body[k] == A && dist2(&p.x[3 * k], &p.x[3 * i]) < 4 * rc2) fam.push_back(k);
     }
-    kappa[k] += 2 * c_ * sum;
+    const bool flat = n[0] != 0 || n[1] != 0 || n[2] != 0;
+    if (!flat) n[2] = 1;  // no normal: mirror in an arbitrary plane (any is as good)
+    // Mirror plane through x_i + r_i n, normal n: x' = x + 2 (s − (x − x_i)·n) n, s = r_i.
+    // Only the points at or behind i's tangent plane take part: on a curved surface the
+    // others stick out towards the plane, and their images would sit on top of them.
+    std::vector<double> mj;  // mirrored points within r_c of i: x, y, z, V, r
+    std::vector<std::uint32_t> behind;
+    for (std::uint32_t k : fam) {
+      double y[3];
+      double s = 0;
+      for (int q = 0; q < 3; ++q) s += (p.x[3 * k + q] - p.x[3 * i + q]) * n[q];
+      if (s > 0) continue;
+      behind.push_back(k);
+      for (int q = 0; q < 3; ++q) y[q] = p.x[3 * k + q] + 2 * (p.radius[i] - s) * n[q];
+      if (dist2(y, &p.x[3 * i]) < rc2) mj.insert(mj.end(), {y[0], y[1], y[2], p.volume[k], p.radius[k]});
+    }
+    double S = 0;
+    for (std::uint32_t k : behind)
+      for (std::size_t l = 0; l < mj.size(); l += 5) {
+        // No pair is closer than touching (less the 5 % overlap the stiffness allows).
+        const double touch = 0.95 * (p.radius[k] + mj[l + 4]);
+        const double d2 = std::max(dist2(&p.x[3 * k], &mj[l]), touch * touch);
+        if (d2 < rc2) S += p.volume[k] * mj[l + 3] / std::sqrt(d2);
+      }
+    const double kn = 0.5 * c_ * S * 1.1 / (2 * p.radius[i]);
+    kappa[i] += 2 * kMultiplicity * kn / p.volume[i];
   }
 }
 

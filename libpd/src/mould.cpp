@@ -5,6 +5,7 @@
 #include <string>
 
 #include "geom/error.hpp"
+#include "pd/contact_law.hpp"
 #include "parallel.hpp"
 
 namespace pd {
@@ -12,25 +13,13 @@ namespace pd {
 namespace {
 
 // One wall or floor contact of a point: normal force along −n (n: out of the mould), a stick
-// spring t in the tangent plane, capped by μN. Returns the force on the point.
+// spring t in the tangent plane, capped by μN (pd/contact_law.hpp). Adds the force on the
+// point to out.
 void surface_contact(double g, const double n[3], const double* v, double k, double m, const MouldContactOptions& opt,
                      double dt, double* t, double* out) {
   const double vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];  // > 0: into the wall
-  const double N = std::max(0.0, k * g + 2.0 * opt.damping_ratio * std::sqrt(m * k) * vn);
-  if (dt > 0) {
-    // Turn the spring into the current tangent plane (keep its length), add the slip.
-    const double tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
-    const double len0 = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-    for (int q = 0; q < 3; ++q) t[q] -= tn * n[q];
-    const double len1 = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-    if (len1 > 0)
-      for (int q = 0; q < 3; ++q) t[q] *= len0 / len1;
-    for (int q = 0; q < 3; ++q) t[q] -= k * (v[q] - vn * n[q]) * dt;
-    const double cap = opt.friction * N;
-    const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-    if (len > cap)
-      for (int q = 0; q < 3; ++q) t[q] *= len > 0 ? cap / len : 0.0;
-  }
+  const double N = contact_law::damped_normal_force(k * g, opt.damping_ratio, m * k, vn);
+  if (dt > 0) contact_law::stick_slip(t, n, v, vn, k, dt, opt.friction * N);
   for (int q = 0; q < 3; ++q) out[q] += -N * n[q] + t[q];
 }
 

@@ -3,22 +3,21 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <vector>
 
 #include "parallel.hpp"
+#include "pd/contact_law.hpp"
 
 namespace pd {
 
 std::vector<double> bond_stiffness_density(const Bonds& bonds, std::span<const double> bulk_modulus,
                                            double horizon, Influence omega) {
   const std::size_t N = bonds.points();
-  const double d4 = std::pow(horizon, 4);
   std::vector<double> k(N, 0.0);
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i) {
     // DESIGN §3.5: Σ_j V'_j c_b/|ξ|, c_b = 18K/(πδ⁴).
-    const double cb = 18.0 * bulk_modulus[i] / (std::numbers::pi * d4);
+    const double cb = contact_law::micromodulus(bulk_modulus[i], horizon);
     double kappa = 0;
     for (std::uint64_t e = bonds.offset[i]; e < bonds.offset[i] + bonds.intact_count[i]; ++e) {
       const double len = bonds.xi_len[e];

@@ -259,10 +259,7 @@ TEST(Contact, RejectsBadParameters) {
   bad([](pd::ContactOptions& o) { o.damping_ratio = 1.0; });
   bad([](pd::ContactOptions& o) { o.contact_radius = 0.9 * kH; });  // below the touch distance h
   bad([](pd::ContactOptions& o) { o.skin = -1; });
-  bad([](pd::ContactOptions& o) {
-    o.step_bound = pd::ContactStepBound::measured;
-    o.distribution = pd::ContactDistribution::indirect;
-  });
+  bad([](pd::ContactOptions& o) { o.stiffness_cap = -1; });
   t.radius[1] = 0;
   EXPECT_THROW(pd::TouchAwareContact(pd::ContactOptions{}, 3 * kH, t.bodies(), t.points()), geom::InputError);
 }

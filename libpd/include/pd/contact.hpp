@@ -16,19 +16,6 @@
 
 namespace pd {
 
-/// Where the terms of a direct contact act (docs/contact.md §2).
-enum class ContactDistribution {
-  /// The contact's total force Σ_kj F_kj (eqs. 12–13 summed over k ∈ {i} ∪ H_i and
-  /// j ∈ L_i ∩ L_k) acts on the direct pair (i, j*), with its damping and friction: a
-  /// symmetric, energy-conserving stiffness. The default.
-  direct,
-  /// Each term F_kj acts on its own pair (k, j), as the paper's eq. 13 reads. Its stiffness
-  /// is not symmetric (indirect points feel the overlap of i, i feels nothing of theirs): the
-  /// linearised block-on-plate system has a divergent mode and the energy grows even with
-  /// ζ = 0.3 (docs/contact.md). Kept for comparison only.
-  indirect,
-};
-
 /// The direction of a direct contact's normal force (docs/contact.md §2).
 enum class ContactDirection {
   /// Along the line from i to the touching point j*: a central pair force, conservative
@@ -53,8 +40,7 @@ enum class ContactStepBound {
   estimate,
   /// The springs in touch now (TouchAwareContact::add_engaged_stiffness): the simulation
   /// lowers Δt whenever the contacts engaged at a step need it (never raises it), so Δt starts
-  /// at the bonds' step and follows the contacts as they form (docs/profile.md). `direct`
-  /// distribution only.
+  /// at the bonds' step and follows the contacts as they form (docs/profile.md).
   measured,
 };
 
@@ -81,13 +67,12 @@ struct ContactOptions {
   /// the reference, so that the sample starts free of contact (touch_free_radii.hpp). Off,
   /// such pairs start with their full overlap.
   bool touch_free_reference = true;
-  ContactDistribution distribution = ContactDistribution::direct;
   ContactDirection direction = ContactDirection::centre_line;
   /// Cap on the contact stiffness, as a multiple of the points' own PD bond stiffness
   /// (TouchAwareContact::cap_stiffness): with a small horizon (c = 18 s/(π δ⁴) grows as δ⁻⁴)
   /// or fine points the paper's s makes contacts far stiffer than the solids they join, and
   /// the stable step shrinks with them. Then the step stays ≥ 1/√(1 + cap) of the PD one.
-  /// 0: no cap (the paper's s everywhere). `direct` distribution only.
+  /// 0: no cap (the paper's s everywhere).
   double stiffness_cap = 0;
   ContactStepBound step_bound = ContactStepBound::estimate;
 };
@@ -222,8 +207,8 @@ enum class ContactSearch {
   now,
   /// Not: the caller guarantees that no point has moved more than the skin since the last
   /// search (a rigid body's bound on its points' motion, say). Only the positions and
-  /// velocities of watched_points() are read then. With the repulsion on or the `indirect`
-  /// distribution (which read other points too) it is `automatic`.
+  /// velocities of watched_points() are read then. With the repulsion on (which reads other
+  /// points too) it is `automatic`.
   skip,
 };
 
@@ -247,9 +232,10 @@ struct ContactStats {
 /// body B: j* = the nearest surface point of B not bonded to i; if d = |y_i − y_j*| < r_i + r_j*,
 /// i is a direct contact point with Δ_i = (r_i + r_j* − d)/d (eq. 11). Its terms are the pairs
 /// (k, j), k ∈ {i} ∪ H_i (A), j ∈ L_i ∩ L_k (B, within r_c of i and of k), not bonded:
-/// F_kj = ½ c Δ_i V_k V_j/|y_k − y_j| (eqs. 12–13), pushing k along −n_i and j along +n_i.
-/// Damping and friction act on the contact as a whole and are shared by its terms in the same
-/// proportions, so every term is an equal and opposite pair (linear momentum exact).
+/// F_kj = ½ c Δ_i V_k V_j/|y_k − y_j| (eqs. 12–13). Their sum, with the contact's damping and
+/// stick–slip friction (pd/contact_law.hpp), acts on the direct pair (i, j*): on i along −n_i
+/// and on j* along +n_i, an equal and opposite pair (linear momentum exact; docs/contact.md §2
+/// for why not term by term, and tests/pd/test_contact_indirect.cpp for that comparison).
 /// Deterministic: the result does not depend on the number of threads.
 class TouchAwareContact {
  public:
@@ -274,8 +260,8 @@ class TouchAwareContact {
 
   /// Shares the contact with the other processes of a distributed run (ContactExchange):
   /// from now on only the owned points are direct contact points here. Call before
-  /// cap_stiffness and the first evaluation. `direct` distribution only.
-  /// @throws geom::InputError for the `indirect` distribution
+  /// cap_stiffness and the first evaluation.
+  /// @throws geom::InputError when the exchange describes another number of points
   void distribute(std::shared_ptr<ContactExchange> exchange);
 
   /// The points whose positions and velocities the evaluations read until the next search
@@ -309,7 +295,7 @@ class TouchAwareContact {
   /// κ_k = Σ_c k_n,c / V_k over the contacts c in which k is the point i or its j*. The
   /// normal spring and the stick spring of a contact together act as k_n·I between i and j*,
   /// so the Gershgorin row of k is 2 Σ k_n, and Δt = sqrt(2ρ/(k_bonds + κ)) holds it exactly
-  /// as it holds the bonds (stable_time_step.hpp). `direct` distribution.
+  /// as it holds the bonds (stable_time_step.hpp).
   /// @param[in]     volume  #N V [m³]
   /// @param[in,out] kappa   #N; the points added to for the first time (κ was 0) are appended
   ///                        to `points`
@@ -352,26 +338,53 @@ class TouchAwareContact {
   double c() const { return c_; }
 
  private:
-  // A direct contact (i, B) and its terms' buffers during an evaluation.
+  // A direct contact (i, B) during an evaluation.
   struct Contact {
     std::uint32_t point = 0;    // direct contact point i (body A)
     std::uint32_t partner = 0;  // j*: nearest touching point of body B
     int body = 0;               // B
-    std::uint32_t active = 0;   // index into active_ (the L candidates of i)
-    std::uint32_t unique = 0;   // index of i among the distinct contact points (its normal)
-    double d = 0;               // gap along n: (y_j* − y_i)·n [m]
+    std::uint32_t active = 0;   // index into active_ (the L candidates and family of i)
+    double d = 0;               // |y_i − y_j*| [m]
     double R = 0;               // r_i + r_j* [m]
-    std::uint64_t s_off = 0;    // S_ik of k = i, then of the intact entries of row i
-    std::uint64_t l_off = 0;    // (j, Q_ij) of L_i
-    std::uint32_t l_count = 0;
-    double G[3] = {0, 0, 0};    // force on A per unit S: f_k = V_k S_ik G, f_j = −V_j Q_ij G
+    double G[3] = {0, 0, 0};    // force on i, −it on j* [N]
     double normal_force = 0;    // N ≥ 0 [N]
     double kn = 0;              // dN/d(overlap) [N/m]
     double n[3] = {0, 0, 0};    // unit normal, outward of A at i
   };
+  // The nearest point j* of one other body among i's touch candidates.
+  struct Candidate {
+    std::uint32_t partner;
+    int body;
+    double d2;  // |y_i − y_j*|² [m²]
+  };
+  struct PairScratch;  // one thread's buffers in pair_terms
+  struct PairCounts {
+    std::uint64_t terms = 0, checks = 0;  // ContactStats::pair_terms, pair_checks
+    std::size_t exhausted = 0;            // ContactStats::slots_exhausted
+  };
+
   void search(const ContactPoints& p, const ContactFamilies& f);
+  // The steps of evaluate(), in order.
+  bool search_due(const ContactPoints& p, const ContactFamilies& f, ContactSearch when);
+  void refresh_bonds(const ContactFamilies& f);
+  void find_touching(const ContactPoints& p, const ContactFamilies& f);  // found_, nfound_
+  double make_contacts(const ContactPoints& p, const NormalFunction& normals);  // → max overlap ratio
+  PairCounts pair_terms(const ContactPoints& p, const ContactFamilies& f, double dt);
+  void release_springs(std::size_t N, double dt);
   // Distributed: sends the contacts of ghost partners to their owners, merges those received.
   void trade_contacts();
+  void scatter();
+  std::size_t repel(const ContactPoints& p, const ContactFamilies& f);  // → repulsion pairs
+  void sum_bodies(const ContactPoints& p);
+  void record(const PairCounts& counts, std::size_t repulsion, double max_overlap);
+  // Parts of pair_terms: a contact's S = Σ_k Σ_j V_k V_j/|y_k − y_j| over its terms; the law
+  // on the pair; i's friction spring for body B (null: none free).
+  double contact_sum(const ContactPoints& p, const ContactFamilies& f, const Contact& c, PairScratch& s,
+                     std::uint64_t& terms, std::uint64_t& checks) const;
+  void apply_law(const ContactPoints& p, Contact& c, double S, double dt, bool* slot_used, std::size_t& exhausted);
+  double* friction_slot(std::uint32_t i, int body, double dt, bool* slot_used);
+  // Adds s·G to point k's force and marks it loaded.
+  void load(std::uint32_t k, double s, const double* G);
   // add_stiffness without the cap
   void estimate_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
                           std::span<double> kappa) const;
@@ -389,27 +402,22 @@ class TouchAwareContact {
 
   // Candidate lists of the last search (DESIGN §3.4: rebuilt when a point moved > skin).
   std::vector<double> y_search_;                // #N×3 positions at the search
-  std::vector<std::uint32_t> capable_;          // points that can be direct contact points
-  std::vector<std::uint32_t> intact_search_;    // #capable intact_count at the search
-  std::vector<std::uint64_t> touch_offset_;     // #capable+1
+  std::vector<std::uint32_t> intact_search_;    // #active intact_count at the search
+  std::vector<std::uint64_t> touch_offset_;     // #N+1
   std::vector<std::uint32_t> touch_;            // surface points of other bodies
   std::vector<std::uint8_t> touch_bonded_;      // bonded at the search
-  std::vector<std::uint32_t> active_;           // indices into capable_ with touch candidates
+  std::vector<std::uint32_t> active_;           // points with touch candidates (ascending)
   std::vector<std::uint64_t> near_offset_;      // #active+1
   std::vector<std::uint32_t> near_;             // points of other bodies within r_c + 2 skin
   std::vector<std::uint64_t> fam_offset_;       // #active+1
   std::vector<std::uint32_t> fam_;              // same-body bonded points within 2 r_c + 2 skin
   std::vector<std::uint32_t> fam_count_;        // #active valid entries (bonds break)
-  std::size_t capable_count_ = 0;               // capable points at the search (for re-search)
   std::vector<std::uint32_t> watched_;          // points the evaluations read (ascending)
 
   // Per evaluation.
   std::vector<Contact> contacts_;
-  struct Candidate {
-    std::uint32_t partner;
-    int body;
-    double d2;
-  };
+  std::vector<std::uint32_t> cpoints_;  // the distinct direct contact points (ascending)
+  std::vector<std::uint32_t> cfirst_;   // #cpoints+1: each one's first contact
   std::vector<Candidate> found_;       // scratch: per active point, kMaxBodies candidates
   std::vector<std::uint8_t> nfound_;
   std::vector<DirectContact> direct_;
