@@ -82,6 +82,9 @@ fi
 expect 1 "run cement first" -- cyl.h5
 expect 1 "strain-rate" -- sample.h5 --strain-rate -1
 expect 1 "strain-rate" -- sample.h5 --strain-rate nan
+expect 1 "did you mean 0.01" -- sample.h5 --horizon 10
+expect 1 "did you mean 0.003" -- sample.h5 --contact-radius 3
+expect 1 "positive length" -- sample.h5 --horizon -0.01
 expect 1 "not a checkpoint" -- --restart r1.h5
 run "$bindir/mesh2points" cyl.stl --method lattice --spacing 0.00125 --horizon 0.001 -o thin.h5 -q
 run "$bindir/cement" thin.h5 --platens rigid -o thin_sample.h5 -q

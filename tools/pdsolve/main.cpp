@@ -99,10 +99,12 @@ int main(int argc, char** argv) {
   app.add_option("--contact-friction", opt.contact.friction, "Coulomb friction coefficient between bodies")
       ->capture_default_str();
   app.add_option("--contact-damping", opt.contact.damping_ratio, "contact damping ratio [-]")->capture_default_str();
-  app.add_option("--contact-radius", opt.contact.contact_radius,
-                 "contact neighbourhood radius r_c [m] (0: 1.5 x point spacing; the paper: the horizon, "
-                 "much stiffer and slower, docs/contact.md)")
-      ->capture_default_str();
+  cli::length(common,
+              app.add_option("--contact-radius", opt.contact.contact_radius,
+                             "contact neighbourhood radius r_c [m] (0: 1.5 x point spacing; the paper: the "
+                             "horizon, much stiffer and slower, docs/contact.md)")
+                  ->capture_default_str(),
+              opt.contact.contact_radius, true);
   app.add_option("--contact-direction", contact_direction,
                  "direction of a contact's normal force: centre-line (between the touching points; "
                  "conservative) or surface-normal (the paper's eq. 12; can pump energy, docs/contact.md)")
@@ -140,7 +142,10 @@ int main(int argc, char** argv) {
                  "wall minutes between checkpoints (0: by steps only)")
       ->capture_default_str();
   app.add_flag("--keep-checkpoint", opt.keep_checkpoint, "keep the checkpoint after a finished run");
-  app.add_option("--horizon", opt.solver.horizon, "PD horizon [m] (0: the materials')")->capture_default_str();
+  cli::length(common,
+              app.add_option("--horizon", opt.solver.horizon, "PD horizon [m] (0: the materials')")
+                  ->capture_default_str(),
+              opt.solver.horizon, true);
   app.add_option("--influence", influence, "influence function: unit (omega = 1) or inverse (delta/|xi|)")
       ->check(CLI::IsMember({"unit", "inverse"}))
       ->capture_default_str();
