@@ -40,6 +40,14 @@ for v in "$@"; do
   case "$v" in SCHEDULER=* | THREADS=*) ;; *) vars+=("$v") ;; esac
   case "$v" in RANKS=*) ranks="${v#RANKS=}" ;; esac
 done
+# Open MPI does not start as root without its two variables (a container, a test cluster):
+# say so before submitting, not in every sample task's log.
+if [ "$ranks" -gt 1 ] && [ "$(id -u)" = 0 ] && [ -z "${OMPI_ALLOW_RUN_AS_ROOT:-}" ] &&
+  mpirun --version 2> /dev/null | grep -qi "open mpi"; then
+  echo "slurm_sweep: RANKS=$ranks as root: Open MPI's mpirun refuses to run as root; export" \
+    "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (the jobs inherit it) or submit as a user" >&2
+  exit 1
+fi
 vars+=("SCHEDULER=local" "THREADS=$cpus" "OUT=$out")
 quoted="$(printf '%q ' "${vars[@]}")"
 
