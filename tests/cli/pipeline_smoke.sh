@@ -2,7 +2,8 @@
 # The smoke pipeline end to end (issue 7): generated rocks → mesh2points → pack → cement (one
 # sample per scheme) → pdsolve → postproc, and the pure-cement cylinder. Asserts a finite,
 # positive UCS and Young's modulus for every sample, one row per sample, and the PNGs; then
-# the reduced paper campaign (smoke-paper) and its figures and claim lines.
+# the reduced paper campaign (smoke-paper) and its figures and claim lines; and the smoke's
+# clogs sample on the shipped NIST particle scans (PARTICLES=nist).
 # With SLURM_CONF set (a running Slurm, scripts/slurm-local.sh), the clogs sample of the same
 # sweep goes through sbatch job arrays into a second folder and must give the same row of
 # summary.csv; where pdsolve has MPI, its task there runs it on 2 MPI ranks (RANKS=2), which
@@ -50,6 +51,26 @@ for c in "${claims[@]}"; do
     fail "paper_check.txt has no verdict line for \"$c\""
 done
 grep -v '^#' "$paper/paper_check.txt" 2>/dev/null | cut -c1-160
+
+# The chain on the 24 CT-scanned NIST particles shipped in data/particles/nist-ma111 (issue 21
+# item 1): PARTICLES=nist at smoke size, the clogs sample, the smoke's cylinder reused (times
+# kept: make finds it up to date). The scans, flat and elongated limestone, pack looser than
+# the generated rocks (0.46 here, 0.42 at the quickstart's size; docs/pipelines.md), so their
+# band is wider: what is asserted is the whole path on the real shapes, not their density.
+mkdir -p "$work/nist/smoke"
+cp -rp "$work/local/smoke/cylinder" "$work/nist/smoke/"
+make -C "$root/pipelines" smoke PARTICLES=nist SMOKE_SAMPLES=clogs/0.165 OUT="$work/nist" BIN="$bindir" \
+  THREADS=1 -j 2 > "$work/nist.log" 2>&1 || fail "make smoke PARTICLES=nist exited $?: $(tail -5 "$work/nist.log")"
+shapes="$(grep -o 'nist-ma111/stl/MA111-7-coarse-anm-[0-9]*\.stl' "$work/nist.log" | sort -u | wc -l)"
+[ "$shapes" -eq 24 ] || fail "PARTICLES=nist meshed $shapes distinct NIST shapes, expected the 24 shipped"
+nist_csv="$work/nist/smoke/quickstart/report/summary.csv"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+  $col["scheme"] == "clogs" { u = $col["ucs_pa"]; e = $col["youngs_modulus_pa"]; n++
+    if (!(u + 0 > 0) || !(e + 0 > 0) || u ~ /nan|inf/ || e ~ /nan|inf/) { print "FAIL: NIST clogs: UCS " u ", E " e; bad = 1 } }
+  END { if (n != 1) { print "FAIL: NIST summary.csv has " n + 0 " clogs rows, expected 1"; bad = 1 }; exit bad }' \
+  "$nist_csv" 2> /dev/null || fail "the NIST smoke's summary.csv ($nist_csv) lacks a valid clogs row"
+check_rock_fraction "$work/nist/smoke/samples" 0.40 0.54
+cut -d, -f1-8 "$nist_csv" 2> /dev/null
 
 if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
   # The particles and packing are deterministic: reuse them, and the calibration cylinders
