@@ -3,9 +3,10 @@
 # pdsolve's sidecar, opened with ParaView's own readers (vtkXdmfReader, vtkXdmf3Reader, from
 # Debian's python3-paraview) — the point count, the points and the damage, u and body arrays
 # against the HDF5 file, bit for bit (tests/support/xdmf_check.py). The report: two 10 × 20 mm
-# cement cylinders (tests/cli/pdsolve.sh), one between PD platen bodies (three bodies, frames
-# every 100 steps: its _peak.xmf shows the nearest frame) and one between rigid platens with a
-# frame at every history row (a frame at the peak itself).
+# cement cylinders (tests/cli/pdsolve.sh), one between PD platen bodies (three bodies, the
+# default adaptive frames: 2,780 steps thinned to 20 frames, so the file ParaView reads is the
+# copy pdsolve made after deleting frames, pd/frame_schedule.hpp) and one between rigid platens
+# with a frame at every history row.
 # (Debian 12's python3-vtk9 has neither reader: its VTK 9.1 is built without IOXdmf2/IOXdmf3.)
 # scripts/install-deps.sh installs python3-paraview, so a missing reader is a failure;
 # PDCGM_NO_VTK=1 skips the test where it is not installed (local runs only).
@@ -42,7 +43,7 @@ run "$bindir/cement" cyl.h5 --platens body -o body_sample.h5 -q
 run "$bindir/cement" cyl.h5 --platens rigid -o rigid_sample.h5 -q
 mkdir -p results
 run "$bindir/pdsolve" body_sample.h5 --strain-rate 20 --max-strain 0.01 --history-every 20 \
-  --output-every 100 -o results/body.h5 -q
+  -o results/body.h5 -q
 run "$bindir/pdsolve" rigid_sample.h5 --strain-rate 20 --max-strain 0.01 --history-every 20 \
   --output-every 20 -o results/rigid.h5 -q
 run "$bindir/postproc" results/body.h5 results/rigid.h5 -o report -q
