@@ -13,6 +13,7 @@
 #include "boolean_util.hpp"
 #include "geom/cement_geometry.hpp"
 #include "geom/mesh.hpp"
+#include "geom/splitmix64.hpp"
 #include "geom/star_radius.hpp"
 #include "geom/surface_query.hpp"
 
@@ -23,12 +24,7 @@ using detail::box_of;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-inline std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+using geom::splitmix64;
 /// An independent stream for one purpose (`what`) and item (`index`) of a seed.
 inline std::mt19937_64 stream(std::uint64_t seed, std::uint64_t what, std::uint64_t index = 0) {
   return std::mt19937_64(splitmix64(splitmix64(splitmix64(seed) + what) + index));

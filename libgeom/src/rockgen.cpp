@@ -9,6 +9,7 @@
 #include "geom/error.hpp"
 #include "geom/icosphere.hpp"
 #include "geom/shape_measures.hpp"
+#include "geom/splitmix64.hpp"
 #include "geom/spherical_harmonics.hpp"
 #include "rockgen_random.hpp"
 
@@ -18,14 +19,6 @@ namespace {
 
 using detail::uniform01;
 
-// SplitMix64 (Steele, Lea & Flood 2014): a bijective mixer, so distinct (seed, i) give
-// unrelated, reproducible mt19937_64 seeds.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 bool inside(double v, const std::array<double, 2>& range) { return v >= range[0] && v <= range[1]; }
 

@@ -10,6 +10,7 @@
 #include "cement_steps.hpp"
 #include "geom/enclosed_volume.hpp"
 #include "geom/error.hpp"
+#include "geom/splitmix64.hpp"
 #include "geom/truncate.hpp"
 #include "geom/validate_surface.hpp"
 #include "pd/bed_profile.hpp"
@@ -20,12 +21,6 @@ namespace {
 
 using geom::InputError;
 
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 double u01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // The sample's bottom z0: uniform over the dense interior of the bed over the sample's disc
@@ -149,7 +144,7 @@ geom::SampleCylinder sample_cylinder(const Model& in, const CementSampleOptions&
   geom::SampleCylinder cyl;
   cyl.segments = opt.cylinder_segments;
   cyl.cx = cx, cyl.cy = cy;
-  std::mt19937_64 rng(mix(mix(opt.seed) + 0x73616d70));  // "samp"
+  std::mt19937_64 rng(geom::splitmix64(geom::splitmix64(opt.seed) + 0x73616d70));  // "samp"
   cyl.phase = 2 * std::numbers::pi / cyl.segments * u01(rng);
   if (opt.truncate) {
     if (opt.diameter > mould * (1 + 1e-9))

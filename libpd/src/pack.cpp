@@ -91,30 +91,17 @@ PackModel pack_model_from_string(const std::string& s) {
   throw InputError("pack model '" + s + "': expected rigid or pd");
 }
 
-Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
-  check_options(opt);
-  const std::size_t S = particles.bodies.size();
-  if (S == 0) throw InputError("pack: the particles file holds no particles (no bodies); make some with mesh2points");
-  for (std::size_t s = 0; s < S; ++s)
-    if (particles.bodies.surface[s].F.empty())
-      throw InputError("pack: particle '" + particles.bodies.name[s] +
-                       "' has no surface mesh (/bodies/surface); pack needs it for the rock fraction");
+namespace {
 
-  PlacementOptions popt;
-  popt.count = opt.count;
-  popt.mould = Mould{opt.mould_diameter, 0.0};
-  popt.seed = opt.seed;
-  popt.scale_min = opt.scale_min;
-  popt.scale_max = opt.scale_max;
-  const Placement placement = initial_placement(particles, popt);
-  const Model placed = placed_model(particles, placement);
+// The start of a run: the placed particles, the mould, d̄ and E_ref = Σ M g d̄, and the body
+// force (the isotropic field pulls towards the axis at the mid-height of the placed column).
+detail::PackStart pack_start(const Model& placed, const Mould& mould, const PackOptions& opt) {
   const std::size_t B = placed.bodies.size();
-
   std::vector<double> c_placed, vol;
   body_centroids(placed.points, placed.points.x, B, c_placed, vol);
   detail::PackStart st;
   st.placed = &placed;
-  st.mould = popt.mould;
+  st.mould = mould;
   double size_sum = 0, mg = 0;
   double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
   for (std::size_t b = 0; b < B; ++b) {
@@ -127,19 +114,19 @@ Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
   st.reference_energy = mg * st.mean_size;
   st.field.kind = opt.body_force;
   st.field.magnitude = opt.gravity;
-  // The isotropic field pulls towards the axis at the mid-height of the placed column.
   st.field.centre = {0, 0, 0.5 * (z_lo + z_hi)};
+  return st;
+}
 
-  PackOptions o = opt;
-  if (o.contact_stiffness == 0 && opt.model == PackModel::pd) o.contact_stiffness = 550e6;
-  detail::PackEnd end = opt.model == PackModel::rigid ? detail::run_rigid(st, o) : detail::run_pd(st, o);
-
-  // The packing: final points; normals and surfaces with each body's (best-fit) rotation.
+// The packing: the placed model with the final points, and its normals and surfaces turned
+// with each body's (best-fit) rotation; info gets each body's transform from the particles
+// file (rotation, translation).
+Model packed_model(const Model& placed, const Placement& placement, const detail::PackEnd& end, PackingInfo& info) {
+  const std::size_t B = placed.bodies.size();
   Model out = placed;
   out.info = FileInfo{};
   out.info.stage = Stage::packing;
   out.points.x = end.y;
-  PackingInfo info;
   info.rotation.resize(4 * B);
   info.translation.resize(3 * B);
   std::vector<std::array<double, 9>> Rd(B);
@@ -174,15 +161,76 @@ Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
     const double n[3] = {placed.points.normal[3 * i], placed.points.normal[3 * i + 1], placed.points.normal[3 * i + 2]};
     for (int r = 0; r < 3; ++r) out.points.normal[3 * i + r] = M[3 * r] * n[0] + M[3 * r + 1] * n[1] + M[3 * r + 2] * n[2];
   }
+  return out;
+}
 
-  std::vector<double> c_final;
+// The report of a packing (docs/pack.md §5): the run's record, the bed's heights, fraction
+// and profiles, and the largest penetrations.
+void pack_report(const Model& placed, const Model& out, const detail::PackStart& st, const detail::PackEnd& end,
+                 const FractionRegion& region, const RockFraction& fraction, const PackOptions& opt,
+                 PackReport* report) {
+  const PackingOverlap overlap = packing_overlap(out.bodies.surface, st.mould);
+  *report = end.report;
+  report->mean_size = st.mean_size;
+  report->contact_stiffness = end.contact_stiffness;
+  report->initial_height = top_of(placed.bodies.surface) - st.mould.floor_z;
+  report->height = top_of(out.bodies.surface) - st.mould.floor_z;
+  report->rock_fraction = fraction.fraction;
+  report->region_radius = region.radius;
+  report->region_bottom = region.bottom;
+  report->region_top = region.top;
+  report->coordination_number = end.coordination_number;
+  // Where the bed is loose: the wall's layer (r within ~d̄/2 of the wall), the floor's and
+  // the rough top (docs/pack.md §5).
+  ProfileGrid grid;
+  grid.radius = 0.5 * opt.mould_diameter;
+  grid.bottom = st.mould.floor_z, grid.top = top_of(out.bodies.surface);
+  grid.dr = grid.dz = 0.5 * st.mean_size;
+  const BedProfile profile = bed_profile(out.bodies.surface, grid, st.mean_size / 20);
+  const int iz0 = static_cast<int>(std::floor((region.bottom - grid.bottom) / grid.dz));
+  const int iz1 = static_cast<int>(std::ceil((region.top - grid.bottom) / grid.dz));
+  report->fraction_by_radius = profile.by_radius(iz0, iz1);
+  report->fraction_by_height = profile.by_height();
+  report->max_penetration = overlap.max_penetration / st.mean_size;
+  report->max_mould_penetration = overlap.max_mould_penetration / st.mean_size;
+  report->contact_searches = end.searches;
+}
+
+}  // namespace
+
+Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
+  check_options(opt);
+  const std::size_t S = particles.bodies.size();
+  if (S == 0) throw InputError("pack: the particles file holds no particles (no bodies); make some with mesh2points");
+  for (std::size_t s = 0; s < S; ++s)
+    if (particles.bodies.surface[s].F.empty())
+      throw InputError("pack: particle '" + particles.bodies.name[s] +
+                       "' has no surface mesh (/bodies/surface); pack needs it for the rock fraction");
+
+  PlacementOptions popt;
+  popt.count = opt.count;
+  popt.mould = Mould{opt.mould_diameter, 0.0};
+  popt.seed = opt.seed;
+  popt.scale_min = opt.scale_min;
+  popt.scale_max = opt.scale_max;
+  const Placement placement = initial_placement(particles, popt);
+  const Model placed = placed_model(particles, placement);
+  const std::size_t B = placed.bodies.size();
+  const detail::PackStart st = pack_start(placed, popt.mould, opt);
+
+  PackOptions o = opt;
+  if (o.contact_stiffness == 0 && opt.model == PackModel::pd) o.contact_stiffness = 550e6;
+  detail::PackEnd end = opt.model == PackModel::rigid ? detail::run_rigid(st, o) : detail::run_pd(st, o);
+
+  PackingInfo info;
+  Model out = packed_model(placed, placement, end, info);
+  std::vector<double> c_final, vol;
   body_centroids(out.points, out.points.x, B, c_final, vol);
   std::vector<double> cz(B);
   for (std::size_t b = 0; b < B; ++b) cz[b] = c_final[3 * b + 2];
   const FractionRegion region = central_region(opt.mould_diameter, st.mean_size, cz);
   const double h_f = opt.fraction_spacing > 0 ? opt.fraction_spacing : st.mean_size / 40;
   const RockFraction fraction = rock_fraction(out.bodies.surface, region, h_f);
-  const PackingOverlap overlap = packing_overlap(out.bodies.surface, st.mould);
 
   info.model = to_string(opt.model);
   info.body_force = to_string(opt.body_force);
@@ -197,32 +245,7 @@ Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
   info.history = std::move(end.history);
   out.packing = std::move(info);
 
-  if (report) {
-    *report = end.report;
-    report->mean_size = st.mean_size;
-    report->contact_stiffness = end.contact_stiffness;
-    report->initial_height = top_of(placed.bodies.surface) - st.mould.floor_z;
-    report->height = top_of(out.bodies.surface) - st.mould.floor_z;
-    report->rock_fraction = fraction.fraction;
-    report->region_radius = region.radius;
-    report->region_bottom = region.bottom;
-    report->region_top = region.top;
-    report->coordination_number = end.coordination_number;
-    // Where the bed is loose: the wall's layer (r within ~d̄/2 of the wall), the floor's and
-    // the rough top (docs/pack.md §5).
-    ProfileGrid grid;
-    grid.radius = 0.5 * opt.mould_diameter;
-    grid.bottom = st.mould.floor_z, grid.top = top_of(out.bodies.surface);
-    grid.dr = grid.dz = 0.5 * st.mean_size;
-    const BedProfile profile = bed_profile(out.bodies.surface, grid, st.mean_size / 20);
-    const int iz0 = static_cast<int>(std::floor((region.bottom - grid.bottom) / grid.dz));
-    const int iz1 = static_cast<int>(std::ceil((region.top - grid.bottom) / grid.dz));
-    report->fraction_by_radius = profile.by_radius(iz0, iz1);
-    report->fraction_by_height = profile.by_height();
-    report->max_penetration = overlap.max_penetration / st.mean_size;
-    report->max_mould_penetration = overlap.max_mould_penetration / st.mean_size;
-    report->contact_searches = end.searches;
-  }
+  if (report) pack_report(placed, out, st, end, region, fraction, opt, report);
   return out;
 }
 
