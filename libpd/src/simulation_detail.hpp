@@ -1,40 +1,20 @@
 #pragma once
 /// @file simulation_detail.hpp (private)
 /// Pieces of the Simulation that a distributed run (mpi_run.cpp) also needs on the whole
-/// model: the ordered sum, the bond types and the topology hash, so that both compute them
-/// the same way.
+/// model: the bond types and the topology hash, so that both compute them the same way (the
+/// ordered sums are in global_ordered_sum.hpp).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
 
-#include "parallel.hpp"
+#include "global_ordered_sum.hpp"
 #include "pd/bonds.hpp"
 #include "pd/model.hpp"
 #include "pd/simulation.hpp"
 
 namespace pd::detail {
-
-/// Chunk length of ordered_sum (points).
-inline constexpr std::size_t kOrderedSumChunk = 4096;
-
-/// Σ term(i) for i < n in a fixed order whatever the thread count: fixed chunks summed in
-/// parallel, then the chunk sums in sequence.
-template <class F>
-double ordered_sum(std::size_t n, F term) {
-  const std::size_t nchunk = (n + kOrderedSumChunk - 1) / kOrderedSumChunk;
-  std::vector<double> partial(nchunk, 0.0);
-#pragma omp parallel for schedule(static) if (n >= kParallelMinPoints)
-  for (std::size_t c = 0; c < nchunk; ++c) {
-    double s = 0;
-    for (std::size_t i = c * kOrderedSumChunk; i < std::min(n, (c + 1) * kOrderedSumChunk); ++i) s += term(i);
-    partial[c] = s;
-  }
-  double total = 0;
-  for (double s : partial) total += s;
-  return total;
-}
 
 /// Sets bonds.type (DESIGN §3.2, §3.3): one type per (material, material, same body /
 /// rock–cement / other) combination, numbered by first appearance in row order.

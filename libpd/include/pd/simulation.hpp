@@ -11,10 +11,12 @@
 #include "pd/bonds.hpp"
 #include "pd/dynamic_relaxation.hpp"
 #include "pd/external_force.hpp"
+#include "pd/ghost_rows.hpp"
 #include "pd/influence.hpp"
 #include "pd/model.hpp"
 #include "pd/prescribed_motion.hpp"
 #include "pd/subdomain.hpp"
+#include "pd/time_step_control.hpp"
 
 namespace pd {
 
@@ -204,7 +206,7 @@ class Simulation {
   double initial_time_step();
   /// How often Δt has been lowered so far (this process; a restore keeps the checkpoint's Δt
   /// without counting).
-  std::uint64_t time_step_changes() const { return dt_changes_; }
+  std::uint64_t time_step_changes() const { return step_control_.changes(); }
   /// The stable-step estimate before the safety factor [s] (with external stiffness).
   double stable_time_step();
   /// The same estimate from the bonds alone [s], without the external forces' stiffness.
@@ -233,9 +235,9 @@ class Simulation {
   bool uses_affine_fit(std::size_t i) const;
 
   /// #N inertia ρ' [kg/m³] the integration divides by: ρ, or more at mass-scaled points.
-  std::span<const double> inertia() const { return inertia_; }
+  std::span<const double> inertia() const { return step_control_.inertia(); }
   /// Mass added by the mass scaling so far, Σ (ρ' − ρ) V [kg] (0 without).
-  double added_mass() const { return mass_added_; }
+  double added_mass() const { return step_control_.added_mass(); }
   /// The model's mass Σ ρ V [kg], fixed order.
   double model_mass() const;
   /// Points whose inertia the mass scaling raised (ρ' > ρ).
@@ -267,10 +269,10 @@ class Simulation {
   /// A subdomain that keeps ghost rows (Subdomain::keeps_ghost_rows): each ghost's bonds to
   /// the other local points in the layout of bonds() (offset, intact_count, neighbor; no
   /// per-bond data), with the broken flags of its owner's row; empty otherwise.
-  const Bonds& ghost_rows() const { return ghost_rows_; }
+  const Bonds& ghost_rows() const { return ghost_rows_.rows(); }
   /// #N 1 where the point's whole row holds a broken bond (ghosts: their owners' rows); empty
   /// without ghost rows.
-  std::span<const std::uint8_t> exposed() const { return exposed_; }
+  std::span<const std::uint8_t> exposed() const { return ghost_rows_.exposed(); }
 
   /// Wall time of each phase so far (steps, force evaluations, energies).
   const PhaseTimes& phase_times() const { return times_; }
@@ -282,25 +284,14 @@ class Simulation {
 
  private:
   struct Records;
+  // Setup steps of the constructor (simulation_setup.cpp): bonds_ (a subdomain's owned rows)
+  // and the ghost rows; the surface correction's constants and the stable step's K; the
+  // records' positions.
+  void build_bond_rows(const Model& model, const BondFilter& allow_bond);
+  void setup_surface_correction();
+  void setup_records();
+  // Fixes Δt before the first step (TimeStepControl::fix).
   void finalize_time_step();
-  // Lowers Δt to safety × min over the engaged points of sqrt(2ρ'/(k + κ_engaged)), where
-  // forces bound the step by their engaged springs; t then counts from the current step.
-  // With mass scaling, the points that need it get heavier first (their momentum kept: v and
-  // a of the last evaluation scale by ρ/ρ'), and only those the cap keeps light bound Δt.
-  void adapt_time_step();
-  // min over the points engaged at the last evaluation of sqrt(2ρ'/(k + κ_engaged)) [s]; with
-  // `scale`, first raises ρ' of those that need it while the cap allows (momentum kept), and
-  // leaves the others out.
-  double engaged_step_limit(bool scale);
-  // s_m, at most the solver's safety factor.
-  double scaled_safety() const;
-  // Before the first step: ρ' of the points whose static springs need more than the target
-  // Δt allows; @return the target. @throws geom::InputError beyond the cap
-  double scale_static_masses(std::span<const double> k_static);
-  // Makes the points of `heavier` (rows of index, ρ' needed, mass added, their step bound)
-  // heavier while the cap allows, in ascending point order; returns the bound of those it
-  // leaves (collective under MPI).
-  double spend_mass_cap(std::vector<double> heavier);
   // Bond breaking, f_internal_ and f_external_ at the current u (records packed if `pack`).
   void evaluate(double time, double dt, bool allow_breaking, bool pack);
   void pack_displacements();
@@ -310,10 +301,6 @@ class Simulation {
   void update_acceleration();
   // Distributed run: gathers ρ and V on rank 0 once (collective).
   void gather_constants() const;
-  // Ghost rows: the bonds the owners broke since the last call, and exposed_ (collective).
-  void sync_ghost_rows();
-  // Ghost rows back to all intact, to be broken again by the next sync (restore).
-  void reset_ghost_rows();
 
   SolverOptions options_;
   std::shared_ptr<Subdomain> subdomain_;
@@ -321,9 +308,7 @@ class Simulation {
   SolverPoints points_;
   std::vector<BodyKind> body_kind_;
   Bonds bonds_;
-  Bonds ghost_rows_;                         // ghost_rows()
-  std::vector<std::uint8_t> exposed_;        // exposed()
-  std::vector<std::uint32_t> synced_intact_;  // #N owned rows' intact count at the last sync
+  GhostRows ghost_rows_;  // ghost_rows(), exposed()
   std::vector<double> critical_stretch_;
   double min_critical_stretch_ = 0;
   std::uint64_t topology_hash_ = 0;
@@ -337,26 +322,10 @@ class Simulation {
   std::vector<std::uint8_t> affine_lps_mode_;  // #N 1: plain LPS in the affine model
   std::vector<double> affine_p_inv_;           // #N×21
   std::vector<double> strain_;                 // #N×6 reference strain of each point
-  std::vector<double> kappa_external_;  // #N external stiffness densities of the stable step
   // Rank 0 of a distributed run: ρ and V of all points in global order (for the energies).
   mutable std::vector<double> gathered_density_, gathered_volume_;
   mutable bool constants_gathered_ = false;
-  double stable_dt_ = 0;
-  double stable_dt_bonds_ = 0;  // bonds alone (bonds_only_time_step)
-  double dt_ = 0;
-  double dt_initial_ = 0;
-  bool dt_fixed_ = false;
-  // Engaged-spring bound (adapt_time_step): k_static_ = bonds' + add_stiffness's κ per point.
-  bool dt_adaptive_ = false;
-  std::vector<double> k_static_, kappa_engaged_;
-  std::vector<std::uint32_t> engaged_points_;
-  // #N ρ' (= ρ unless mass-scaled), Σ (ρ' − ρ) V so far, and the cap on it [kg].
-  std::vector<double> inertia_;
-  double mass_added_ = 0;
-  double mass_cap_ = 0;
-  double time_base_ = 0;
-  std::uint64_t step_base_ = 0;
-  std::uint64_t dt_changes_ = 0;
+  TimeStepControl step_control_;  // Δt, ρ' and the mass cap
   bool forces_current_ = false;
   PhaseTimes times_;
 };
