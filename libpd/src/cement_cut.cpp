@@ -104,6 +104,9 @@ void check_cement_input(const Model& in, const CementSampleOptions& opt) {
     throw InputError("--cement-method '" + opt.cement_method + "': use tet or lattice");
   if (opt.rock_method != "tet" && opt.rock_method != "lattice")
     throw InputError("--rock-method '" + opt.rock_method + "': use tet or lattice");
+  if (!(opt.min_cement_body >= 0) || !(opt.min_cement_body < 1))
+    throw InputError("--min-cement-body " + std::to_string(opt.min_cement_body) +
+                     " must be in [0, 1) (a share of spacing³; 0 keeps every cement body)");
   const std::size_t B = in.bodies.size();
   if (B == 0) throw InputError("the packing has no bodies");
   for (std::size_t b = 0; b < B; ++b) {

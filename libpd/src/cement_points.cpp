@@ -89,8 +89,13 @@ std::vector<geom::PointSample> cement_points(const Model& in, const std::vector<
     cement_points.front() = geom::fill_points(ci.rocks, ci.cylinder, {opt.spacing, po.lattice_origin});
   } else {
     std::vector<std::exception_ptr> error(g.solids.size(), nullptr);
+    // A body below the resolution gets no points (CementSampleOptions::min_cement_body);
+    // sample_model drops it and counts its volume.
+    const double v_min = opt.min_cement_body * opt.spacing * opt.spacing * opt.spacing;
+    for (double v : g.volume) sum.cement_bodies_too_small += v < v_min;
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t c = 0; c < g.solids.size(); ++c) {
+      if (g.volume[c] < v_min) continue;
       try {
         cement_points[c] = points_for(g.solids[c], pc, &refined[c]);
       } catch (...) {

@@ -86,8 +86,9 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
 
 /// #solids point samples of the cement solids g (same rules as the rocks; a filled sample's
 /// one solid from fill_points), clipped at the lattice top and thinned at the rocks
-/// (opt.min_point_distance). Writes cement_bodies_refined, points_above_top,
-/// cement_points_thinned and cement_points_in_rock.
+/// (opt.min_point_distance); a solid below opt.min_cement_body × spacing³ gets none. Writes
+/// cement_bodies_refined, cement_bodies_too_small, points_above_top, cement_points_thinned
+/// and cement_points_in_rock.
 /// @param[in] in        the packing (the whole rocks' points)
 /// @param[in] rocks     the sample's rocks with their points (discretise_rocks)
 /// @param[in] ci        the cement's input (its rocks and cylinder)

@@ -363,6 +363,37 @@ TEST(CementSample, SameSeedSameSampleAnyThreads) {
   EXPECT_NE(a.sample->center, c.sample->center);
 }
 
+// Cement bodies below min_cement_body × h³ are dropped before they get points: below the
+// resolution, their few points at h/8 or finer are stiffer than the stable step allows (a
+// 16-point body of h³/256 diverged in the campaign: docs/validation.md §7). The fraction loses
+// exactly the dropped volume (a sum of the same volumes: 1e-12), and no body of the sample is
+// smaller than the threshold.
+TEST(CementSample, BodiesBelowTheResolutionAreDropped) {
+  auto o = options("clogs", 0.265);
+  o.cement_method = o.rock_method = "lattice";
+  o.min_cement_body = 0;
+  pd::CementSummary all, kept;
+  const pd::Model a = pd::cement_sample(packing(), o, &all);
+  EXPECT_EQ(all.cement_bodies_too_small, 0);
+  o.min_cement_body = 0.25;
+  const pd::Model b = pd::cement_sample(packing(), o, &kept);
+  ASSERT_GT(kept.cement_bodies_too_small, 0) << "the fixture has no cement body below h³/4: pick another one";
+  EXPECT_EQ(all.cement_bodies - kept.cement_bodies, kept.cement_bodies_too_small);
+  const double h3 = kSpacing * kSpacing * kSpacing, dropped = kept.cement_volume_dropped - all.cement_volume_dropped;
+  EXPECT_GT(dropped, 0);
+  EXPECT_LT(dropped, kept.cement_bodies_too_small * 0.25 * h3);
+  EXPECT_NEAR((a.sample->cement_fraction - b.sample->cement_fraction) * M_PI / 4 * o.diameter * o.diameter * o.height,
+              dropped, 1e-12 * h3);
+  std::vector<double> body_volume(b.bodies.size(), 0.0);
+  for (std::size_t i = 0; i < b.points.size(); ++i) body_volume[b.points.body[i]] += b.points.volume[i];
+  for (std::size_t k = 0; k < b.bodies.size(); ++k)
+    if (b.bodies.kind[k] == 1) EXPECT_GE(body_volume[k], 0.25 * h3 * (1 - 1e-9)) << b.bodies.name[k];
+  o.min_cement_body = 1;
+  EXPECT_THROW(pd::cement_sample(packing(), o), geom::InputError);
+  o.min_cement_body = NAN;
+  EXPECT_THROW(pd::cement_sample(packing(), o), geom::InputError);
+}
+
 // Lattice samples end at the grid's top layer, z0 + ⌊H/h⌋·h, when H is not a whole number of
 // spacings (here 41 mm = 8.2 h): points of bodies at a finer spacing above it are removed, so
 // the top platen rests on the layer every coarse body reaches. (One clog fragment's point

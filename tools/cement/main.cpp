@@ -49,6 +49,7 @@ const std::vector<SchemeOption> scheme_options = {
     {"--bond-gap", cemented},              {"--spacing", cemented},
     {"--cement-method", cemented},         {"--rock-method", cemented},
     {"--min-point-distance", cemented},    {"--seed", cemented},
+    {"--min-cement-body", cemented},
     {"--max-bond-radius", cemented},       {"--bond-depth", cemented},
     {"--bond-segments", cemented},         {"--lattice-spacing", cemented},
     {"--cylinder-segments", cemented},     {"--cement-density", cemented},
@@ -149,6 +150,10 @@ int main(int argc, char** argv) {
   app.add_option("--min-point-distance", opt.min_point_distance,
                  "remove cement points closer than this x --spacing to a rock point, keeping the "
                  "cement's volume (0 = none) [-]")
+      ->capture_default_str();
+  app.add_option("--min-cement-body", opt.min_cement_body,
+                 "drop cement bodies smaller than this x --spacing^3: below the resolution, their few fine "
+                 "points are stiffer than the stable time step allows (0 = keep all) [-]")
       ->capture_default_str();
   app.add_option("--seed", opt.seed, "seed: sample position, bond jitter, clogs, band")->capture_default_str();
   app.add_option("--initial-bond-fraction", c.initial_bond_fraction,
@@ -276,10 +281,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "cement: %zu bonds (%d kept), bond factor %.4g, %zu clogs, clog factor %.4g; ",
                    g.bond_kept.size(), kept, g.bond_scale, g.clog_centre.size() / 3, g.clog_scale);
     std::fprintf(stderr,
-                 "%d cement bodies (%d at a finer spacing), %zu cement points (%zu thinned), %zu in a rock; %zu points "
+                 "%d cement bodies (%d at a finer spacing, %d too small dropped), %zu cement points (%zu thinned), %zu in a rock; %zu points "
                  "thinned between touching bodies, %zu above the grid's top layer, %zu of whole rocks beyond its end "
                  "layers\n",
-                 s.cement_bodies, s.cement_bodies_refined, s.cement_points, s.cement_points_thinned,
+                 s.cement_bodies, s.cement_bodies_refined, s.cement_bodies_too_small, s.cement_points, s.cement_points_thinned,
                  s.cement_points_in_rock, s.points_thinned, s.points_above_top, s.whole_rock_points_clipped);
     std::fprintf(stderr,
                  "cement: fractions: cement %.4f (target %.4f, lattice check %.4f), rock %.4f, void %.4f; "

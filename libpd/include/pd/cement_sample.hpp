@@ -38,6 +38,15 @@ struct CementSampleOptions {
   /// interface); a body left without points is dropped (cement_volume_dropped) and the
   /// achieved fraction counts only the bodies kept. 0: none removed.
   double min_point_distance = 0;
+  /// Cement bodies whose volume is below this × spacing³ are dropped before they get points
+  /// (cement_volume_dropped; the achieved fraction counts only the bodies kept). Such a body
+  /// is below the resolution: it gets points only at spacing/8 or finer, a few points whose
+  /// bonded family is a fraction of a millimetre across, so their LPS stiffness is far above
+  /// the stable-step estimate of DESIGN §3.5 (a 16-point body of spacing³/256 at a sample's
+  /// cut surface diverged from the first steps at safety factor 0.35 and was stable at 0.1:
+  /// docs/validation.md §7). 1/64 is one point of the spacing/4 lattice: in the campaign's 51
+  /// samples it drops 0–3 bodies and ≤ 0.01 % of the cement. 0: none dropped.
+  double min_cement_body = 1.0 / 64.0;
   geom::CementOptions cement;    ///< scheme parameters; scheme and seed are set from here
   Material cement_material = default_material("cement");
   /// s_c of the rock–cement bonds = this × the cement's s_c (/sample@interface_critical_stretch,
@@ -89,6 +98,9 @@ struct CementSummary {
   /// Cement bodies too small or thin for `spacing` (no tetrahedron), discretised at a finer
   /// one (halved until points come, at most 5 times).
   int cement_bodies_refined = 0;
+  /// Cement bodies dropped for a volume below min_cement_body × spacing³ (their volume is in
+  /// cement_volume_dropped).
+  int cement_bodies_too_small = 0;
   std::size_t cement_points = 0, rock_points = 0;
   /// Cement points removed by min_point_distance, and the volume of bodies left without any.
   std::size_t cement_points_thinned = 0;
