@@ -16,7 +16,7 @@ foreach(_suite geom pd physics tools)
   if(_src)
     add_executable(test_${_suite} ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(test_${_suite} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-    target_link_libraries(test_${_suite} PRIVATE pdcore GTest::gtest_main HDF5::HDF5)
+    target_link_libraries(test_${_suite} PRIVATE pdcore GTest::gtest_main HDF5::HDF5 Eigen3::Eigen)
     target_compile_definitions(test_${_suite} PRIVATE
       PDCGM_NIST_DIR="${PDCGM_NIST_DIR}"
       PDCGM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

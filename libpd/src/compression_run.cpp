@@ -56,6 +56,7 @@ std::string encode(const CompressionOptions& o) {
       << "\nsurface_correction=" << static_cast<int>(s.surface_correction)
       << "\ndamage=" << s.damage << "\ninterface_critical_stretch=" << num(s.interface_critical_stretch)
       << "\nsafety_factor=" << num(s.safety_factor) << "\ntime_step=" << num(s.time_step)
+      << "\nlps_step_limit=" << s.lps_step_limit
       << "\nprecision=" << static_cast<int>(s.precision) << "\nreorder_points=" << s.reorder_points
       << "\nvectorize=" << s.vectorize << "\nstrain_rate=" << num(o.strain_rate)
       << "\nfriction=" << num(o.friction) << "\nramp_time=" << num(o.ramp_time)
@@ -111,6 +112,7 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
   s.interface_critical_stretch = d("interface_critical_stretch");
   s.safety_factor = d("safety_factor");
   s.time_step = d("time_step");
+  s.lps_step_limit = kv.count("lps_step_limit") && b("lps_step_limit");  // absent before 2026-12-24: off
   s.precision = static_cast<Precision>(std::stoi(get("precision")));
   s.reorder_points = b("reorder_points");
   s.vectorize = b("vectorize");
@@ -466,6 +468,8 @@ void read_run(const Run& r, CompressionSummary& out) {
   out.mass_scaled_points = sim.mass_scaled_points();
   out.stable_time_step = sim.stable_time_step();
   out.stable_time_step_bonds = sim.bonds_only_time_step();
+  out.stable_time_step_lps = sim.lps_step_limit();
+  out.stiff_points = sim.stiff_points();
   out.setup_wall_time = r.setup_time;
   out.peak_memory = r.dist ? r.dist->max(peak_memory_bytes()) : peak_memory_bytes();
   out.peak_stress = r.test->state().peak_stress;
@@ -481,6 +485,8 @@ Summary summary_attributes(const CompressionSummary& out, const CompressionOptio
                {"time_step", out.time_step},
                {"stable_time_step", out.stable_time_step},
                {"stable_time_step_bonds", out.stable_time_step_bonds},
+               {"stable_time_step_lps", out.stable_time_step_lps},
+               {"stiff_points", static_cast<double>(out.stiff_points)},
                {"initial_time_step", out.initial_time_step},
                {"time_step_changes", static_cast<double>(out.time_step_changes)},
                {"added_mass_fraction", out.added_mass_fraction},

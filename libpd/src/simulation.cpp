@@ -82,6 +82,16 @@ double Simulation::bonds_only_time_step() {
   return step_control_.bonds_only_time_step();
 }
 
+double Simulation::lps_step_limit() {
+  finalize_time_step();
+  return step_control_.lps_limit();
+}
+
+std::uint64_t Simulation::stiff_points() {
+  finalize_time_step();
+  return step_control_.stiff_points();
+}
+
 bool Simulation::uses_affine_fit(std::size_t i) const {
   return options_.surface_correction == SurfaceCorrection::affine && !affine_lps_mode_[i] &&
          bonds_.intact_count[i] == bonds_.offset[i + 1] - bonds_.offset[i];

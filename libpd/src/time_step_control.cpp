@@ -9,6 +9,7 @@
 #include "format_number.hpp"
 #include "geom/error.hpp"
 #include "pd/external_force.hpp"
+#include "pd/lps_diagonal_stiffness.hpp"
 #include "pd/simulation.hpp"
 #include "pd/stable_time_step.hpp"
 
@@ -51,6 +52,28 @@ void TimeStepControl::fix(const Simulation& sim, std::span<const std::shared_ptr
     dt_ = scale_static_masses(sim, adaptive_ ? k_static_ : k_static);
   } else {
     dt_ = opt.time_step > 0 ? opt.time_step : opt.safety_factor * stable_dt_;
+  }
+  {
+    // The LPS diagonal's limit 2 sqrt(ρ_i/λ_i) (lps_diagonal_stiffness.hpp): a step above it is
+    // proven unstable, and the coupled modes of a small body are stiffer still (0.9 of it
+    // diverged in tests/physics/test_lps_stability.cpp, 0.7 held), so the points stepped
+    // above safety × their limit are counted, and with lps_step_limit the step is capped
+    // there (adapt only lowers Δt).
+    const SolverPoints& P = sim.points();
+    std::vector<double> G(N);
+    for (std::size_t i = 0; i < N; ++i)
+      G[i] = P.bulk_modulus[i] > 0 ? P.shear_modulus[i] * (stable_bulk_modulus[i] / P.bulk_modulus[i]) : 0.0;
+    const std::vector<double> lambda =
+        pd::lps_diagonal_stiffness(P.x, P.volume, P.weighted_volume, stable_bulk_modulus, G, sim.bonds());
+    std::vector<double> limit(N, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < N; ++i)
+      if (lambda[i] > 0) limit[i] = 2.0 * std::sqrt(P.density[i] / lambda[i]);
+    lps_limit_ = limit.empty() ? std::numeric_limits<double>::infinity() : *std::min_element(limit.begin(), limit.end());
+    if (subdomain) lps_limit_ = subdomain->min(lps_limit_);
+    stiff_points_ = 0;
+    for (double l : limit) stiff_points_ += opt.safety_factor * l < dt_;
+    if (subdomain) stiff_points_ = subdomain->sum(stiff_points_);
+    if (opt.lps_step_limit && opt.time_step == 0) dt_ = std::min(dt_, opt.safety_factor * lps_limit_);
   }
   kappa_external_ = std::move(kappa);
   if (!(dt_ > 0) || !std::isfinite(dt_))

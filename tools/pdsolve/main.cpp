@@ -159,6 +159,10 @@ int main(int argc, char** argv) {
                  "s_c of rock-cement bonds (< 0: the sample's /sample@interface_critical_stretch, set by cement "
                  "--interface-factor; samples without it: the smaller of the two materials')")
       ->capture_default_str();
+  app.add_flag("--lps-step-limit", opt.solver.lps_step_limit,
+               "cap the time step also at factor x the LPS stiffness limit of the points of small families "
+               "(bodies below the resolution, which the stable estimate misses and which then diverge); slower "
+               "where it binds (docs/solver.md)");
   app.add_option("--safety-factor", opt.solver.safety_factor, "time step = factor x stable estimate")
       ->capture_default_str();
   app.add_option("--time-step", opt.solver.time_step, "explicit time step [s] (0: from the safety factor)")
@@ -290,6 +294,19 @@ int main(int argc, char** argv) {
                    "pdsolve: the step is set by contact and platen stiffness: stable estimate %.3g s, %.1fx below "
                    "the bonds' own %.3g s (docs/profile.md: what the contact cap trades for it)\n",
                    s.stable_time_step, s.stable_time_step_bonds / s.stable_time_step, s.stable_time_step_bonds);
+    if (s.stiff_points > 0 && !opt.solver.lps_step_limit)
+      std::fprintf(stderr,
+                   "pdsolve: warning: %llu points have a bonded family too small for the horizon: the step %.3g s "
+                   "is above %.2g x their LPS stability limit %.3g s, and such points diverge once disturbed. "
+                   "--lps-step-limit caps the step there; cement --min-cement-body drops cement bodies below the "
+                   "resolution (docs/solver.md)\n",
+                   static_cast<unsigned long long>(s.stiff_points), s.initial_time_step, opt.solver.safety_factor,
+                   s.stable_time_step_lps);
+    else if (s.stiff_points > 0 && !quiet)
+      std::fprintf(stderr,
+                   "pdsolve: %llu points of small families capped the step at %.2g x their LPS stability limit: "
+                   "%.3g s (docs/solver.md)\n",
+                   static_cast<unsigned long long>(s.stiff_points), opt.solver.safety_factor, s.initial_time_step);
     if (!quiet && s.parallel.ranks > 1)
       std::fprintf(stderr,
                    "pdsolve: MPI %d ranks: work (points x bonds) imbalance %.3f, loop compute-time imbalance %.3f, "

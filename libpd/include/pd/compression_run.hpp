@@ -99,6 +99,12 @@ struct CompressionSummary {
   /// The estimate from the bonds alone [s]: above stable_time_step where contact or the
   /// platens' stiffness sets Δt.
   double stable_time_step_bonds = 0;
+  /// The LPS diagonal's limit on Δt [s] (lps_diagonal_stiffness.hpp): a step above it is
+  /// unstable.
+  double stable_time_step_lps = 0;
+  /// Points stepped above safety × their LPS limit by the PD estimate's step (TimeStepControl::
+  /// stiff_points): families too small for the horizon; 0 in a resolved sample.
+  std::uint64_t stiff_points = 0;
   RelaxationTotals relaxation;       ///< adr: load steps, relaxations, unconverged ones (this session)
   double loop_wall_time = 0;         ///< wall time of the stepping loop [s] (this session)
   double bond_updates_per_second = 0;  ///< Σ intact directed bonds per step / loop wall time

@@ -74,6 +74,11 @@ struct SolverOptions {
   double interface_critical_stretch = -1;
   double safety_factor = 0.7;  ///< Δt = safety × stable estimate (DESIGN §3.5), in (0, 1]
   double time_step = 0;        ///< Δt [s] given explicitly; 0: the safety × stable estimate
+  /// true: an automatic Δt is also capped at safety × the LPS diagonal's limit
+  /// (lps_diagonal_stiffness.hpp), which binds on bodies below the resolution. Off by default:
+  /// in 23 of the campaign's 51 samples a 3-point rock piece of 0.05 h³ would lower Δt by 11 %
+  /// (docs/solver.md); the run reports the points it would bind either way.
+  bool lps_step_limit = false;
   MassScaling mass_scaling;    ///< off by default
   Precision precision = Precision::single_precision;
   bool reorder_points = true;  ///< Morton-sort the points internally (outputs keep input order)
@@ -212,6 +217,10 @@ class Simulation {
   /// The same estimate from the bonds alone [s], without the external forces' stiffness.
   /// Set against stable_time_step(), it says whether contact or the platens set Δt.
   double bonds_only_time_step();
+  /// The LPS diagonal's limit on Δt [s], and the points the PD estimate's step takes above
+  /// safety × their own (TimeStepControl::lps_limit, stiff_points).
+  double lps_step_limit();
+  std::uint64_t stiff_points();
 
   double horizon() const { return horizon_; }
   const SolverOptions& options() const { return options_; }

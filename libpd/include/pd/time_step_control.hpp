@@ -51,6 +51,13 @@ class TimeStepControl {
   double stable_time_step() const { return stable_dt_; }  ///< the estimate before the safety factor [s]
   double bonds_only_time_step() const { return stable_dt_bonds_; }  ///< the bonds' alone [s]
   std::uint64_t changes() const { return changes_; }  ///< how often adapt lowered Δt
+  /// The LPS diagonal's limit min_i 2 sqrt(ρ_i/λ_i) [s] (lps_diagonal_stiffness.hpp): any
+  /// step above it is unstable (an eigenvalue of the whole stiffness is ≥ λ_i/ρ_i).
+  double lps_limit() const { return lps_limit_; }
+  /// Points stepped above safety × their own limit by the PD estimate's Δt, over all ranks
+  /// (after fix): points of families too small for the horizon, which may diverge once
+  /// disturbed. SolverOptions::lps_step_limit caps Δt for them.
+  std::uint64_t stiff_points() const { return stiff_points_; }
   /// t and the step count where Δt last changed: t = time_base + (step − step_base)·Δt.
   double time_base() const { return time_base_; }
   std::uint64_t step_base() const { return step_base_; }
@@ -93,6 +100,8 @@ class TimeStepControl {
   double time_base_ = 0;
   std::uint64_t step_base_ = 0;
   std::uint64_t changes_ = 0;
+  std::uint64_t stiff_points_ = 0;
+  double lps_limit_ = 0;
 };
 
 }  // namespace pd
