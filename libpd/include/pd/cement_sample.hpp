@@ -45,7 +45,7 @@ struct CementSampleOptions {
   /// the stable-step estimate of DESIGN §3.5 (a 16-point body of spacing³/256 at a sample's
   /// cut surface diverged from the first steps at safety factor 0.35 and was stable at 0.1:
   /// docs/validation.md §7). 1/64 is one point of the spacing/4 lattice: in the campaign's 51
-  /// samples it drops 0–3 bodies and ≤ 0.01 % of the cement. 0: none dropped.
+  /// samples it drops 0–4 bodies and ≤ 0.01 % of the cement. 0: none dropped.
   double min_cement_body = 1.0 / 64.0;
   geom::CementOptions cement;    ///< scheme parameters; scheme and seed are set from here
   Material cement_material = default_material("cement");

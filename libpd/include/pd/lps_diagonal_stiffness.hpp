@@ -17,13 +17,14 @@ namespace pd {
 /// over the intact bonds ij, M = ξ/|ξ|, w the bond's weight (ω β V'), w_ji = w_ij V_i/V_j,
 /// g = Σ_j w_ij |ξ| M, S = Σ_j w_ij M Mᵀ, b = 15G/m. By the Rayleigh quotient the stiffness
 /// of the whole model has an eigenvalue ≥ λ_i per unit mass ρ_i, so velocity Verlet is
-/// unstable unless Δt ≤ 2 sqrt(ρ_i/λ_i) = sqrt(2ρ_i/(λ_i/2)) for every i. For a point of a
-/// full family λ_i/2 is ≈ 1/7 of the PD estimate Σ V' c_b/|ξ| (continuum, ν = 1/4), so the
-/// condition binds only where the family is small: λ grows as G/⟨|ξ|²⟩ while the estimate
-/// shrinks with the family's volume (a cement body of h³/256 with points at h/16 diverged at
-/// 0.35 of the estimate; docs/validation.md §7). Exact for plain LPS (tests/pd/test_lps.cpp
-/// checks it against finite differences of the force); the affine model passes its stiffer
-/// surface points' moduli K κ_i, G κ_i as for the PD estimate, an approximation.
+/// unstable unless Δt ≤ 2 sqrt(ρ_i/λ_i) = sqrt(2ρ_i/(λ_i/2)) for every i. For the median
+/// point of a campaign sample λ_i/2 is 0.56–0.68 of that point's PD estimate Σ V' c_b/|ξ|,
+/// and the step is set by the stiffest point's estimate, so the limit binds only where a
+/// family is small: λ grows as G/⟨|ξ|²⟩ while the estimate shrinks with the family's volume
+/// (a cement body of h³/256 with points at h/16 diverged at 0.35 of the estimate;
+/// docs/validation.md §7). Exact for plain LPS (tests/physics/test_lps_stability.cpp checks it
+/// against finite differences of the force); the affine model passes its stiffer surface
+/// points' moduli K κ_i, G κ_i as for the PD estimate, an approximation.
 /// @param[in] x                #N×3 reference positions [m]
 /// @param[in] volume           #N V [m³]
 /// @param[in] weighted_volume  #N m [m⁵] (a ghost's from its owner)
