@@ -40,7 +40,7 @@ struct CementSampleOptions {
   double min_point_distance = 0;
   /// Cement bodies whose volume is below this × spacing³ are dropped before they get points
   /// (cement_volume_dropped; the achieved fraction counts only the bodies kept). Such a body
-  /// is below the resolution: it gets points only at spacing/8 or finer, a few points whose
+  /// is below the resolution: it mostly gets points only at spacing/8 or finer, a few whose
   /// bonded family is a fraction of a millimetre across, so their LPS stiffness is far above
   /// the stable-step estimate of DESIGN §3.5 (a 16-point body of spacing³/256 at a sample's
   /// cut surface diverged from the first steps at safety factor 0.35 and was stable at 0.1:
