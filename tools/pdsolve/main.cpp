@@ -294,7 +294,7 @@ int main(int argc, char** argv) {
                    "pdsolve: the step is set by contact and platen stiffness: stable estimate %.3g s, %.1fx below "
                    "the bonds' own %.3g s (docs/profile.md: what the contact cap trades for it)\n",
                    s.stable_time_step, s.stable_time_step_bonds / s.stable_time_step, s.stable_time_step_bonds);
-    if (s.stiff_points > 0 && !opt.solver.lps_step_limit)
+    if (mpi.rank() == 0 && s.stiff_points > 0 && !opt.solver.lps_step_limit)
       std::fprintf(stderr,
                    "pdsolve: warning: %llu points have a bonded family too small for the horizon: the step %.3g s "
                    "is above %.2g x their LPS stability limit %.3g s, and such points diverge once disturbed. "
