@@ -58,8 +58,8 @@ TEST(LpsDiagonal, IsTheForceDerivative) {
   }
 }
 
-// On a resolved body the limit does not bind: the PD estimate's step (safety 0.7) stays below
-// 0.9 of 2 sqrt(ρ/λ) at every point, surface and corners of a jittered lattice included.
+// On a resolved body the limit does not bind: the PD estimate's step (safety 0.7) stays within
+// 0.7 of 2 sqrt(ρ/λ) at every point, surface and corners of a jittered lattice included.
 TEST(LpsDiagonal, DoesNotBindOnAResolvedBody) {
   const double h = 1e-3;
   const pd::Model model = test::one_body_model(test::lattice_box(8, 8, 8, h, 0.25, 5), h, test::cement(3 * h));
@@ -70,7 +70,7 @@ TEST(LpsDiagonal, DoesNotBindOnAResolvedBody) {
   double limit = INFINITY;
   for (std::size_t i = 0; i < P.size(); ++i) limit = std::min(limit, 2 * std::sqrt(P.density[i] / lambda[i]));
   EXPECT_NEAR(sim.lps_step_limit(), limit, 1e-12 * limit);
-  EXPECT_LT(sim.time_step(), 0.8 * limit) << "the PD estimate's step against the proven limit";
+  EXPECT_LE(sim.time_step(), 0.7 * limit) << "the PD estimate's step against the proven limit";
   EXPECT_EQ(sim.stiff_points(), 0u);
   EXPECT_EQ(sim.time_step(), 0.7 * sim.stable_time_step());
 }
