@@ -88,6 +88,17 @@ stop="$(h5dump -a /history/stop_reason cgm_serial.h5 | grep -o 'post-peak')"
 awk -v c="$(h5dump -d /history/contacting_points cgm_serial.h5 | grep -o '[0-9]*' | sort -n | tail -1)" \
   'BEGIN { exit !(c + 0 > 0) }' || fail "no sample point touched a platen in the CGM run: contact untested"
 on_ranks cgm_serial.h5 cgm "CGM sample with contact" 200 "${cgm[@]}"
+# The LPS stability limit and the points stepped past it (docs/solver.md §5) are a minimum and
+# a count over all ranks: the serial run's on 2 and 3 ranks.
+attr() { h5dump -m %.17g -a "/history/$2" "$1" 2>/dev/null | sed -n 's/.*(0): *//p'; }
+lps="$(attr cgm_serial.h5 stable_time_step_lps)"
+awk -v l="$lps" 'BEGIN { exit !(l + 0 > 0 && l + 0 < 1) }' || fail "cgm_serial.h5: /history@stable_time_step_lps '$lps' is not a positive step"
+for np in 2 3; do
+  for a in stable_time_step_lps stiff_points; do
+    [ "$(attr "cgm$np.h5" $a)" = "$(attr cgm_serial.h5 $a)" ] ||
+      fail "/history@$a on $np ranks '$(attr "cgm$np.h5" $a)', serial '$(attr cgm_serial.h5 $a)'"
+  done
+done
 run mpi 3 "$bin" --restart cgm_ck2.h5 -o cgm_restart3.h5 --threads 1 -q
 same cgm_serial.h5 cgm_restart3.h5 "CGM 2-rank checkpoint restarted on 3 ranks"
 run "$bin" --restart cgm_ck2.h5 -o cgm_restart1.h5 --threads 1 -q
