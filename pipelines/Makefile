@@ -165,9 +165,13 @@ SOLVE_FLAGS   ?=
 MEASURED      ?= $(ROOT)/data/experiments/paper_measured.csv
 
 # --- smoke: the whole chain, half size and coarse (≤ 5 min on 2 cores) ---------------------
+# ε̇ = 4/s: a wave crosses the smoke's H 30 mm samples and D 25 × H 50 mm cylinder in 0.3 and
+# 0.5 × the time it crosses the quickstart's H 100 mm, so the loading per transit is that of
+# 1.2/s and 2/s there (the rate study: 2/s within 0.1 % of 0.5/s on the cylinder). Calibrated
+# at 4/s (data/calibration/*-r4-*: s_c 1 % above 2/s's, E the same).
 SMOKE_SAMPLES ?= bonds/0.1 clogs/0.165 clogs-defects/0.265
 SMOKE_VARS ?= ROCKS=70 ROCK_SIZE=0.007:0.010 SPACING=0.002 HORIZON=0.006 PACK_MOULD=0.0375 PACK_BALL_SPACING=0.00165 \
-              DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=2 QUICK_SAMPLES="$(SMOKE_SAMPLES)"
+              DIAMETER=0.025 HEIGHT=0.03 CYL_SIZE=0.025:0.05 STRAIN_RATE=4 QUICK_SAMPLES="$(SMOKE_SAMPLES)"
 
 T := --threads $(THREADS)
 PDSOLVE = $(if $(filter-out 1,$(strip $(RANKS))),$(MPIRUN) -np $(RANKS) )$(BIN)/pdsolve \

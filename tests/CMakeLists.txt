@@ -57,14 +57,19 @@ file(GLOB _cli CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(_script ${_cli})
   get_filename_component(_name ${_script} NAME_WE)
   add_test(NAME cli.${_name} COMMAND bash ${_script})
+  # A script named *_reference remakes a committed slow reference (label `reference`, as above).
+  set(_label cli)
+  if(_name MATCHES "_reference$")
+    set(_label reference)
+  endif()
   set_tests_properties(cli.${_name} PROPERTIES
-    LABELS cli
+    LABELS ${_label}
     ENVIRONMENT "${PDCGM_TEST_ENV};PDCGM_BIN=${CMAKE_BINARY_DIR}/tools;PDCGM_SOURCE_DIR=${CMAKE_SOURCE_DIR};PDCGM_NIST_DIR=${PDCGM_NIST_DIR}")
 endforeach()
 # The longest tests start first (a fresh build tree has no ctest cost data, and these are
 # registered last): the short ones then fill the other core instead of leaving a long tail.
 # Measured seconds on one of 2 busy cores.
-foreach(_long cli.pipeline_quickstart:450 cli.pipeline_smoke:300 cli.mpi:160 cli.pdsolve:75)
+foreach(_long cli.pipeline_smoke:300 cli.mpi:160 cli.pipeline_quickstart:120 cli.pdsolve:75)
   string(REPLACE ":" ";" _pair ${_long})
   list(GET _pair 0 _name)
   list(GET _pair 1 _cost)

@@ -73,3 +73,74 @@ check_rock_fraction() {
   done
   [ "$n" -gt 0 ] || fail "no sample.h5 under $dir"
 }
+
+# --- the committed quickstart (data/reference/pipeline-quickstart.csv, issue 20 item 7) -----
+# The README's quickstart takes ≈ 10 min of CPU, most of it pdsolve on its three samples: CI
+# (pipeline_quickstart.sh) remakes its packing, samples and calibration cylinders and checks
+# the samples against this file; pipeline_quickstart_reference.sh (label `reference`) remakes
+# the whole run and checks its UCS and E too.
+quickstart_reference="$root/data/reference/pipeline-quickstart.csv"
+
+# h5_attr FILE OBJECT ATTRIBUTE: a scalar attribute's value as h5dump prints it (17 digits).
+h5_attr() { h5dump -m %.17g -a "$2/$3" "$1" 2>/dev/null | sed -n 's/.*(0): *//p'; }
+
+# sample_rows SAMPLES_DIR: `key,value` rows of every SAMPLES_DIR/SCHEME/FRACTION/seed1/sample.h5:
+# its point count and /sample's rock, achieved cement and void fractions (cement's exact volumes).
+sample_rows() {
+  local dir="$1" f key
+  for f in "$dir"/*/*/seed1/sample.h5; do
+    [ -f "$f" ] || continue
+    key="${f#"$dir"/}"
+    key="${key%/seed1/sample.h5}"
+    echo "$key.points,$(h5dump -H -d /points/volume "$f" 2>/dev/null | sed -n 's/.*SIMPLE { ( \([0-9]*\) ).*/\1/p')"
+    for a in rock_fraction cement_fraction void_fraction; do echo "$key.$a,$(h5_attr "$f" /sample "$a")"; done
+  done
+}
+
+# result_rows SUMMARY_CSV: `key,value` rows of UCS, E and the strain at the peak of every
+# sample of a report's summary.csv (keys SCHEME/FRACTION.ucs_pa, …; the cylinder as `cylinder`).
+result_rows() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+    { k = $1; if (k ~ /pure-cement\.h5$/) k = "cylinder"; else { sub(/.*samples\//, "", k); sub(/\/seed1\/result\.h5$/, "", k) }
+      print k ".ucs_pa," $col["ucs_pa"]; print k ".youngs_modulus_pa," $col["youngs_modulus_pa"]
+      print k ".strain_at_peak," $col["strain_at_peak"] }' "$1"
+}
+
+# compare_reference FILE KEYS TOLERANCES < ROWS: each `key,value` row against FILE's value of
+# the key, within the tolerance of the first entry of TOLERANCES ("suffix=abs:X" or
+# "suffix=rel:X", space-separated; none: identical) whose suffix the key ends with. KEYS: an awk
+# regex of FILE's keys this run must give (the others are another run's). Prints one line per
+# row; a failure per row outside or not in FILE, and per selected key of FILE no row gave.
+compare_reference() {
+  local file="$1" keys="$2" tolerances="$3"
+  [ -f "$file" ] || { fail "no committed reference $file"; return; }
+  awk -F, -v tol="$tolerances" -v file="$file" -v keys="$keys" '
+    FNR == NR { if ($0 !~ /^#/ && $1 != "key" && $1 ~ keys) want[$1] = $2; next }
+    { k = $1; v = $2; seen[k] = 1
+      if (!(k in want)) { print "FAIL: " k " = " v " is not in " file; bad = 1; next }
+      w = want[k]; kind = "exact"; lim = 0
+      n = split(tol, t, " ")
+      for (i = 1; i <= n; ++i) { split(t[i], p, "="); if (substr(k, length(k) - length(p[1]) + 1) == p[1]) {
+        split(p[2], q, ":"); kind = q[1]; lim = q[2]; break } }
+      d = v - w; if (d < 0) d = -d
+      if (kind == "rel") { r = w != 0 ? d / (w < 0 ? -w : w) : d; ok = r <= lim } else ok = d <= lim
+      same = v "" == w ""
+      printf "%s %s: %s, committed %s%s\n", ok ? "ok  " : "FAIL:", k, v, w,
+             same ? " (identical)" : sprintf(" (%s %g)", kind, kind == "rel" ? r : d)
+      if (!ok) bad = 1 }
+    END { for (k in want) if (!(k in seen)) { print "FAIL: the run gave no " k " (committed in " file ")"; bad = 1 }
+          exit bad }' "$file" - || failures=$((failures + 1))
+}
+
+# write_reference FILE ABOUT COMMAND < ROWS: FILE with ABOUT and COMMAND as `#` lines, then the
+# `key,value` rows (to a temporary file, then renamed: test::write_reference's format).
+write_reference() {
+  { echo "# $2"; echo "# regenerate: $3"; echo "key,value"; cat; } > "$1.tmp" && mv "$1.tmp" "$1" &&
+    echo "wrote $1"
+}
+
+# The samples' make targets of the quickstart (QUICK_SAMPLES, seed 1) under OUT=$1.
+quickstart_sample_files() {
+  make -s -C "$root/pipelines" print-quickstart_RESULT-files OUT="$1" |
+    tr ' ' '\n' | sed -n 's|/result\.h5$|/sample.h5|p'
+}

@@ -11,7 +11,9 @@
 # kind of sample on 1-3 ranks).
 # shellcheck source=pipeline_common.bash
 source "$(dirname "${BASH_SOURCE[0]}")/pipeline_common.bash"
-check_report() { check_summary "$1/smoke/quickstart/report"; }
+# Every cemented sample at least 0.5 MPa (the smoke's give 5–16 MPa): a platen that does not
+# reach the skeleton reads kPa (the quickstart's check; its full run is a reference now).
+check_report() { check_summary "$1/smoke/quickstart/report" 0.5e6; }
 
 make -C "$root/pipelines" smoke OUT="$work/local" BIN="$bindir" THREADS=1 -j 2 > "$work/local.log" 2>&1 ||
   fail "make smoke exited $?: $(tail -5 "$work/local.log")"
