@@ -4,17 +4,15 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <optional>
 #include <sstream>
 
 #include "distributed_run.hpp"
 #include "geom/error.hpp"
 #include "pd/body_platens.hpp"
+#include "pd/compression_options_table.hpp"
 #include "pd/contact_force.hpp"
 #include "pd/extensometer.hpp"
 #include "pd/frame_schedule.hpp"
@@ -40,152 +38,16 @@ double peak_memory_bytes() {
   return 1024.0 * static_cast<double>(u.ru_maxrss);  // Linux: kilobytes
 }
 
-// --- the run's options as text, stored in the checkpoint and the result (/history@run_options)
+// The run's options as text, stored in the checkpoint and the result (/history@run_options):
+// compression_option_table() records, reads back and checks them.
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string encode(const CompressionOptions& o) {
-  const SolverOptions& s = o.solver;
-  std::ostringstream out;
-  out << "horizon=" << num(s.horizon) << "\ninfluence=" << static_cast<int>(s.influence)
-      << "\npartial_volumes=" << s.partial_volumes
-      << "\nsurface_correction=" << static_cast<int>(s.surface_correction)
-      << "\ndamage=" << s.damage << "\ninterface_critical_stretch=" << num(s.interface_critical_stretch)
-      << "\nsafety_factor=" << num(s.safety_factor) << "\ntime_step=" << num(s.time_step)
-      << "\nlps_step_limit=" << s.lps_step_limit
-      << "\nprecision=" << static_cast<int>(s.precision) << "\nreorder_points=" << s.reorder_points
-      << "\nvectorize=" << s.vectorize << "\nstrain_rate=" << num(o.strain_rate)
-      << "\nfriction=" << num(o.friction) << "\nramp_time=" << num(o.ramp_time)
-      << "\nmax_strain=" << num(o.max_strain) << "\nmax_steps=" << o.max_steps
-      << "\nstop_after_peak=" << num(o.stop_after_peak) << "\nhistory_every=" << o.history_every
-      << "\noutput_every=" << o.output_every << "\nbond_filter=" << o.bond_filter
-      << "\nuse_contact=" << o.use_contact << "\ncontact_stiffness=" << num(o.contact.stiffness)
-      << "\ncontact_friction=" << num(o.contact.friction) << "\ncontact_damping=" << num(o.contact.damping_ratio)
-      << "\ncontact_radius=" << num(o.contact.contact_radius)
-      << "\ncontact_radius_factor=" << num(o.contact.contact_radius_factor) << "\ncontact_skin=" << num(o.contact.skin)
-      << "\ncontact_repulsion=" << o.contact.repulsion
-      << "\ncontact_touch_free_reference=" << o.contact.touch_free_reference
-      << "\ncontact_direction=" << static_cast<int>(o.contact.direction)
-      << "\ncontact_stiffness_cap=" << num(o.contact.stiffness_cap)
-      << "\ncontact_step_bound=" << static_cast<int>(o.contact.step_bound)
-      << "\nmass_scaling=" << s.mass_scaling.enabled << "\nmass_scaling_time_step=" << num(s.mass_scaling.time_step)
-      << "\nmass_scaling_max_added=" << num(s.mass_scaling.max_added_mass)
-      << "\nmass_scaling_safety=" << num(s.mass_scaling.safety_factor)
-      << "\nintegrator=" << static_cast<int>(o.integrator)
-      << "\nadr_strain_increment=" << num(o.relaxation.strain_increment)
-      << "\nadr_tolerance=" << num(o.relaxation.tolerance)
-      << "\nadr_max_iterations=" << o.relaxation.max_iterations
-      << "\nadr_max_break_cycles=" << o.relaxation.max_break_cycles
-      << "\nadr_safety_factor=" << num(o.relaxation.safety_factor)
-      << "\nadr_break_in_iterations=" << o.relaxation.break_in_iterations << "\n";
-  return out.str();
-}
+std::string encode(const CompressionOptions& o) { return compression_option_table().encode(o); }
 
 CompressionOptions decode(const std::string& text, const std::string& file) {
-  std::map<std::string, std::string> kv;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    auto eq = line.find('=');
-    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
-  }
-  auto get = [&](const char* k) {
-    auto it = kv.find(k);
-    if (it == kv.end())
-      throw InputError(file + ": the checkpoint's run options lack '" + k +
-                       "' (written by another pdcgm version?)");
-    return it->second;
-  };
-  auto d = [&](const char* k) { return std::stod(get(k)); };
-  auto u = [&](const char* k) { return static_cast<std::uint64_t>(std::stoull(get(k))); };
-  auto b = [&](const char* k) { return get(k) == "1"; };
-  CompressionOptions o;
-  SolverOptions& s = o.solver;
-  s.horizon = d("horizon");
-  s.influence = static_cast<Influence>(std::stoi(get("influence")));
-  s.partial_volumes = b("partial_volumes");
-  s.surface_correction = static_cast<SurfaceCorrection>(std::stoi(get("surface_correction")));
-  s.damage = b("damage");
-  s.interface_critical_stretch = d("interface_critical_stretch");
-  s.safety_factor = d("safety_factor");
-  s.time_step = d("time_step");
-  s.lps_step_limit = kv.count("lps_step_limit") && b("lps_step_limit");  // absent before 2026-12-24: off
-  s.precision = static_cast<Precision>(std::stoi(get("precision")));
-  s.reorder_points = b("reorder_points");
-  s.vectorize = b("vectorize");
-  o.strain_rate = d("strain_rate");
-  o.friction = d("friction");
-  o.ramp_time = d("ramp_time");
-  o.max_strain = d("max_strain");
-  o.max_steps = u("max_steps");
-  o.stop_after_peak = d("stop_after_peak");
-  o.history_every = u("history_every");
-  o.output_every = u("output_every");
-  o.bond_filter = b("bond_filter");
-  o.use_contact = b("use_contact");
-  o.contact.stiffness = d("contact_stiffness");
-  o.contact.friction = d("contact_friction");
-  o.contact.damping_ratio = d("contact_damping");
-  o.contact.contact_radius = d("contact_radius");
-  o.contact.contact_radius_factor = d("contact_radius_factor");
-  o.contact.skin = d("contact_skin");
-  o.contact.repulsion = b("contact_repulsion");
-  o.contact.touch_free_reference = kv.count("contact_touch_free_reference") ? b("contact_touch_free_reference") : false;
-  // Removed later: the indirect distribution (1) is a test's now; pdsolve never offered it.
-  if (kv.count("contact_distribution") && get("contact_distribution") != "0")
-    throw InputError(file + ": the checkpoint ran the indirect contact distribution, which pdcgm no longer has");
-  // Added later: a checkpoint without them ran with the surface-normal direction and full radii.
-  o.contact.direction = kv.count("contact_direction")
-                            ? static_cast<ContactDirection>(std::stoi(get("contact_direction")))
-                            : ContactDirection::surface_normal;
-  // Added later: a checkpoint without it ran uncapped.
-  o.contact.stiffness_cap = kv.count("contact_stiffness_cap") ? d("contact_stiffness_cap") : 0.0;
-  // Added later: a checkpoint without it ran with the estimate.
-  o.contact.step_bound = kv.count("contact_step_bound")
-                             ? static_cast<ContactStepBound>(std::stoi(get("contact_step_bound")))
-                             : ContactStepBound::estimate;
-  // Added later: a checkpoint without them ran without mass scaling.
-  if (kv.count("mass_scaling")) {
-    s.mass_scaling.enabled = b("mass_scaling");
-    s.mass_scaling.time_step = d("mass_scaling_time_step");
-    s.mass_scaling.max_added_mass = d("mass_scaling_max_added");
-    s.mass_scaling.safety_factor = d("mass_scaling_safety");
-  }
-  if (kv.count("integrator")) {
-    o.integrator = static_cast<Integrator>(std::stoi(get("integrator")));
-    o.relaxation.strain_increment = d("adr_strain_increment");
-    o.relaxation.tolerance = d("adr_tolerance");
-    o.relaxation.max_iterations = u("adr_max_iterations");
-    o.relaxation.max_break_cycles = static_cast<std::uint32_t>(u("adr_max_break_cycles"));
-    o.relaxation.safety_factor = d("adr_safety_factor");
-    o.relaxation.break_in_iterations = b("adr_break_in_iterations");
-  }
-  return o;
+  return compression_option_table().decode(text, file);
 }
 
-void check_options(const CompressionOptions& o) {
-  auto positive = [](double v, const char* what, const char* hint) {
-    if (!(v > 0) || !std::isfinite(v))
-      throw InputError(std::string(what) + " = " + num(v) + " must be positive and finite (" + hint + ")");
-  };
-  positive(o.strain_rate, "--strain-rate", "the paper: 0.01 1/s");
-  positive(o.max_strain, "--max-strain", "e.g. 0.01");
-  if (!(o.friction >= 0) || !std::isfinite(o.friction))
-    throw InputError("--friction = " + num(o.friction) + " must be ≥ 0 (the paper: 0.5)");
-  if (!(o.stop_after_peak >= 0 && o.stop_after_peak < 1))
-    throw InputError("--stop-after-peak = " + num(o.stop_after_peak) + " must be in [0, 1) (0 = never)");
-  if (!(o.checkpoint_minutes >= 0) || !std::isfinite(o.checkpoint_minutes))
-    throw InputError("--checkpoint-minutes must be ≥ 0");
-  if (o.integrator == Integrator::adr) {
-    positive(o.relaxation.strain_increment, "--adr-strain-increment", "default 5e-5");
-    positive(o.relaxation.tolerance, "--adr-tolerance", "default 1e-4");
-    if (!(o.relaxation.safety_factor > 0 && o.relaxation.safety_factor <= 1))
-      throw InputError("--adr-safety-factor must be in (0, 1] (default 0.7)");
-  }
-}
+void check_options(const CompressionOptions& o) { compression_option_table().check(o); }
 
 /// The pieces of a run, built the same way for a new run and a restart.
 struct Run {

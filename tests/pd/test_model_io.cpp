@@ -146,15 +146,6 @@ void expect_equal(const pd::Model& a, const pd::Model& b) {
   }
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const geom::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 /// Rewrites one root attribute of an existing file with raw HDF5 calls.
 void set_root_attr(const std::string& path, const char* name, const char* s, long long i, bool is_str) {
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -214,13 +205,13 @@ TEST(ModelIO, ReaderRefusesWrongSchemaAndNewerVersion) {
   std::string path = (dir / "m.h5").string();
   pd::write_model(path, full_model());
   set_root_attr(path, "schema_version", nullptr, pd::kSchemaVersion + 1, false);
-  std::string e = error_of([&] { pd::read_model(path); });
+  std::string e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("newer"), std::string::npos) << e;
   EXPECT_NE(e.find("update pdcgm"), std::string::npos) << e;
 
   pd::write_model(path, full_model());
   set_root_attr(path, "schema", "otherschema", 0, true);
-  e = error_of([&] { pd::read_model(path); });
+  e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("schema is 'otherschema'"), std::string::npos) << e;
 }
 
@@ -231,14 +222,14 @@ TEST(ModelIO, ReaderNamesWrongStageMissingDatasetAndShape) {
   m.info.stage = pd::Stage::particles;
   m.sample.reset();
   pd::write_model(path, m);
-  std::string e = error_of([&] { pd::read_model(path, {pd::Stage::sample}, "pdsolve"); });
+  std::string e = test::input_error_of([&] { pd::read_model(path, {pd::Stage::sample}, "pdsolve"); });
   EXPECT_NE(e.find("stage is 'particles', pdsolve needs 'sample' — run cement first"),
             std::string::npos) << e;
 
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   H5Ldelete(f, "/points/radius", H5P_DEFAULT);
   H5Fclose(f);
-  e = error_of([&] { pd::read_model(path); });
+  e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("missing dataset /points/radius"), std::string::npos) << e;
 
   pd::write_model(path, m);
@@ -250,7 +241,7 @@ TEST(ModelIO, ReaderNamesWrongStageMissingDatasetAndShape) {
   H5Dclose(ds);
   H5Sclose(sp);
   H5Fclose(f);
-  e = error_of([&] { pd::read_model(path); });
+  e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("/points/normal has shape [7,2], expected [7,3]"), std::string::npos) << e;
 }
 
@@ -258,8 +249,8 @@ TEST(ModelIO, ReaderRefusesNonHdf5AndMissingFiles) {
   auto dir = test::scratch_dir("model_io_garbage");
   std::string path = (dir / "garbage.h5").string();
   std::ofstream(path) << "this is not HDF5";
-  EXPECT_NE(error_of([&] { pd::read_model(path); }).find("not an HDF5 file"), std::string::npos);
-  EXPECT_NE(error_of([&] { pd::read_model((dir / "nope.h5").string()); }).find("no such file"),
+  EXPECT_NE(test::input_error_of([&] { pd::read_model(path); }).find("not an HDF5 file"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { pd::read_model((dir / "nope.h5").string()); }).find("no such file"),
             std::string::npos);
 }
 
@@ -304,7 +295,7 @@ TEST(ModelIO, FlippedDataIsNamedACorruptedFile) {
     io.seekp(static_cast<std::streamoff>(addr + 20));
     io.write(&c, 1);
   }
-  std::string e = error_of([&] { pd::read_model(path); });
+  std::string e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("m.h5: dataset /points/x failed its checksum: the file is corrupted; "
                    "regenerate it with cement"),
             std::string::npos)

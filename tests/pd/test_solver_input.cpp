@@ -8,19 +8,10 @@
 
 #include "../physics/pd_fixtures.hpp"
 #include "geom/error.hpp"
+#include "test_support.hpp"
 #include "pd/simulation.hpp"
 
 namespace {
-
-// The message of the InputError that `make` throws, or "" if it does not throw.
-std::string error_of(const std::function<void()>& make) {
-  try {
-    make();
-  } catch (const geom::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 pd::Model good_model() {
   return test::one_body_model(test::lattice_box(4, 4, 4, 1e-3), 1e-3, test::cement(3e-3));
@@ -83,10 +74,10 @@ TEST(SolverInput, BadParametersNameTheProblem) {
     pd::Model m = good_model();
     pd::SolverOptions o;
     c.change(m, o);
-    const std::string msg = error_of([&] { pd::Simulation sim(m, o); });
+    const std::string msg = test::input_error_of([&] { pd::Simulation sim(m, o); });
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "', got '" << msg << "'";
   }
-  EXPECT_EQ(error_of([] { pd::Simulation sim(good_model()); }), "");
+  EXPECT_EQ(test::input_error_of([] { pd::Simulation sim(good_model()); }), "");
 }
 
 // A target step whose static springs need more mass than the cap: refused before the first
@@ -100,7 +91,7 @@ TEST(SolverInput, MassScalingBeyondItsCapIsRefused) {
   o.mass_scaling.enabled = true;
   o.mass_scaling.time_step = 1e-6;  // ~10× the bonds' stable step: every point needs ~100× its mass
   pd::Simulation capped(good_model(), o);
-  const std::string msg = error_of([&] { capped.time_step(); });
+  const std::string msg = test::input_error_of([&] { capped.time_step(); });
   EXPECT_NE(msg.find("heavier in all (the cap is 30 %)"), std::string::npos) << msg;
   o.mass_scaling.max_added_mass = 1;
   pd::SolverOptions plain;

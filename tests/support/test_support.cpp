@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geom/error.hpp"
+
 namespace test {
 
 std::string nist_dir() {
@@ -72,6 +74,15 @@ void write_reference(const std::string& name, const std::string& about, const st
     if (!out) throw std::runtime_error(tmp + ": could not be written");
   }
   std::filesystem::rename(tmp, path);
+}
+
+std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const geom::InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace test

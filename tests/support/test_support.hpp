@@ -2,6 +2,7 @@
 /// @file test_support.hpp
 /// Paths and small helpers shared by the test binaries.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -15,6 +16,9 @@ std::string nist_dir();
 std::string nist_stl(const std::string& id);
 /// A fresh empty directory under the build tree for one test's files.
 std::filesystem::path scratch_dir(const std::string& name);
+
+/// The message of the geom::InputError that `f` throws, or "" if it throws none.
+std::string input_error_of(const std::function<void()>& f);
 
 /// A committed reference: the numbers of a run too slow for every CI run (a 0.01/s cylinder,
 /// twelve paper-size packings), kept in data/reference/NAME.csv (`key,value` rows under `#`

@@ -121,11 +121,6 @@ void add_common(CLI::App& app, Common& common, bool threads) {
   app.set_version_flag("--version", std::string(PDCGM_VERSION));
 }
 
-CLI::Option* length(Common& common, CLI::Option* option, const double& value, bool zero_means_auto) {
-  common.lengths.push_back({option, &value, zero_means_auto});
-  return option;
-}
-
 CLI::Option* input_file(Common& common, CLI::Option* option) {
   common.input_files.push_back(option);
   return option;
@@ -220,6 +215,7 @@ int run(CLI::App& app, Common& common, int argc, char** argv, const std::functio
   common.creator = app.get_name() + " " + PDCGM_VERSION + ": " + command_line(argc, argv);
   if (common.threads > 0) omp_set_num_threads(common.threads);
   try {
+    for (const auto& apply : common.after_parse) apply();
     for (const auto* o : common.input_files)
       for (const auto& path : o->results())
         if (!std::filesystem::is_regular_file(path))

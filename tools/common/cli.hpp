@@ -39,6 +39,9 @@ struct Common {
   };
   std::vector<Length> lengths;                    ///< filled by length()
   std::vector<const CLI::Option*> input_files;    ///< filled by input_file()
+  /// Run by run() after parsing, before the checks: set the options whose command-line text
+  /// is not their member (filled by add_options, option_cli.hpp).
+  std::vector<std::function<void()>> after_parse;
 };
 
 /// Adds --config (TOML, the command line wins; unknown keys are errors), --quiet and, if
@@ -48,7 +51,10 @@ void add_common(CLI::App& app, Common& common, bool threads = true);
 /// Marks `option` (a length in metres bound to `value`) for run()'s check_length, and returns it.
 /// `zero_means_auto`: 0 is allowed (the option's "automatic" value).
 /// Only a given option is checked: the defaults are plausible.
-CLI::Option* length(Common& common, CLI::Option* option, const double& value, bool zero_means_auto = false);
+inline CLI::Option* length(Common& common, CLI::Option* option, const double& value, bool zero_means_auto = false) {
+  common.lengths.push_back({option, &value, zero_means_auto});
+  return option;
+}
 
 /// Marks `option` as naming input files that must exist: run() refuses a missing one with exit
 /// status 1 (bad input) before the tool starts, instead of CLI11's usage error (2).

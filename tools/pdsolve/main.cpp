@@ -4,10 +4,11 @@
 
 #include <csignal>
 #include <cstdio>
-#include <map>
 
 #include "cli.hpp"
 #include "geom/error.hpp"
+#include "option_cli.hpp"
+#include "pd/compression_options_table.hpp"
 #include "pd/compression_run.hpp"
 #include "pd/mpi_session.hpp"
 
@@ -45,11 +46,8 @@ int main(int argc, char** argv) {
   install_stop_handlers();
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
-  std::string input, output, restart, influence = "unit", precision = "single", contact_direction = "centre-line",
-              integrator = "verlet", step_bound = "measured", mass_scaling = "off";
+  std::string input, output, restart;
   pd::CompressionOptions opt;
-  std::string correction = opt.solver.surface_correction == pd::SurfaceCorrection::affine ? "affine" : "none";
-  bool no_damage = false, no_partial = false, no_filter = false, no_contact = false, keep_overlap = false;
   auto* in = app.add_option("sample", input, "sample.h5 written by cement");
   app.add_option("-o,--output", output, "result.h5 (with result.xmf for ParaView)")->required();
   auto* rs = app.add_option("--restart", restart,
@@ -62,127 +60,8 @@ int main(int argc, char** argv) {
                "sample, continue from it (it must have this command line's physics options); else start. "
                "Also set by PDSOLVE_CONTINUE=1 (the Slurm sweep's jobs, docs/pipelines.md)")
       ->envname("PDSOLVE_CONTINUE");
-  app.add_option("--strain-rate", opt.strain_rate,
-                 "loading strain rate [1/s]; the default is the paper's 0.01/s, the pipelines use 1/s "
-                 "(within 0.5 % of the UCS of 0.5/s, docs/pipelines.md)")
-      ->capture_default_str();
-  app.add_option("--integrator", integrator,
-                 "verlet: explicit dynamics at the strain rate; adr: quasi-static load steps relaxed by "
-                 "adaptive dynamic relaxation (Kilic & Madenci 2010; docs/solver.md)")
-      ->check(CLI::IsMember({"verlet", "adr"}))
-      ->capture_default_str();
-  app.add_option("--adr-strain-increment", opt.relaxation.strain_increment, "adr: strain per load step [-]")
-      ->capture_default_str();
-  app.add_option("--adr-tolerance", opt.relaxation.tolerance,
-                 "adr: converged when |residual force| <= this x |internal force| [-]")
-      ->capture_default_str();
-  app.add_option("--adr-max-iterations", opt.relaxation.max_iterations, "adr: iterations per relaxation at most")
-      ->capture_default_str();
-  app.add_flag("--adr-break-in-iterations", opt.relaxation.break_in_iterations,
-               "adr: also break bonds inside the relaxation iterations (Kilic & Madenci's scheme)");
-  app.add_option("--adr-max-break-cycles", opt.relaxation.max_break_cycles,
-                 "adr: relax-break cycles per load step at most")
-      ->capture_default_str();
-  app.add_option("--max-strain", opt.max_strain, "stop at this axial strain [-]")->capture_default_str();
-  app.add_option("--steps", opt.max_steps, "stop after this many steps (0 = no limit)")->capture_default_str();
-  app.add_option("--stop-after-peak", opt.stop_after_peak,
-                 "stop after the peak when the stress falls below this fraction of it (0 = never)")
-      ->capture_default_str();
-  app.add_flag("--no-damage", no_damage, "bonds never break (elastic run)");
-  // --platen-friction says which friction it is (pack's --friction is between particles, as
-  // --contact-friction here); --friction stays for the scripts that use it.
-  app.add_option("--platen-friction,--friction", opt.friction, "platen-sample Coulomb friction coefficient")
-      ->capture_default_str();
-  app.add_option("--contact-stiffness", opt.contact.stiffness,
-                 "touch-aware contact stiffness s [N/m] (c = 18 s/(pi delta^4))")
-      ->capture_default_str();
-  app.add_option("--contact-friction", opt.contact.friction, "Coulomb friction coefficient between bodies")
-      ->capture_default_str();
-  app.add_option("--contact-damping", opt.contact.damping_ratio, "contact damping ratio [-]")->capture_default_str();
-  cli::length(common,
-              app.add_option("--contact-radius", opt.contact.contact_radius,
-                             "contact neighbourhood radius r_c [m] (0: 1.5 x point spacing; the paper: the "
-                             "horizon, much stiffer and slower, docs/contact.md)")
-                  ->capture_default_str(),
-              opt.contact.contact_radius, true);
-  app.add_option("--contact-direction", contact_direction,
-                 "direction of a contact's normal force: centre-line (between the touching points; "
-                 "conservative) or surface-normal (the paper's eq. 12; can pump energy, docs/contact.md)")
-      ->check(CLI::IsMember({"centre-line", "surface-normal"}))
-      ->capture_default_str();
-  app.add_flag("--keep-initial-overlap", keep_overlap,
-               "points of different bodies closer than touching at the start keep their radii (default: "
-               "the radii shrink so the sample starts free of contact, docs/contact.md)");
-  app.add_option("--contact-stiffness-cap", opt.contact.stiffness_cap,
-                 "cap each contact's stiffness at this multiple of the points' PD bond stiffness, so that "
-                 "stiff contacts of a small horizon do not cut the time step (0 = no cap; docs/profile.md)")
-      ->capture_default_str();
-  app.add_option("--contact-step-bound", step_bound,
-                 "what bounds the time step for the contact: measured (the contacts engaged at each step; the "
-                 "step starts at the bonds' and is lowered as contacts form) or estimate (fixed, every surface "
-                 "point pressed flat; 1.4-2x smaller). adr always uses the estimate (docs/profile.md)")
-      ->check(CLI::IsMember({"estimate", "measured"}))
-      ->capture_default_str();
-  app.add_flag("--no-contact", no_contact,
-               "no contact between bodies nor repulsion across broken bonds (rigid platens only)");
-  app.add_option("--ramp-time", opt.ramp_time,
-                 "length of the smooth start of the platen speed [s] (< 0: 10 wave transit times)")
-      ->capture_default_str();
-  app.add_option("--history-every", opt.history_every, "steps per /history row (0: about 2000 rows)")
-      ->capture_default_str();
-  app.add_option("--output-every", opt.output_every,
-                 "steps per output frame (0: 17-32 frames at equal steps over the steps the run reaches, "
-                 "the interval doubling from the history's; docs/pdsolve.md). Either way also a frame at "
-                 "the peak row and at the last step")
-      ->capture_default_str();
-  app.add_option("--checkpoint", opt.checkpoint, "checkpoint file (default: OUTPUT.ckpt.h5)");
-  app.add_option("--checkpoint-every", opt.checkpoint_every, "steps between checkpoints (0: by time)")
-      ->capture_default_str();
-  app.add_option("--checkpoint-minutes", opt.checkpoint_minutes,
-                 "wall minutes between checkpoints (0: by steps only)")
-      ->capture_default_str();
-  app.add_flag("--keep-checkpoint", opt.keep_checkpoint, "keep the checkpoint after a finished run");
-  cli::length(common,
-              app.add_option("--horizon", opt.solver.horizon, "PD horizon [m] (0: the materials')")
-                  ->capture_default_str(),
-              opt.solver.horizon, true);
-  app.add_option("--influence", influence, "influence function: unit (omega = 1) or inverse (delta/|xi|)")
-      ->check(CLI::IsMember({"unit", "inverse"}))
-      ->capture_default_str();
-  app.add_flag("--no-partial-volumes", no_partial, "count neighbours cut by the horizon in full");
-  app.add_option("--surface-correction", correction,
-                 "affine (exact for homogeneous deformation at every point: a cylinder's E within 0.3 % of "
-                 "the material's) or none (plain LPS, 8 % stiff at the surface, 1.6x faster; docs/solver.md)")
-      ->check(CLI::IsMember({"none", "affine"}))
-      ->capture_default_str();
-  app.add_option("--interface-critical-stretch", opt.solver.interface_critical_stretch,
-                 "s_c of rock-cement bonds (< 0: the sample's /sample@interface_critical_stretch, set by cement "
-                 "--interface-factor; samples without it: the smaller of the two materials')")
-      ->capture_default_str();
-  app.add_flag("--lps-step-limit", opt.solver.lps_step_limit,
-               "cap the time step also at factor x the LPS stiffness limit of the points of small families "
-               "(bodies below the resolution, which the stable estimate misses and which then diverge); slower "
-               "where it binds (docs/solver.md)");
-  app.add_option("--safety-factor", opt.solver.safety_factor, "time step = factor x stable estimate")
-      ->capture_default_str();
-  app.add_option("--time-step", opt.solver.time_step, "explicit time step [s] (0: from the safety factor)")
-      ->capture_default_str();
-  app.add_option("--mass-scaling", mass_scaling,
-                 "selective mass scaling: off, bonds (the points whose contact and platen springs would cut "
-                 "the step below the bonds' get the inertia to step at it) or a target step in s; "
-                 "docs/solver.md")
-      ->capture_default_str();
-  app.add_option("--max-added-mass", opt.solver.mass_scaling.max_added_mass,
-                 "mass scaling: most mass added, as a share of the sample's (beyond it the step is lowered)")
-      ->capture_default_str();
-  app.add_option("--mass-scaling-safety", opt.solver.mass_scaling.safety_factor,
-                 "mass scaling: a heavier point steps at this share of its own stable step")
-      ->capture_default_str();
-  app.add_option("--precision", precision, "bond-loop records: single (double accumulation) or double")
-      ->check(CLI::IsMember({"single", "double"}))
-      ->capture_default_str();
-  app.add_flag("--no-bond-filter", no_filter,
-               "allow bonds whose segment crosses void (skips the Embree segment test)");
+  // The run's options: one entry each in pd/compression_options_table.hpp.
+  cli::add_options(app, common, pd::compression_option_table(), opt);
   cli::add_common(app, common);
   bool interrupted = false;
   const int status = cli::run(app, common, argc, argv, [&] {
@@ -194,38 +73,10 @@ int main(int argc, char** argv) {
     const bool quiet = common.quiet || mpi.rank() != 0;
     if (input.empty() && restart.empty())
       throw geom::InputError("give a sample.h5, or --restart CHECKPOINT");
-    opt.integrator = integrator == "adr" ? pd::Integrator::adr : pd::Integrator::verlet;
-    opt.solver.damage = !no_damage;
-    opt.solver.partial_volumes = !no_partial;
-    opt.bond_filter = !no_filter;
-    opt.use_contact = !no_contact;
-    opt.contact.touch_free_reference = !keep_overlap;
     // ADR's fictitious density takes the static bound: measured only where asked for (it then
     // says why it cannot).
-    const bool measured =
-        step_bound == "measured" && (opt.integrator != pd::Integrator::adr || app.count("--contact-step-bound"));
-    opt.contact.step_bound = measured ? pd::ContactStepBound::measured : pd::ContactStepBound::estimate;
-    opt.contact.direction =
-        contact_direction == "centre-line" ? pd::ContactDirection::centre_line : pd::ContactDirection::surface_normal;
-    opt.solver.influence = influence == "unit" ? pd::Influence::unit : pd::Influence::inverse_length;
-    opt.solver.surface_correction =
-        correction == "affine" ? pd::SurfaceCorrection::affine : pd::SurfaceCorrection::none;
-    opt.solver.precision =
-        precision == "double" ? pd::Precision::double_precision : pd::Precision::single_precision;
-    opt.solver.mass_scaling.enabled = mass_scaling != "off";
-    if (mass_scaling != "off" && mass_scaling != "bonds") {
-      std::size_t used = 0;
-      double target = 0;
-      try {
-        target = std::stod(mass_scaling, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != mass_scaling.size() || !(target > 0))
-        throw geom::InputError("--mass-scaling " + mass_scaling +
-                               ": give off, bonds, or a target time step in seconds (e.g. 1e-7)");
-      opt.solver.mass_scaling.time_step = target;
-    }
+    if (opt.integrator == pd::Integrator::adr && !app.count("--contact-step-bound"))
+      opt.contact.step_bound = pd::ContactStepBound::estimate;
     // Progress towards --max-strain (or --steps, whichever is nearer); the post-peak stop
     // usually comes first.
     cli::Progress bar("pdsolve", app.count("--steps") && opt.max_steps > 0 ? "% (of strain or steps)" : "strain %",
