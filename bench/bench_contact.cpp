@@ -71,7 +71,6 @@ pd::Model assembly() {
   const std::vector<geom::Mesh> rocks = geom::generate_rocks(ro);
   pd::Material rock = pd::default_material("rock");
   rock.horizon = kDelta;
-  rock.contact_radius = kDelta;
   pd::Model m;
   m.info.stage = pd::Stage::particles;
   m.materials.push_back(rock);

@@ -73,9 +73,6 @@ void check_material(const Material& m, const std::string& what) {
   if (!(m.horizon > 0) || !std::isfinite(m.horizon))
     throw geom::InputError(who + ": horizon " + num(m.horizon) +
                            " m must be positive and finite (the paper: 0.01)");
-  if (!(m.contact_radius >= 0) || !std::isfinite(m.contact_radius))
-    throw geom::InputError(who + ": contact radius " + num(m.contact_radius) +
-                           " m must be ≥ 0 and finite (the paper: 0.01)");
 }
 
 void Points::append(const Points& o, int body_offset) {
@@ -102,7 +99,7 @@ int Model::add_material(const Material& m) {
   const Material& o = materials[i];
   if (o.density != m.density || o.youngs_modulus != m.youngs_modulus ||
       o.poisson_ratio != m.poisson_ratio || o.critical_stretch != m.critical_stretch ||
-      o.horizon != m.horizon || o.contact_radius != m.contact_radius)
+      o.horizon != m.horizon)
     throw geom::InputError("two different materials are both named '" + m.name +
                            "': give them distinct names");
   return i;

@@ -39,7 +39,6 @@ void write_materials(hid_t f, const std::vector<Material>& mats) {
     attr(f, g, "poisson_ratio", m.poisson_ratio);
     attr(f, g, "critical_stretch", m.critical_stretch);
     attr(f, g, "horizon", m.horizon);
-    attr(f, g, "contact_radius", m.contact_radius);
   }
 }
 
@@ -61,7 +60,7 @@ std::vector<Material> read_materials(const h5::File& f) {
     m.poisson_ratio = h5::attr_f8(f, g, "poisson_ratio");
     m.critical_stretch = h5::attr_f8(f, g, "critical_stretch");
     m.horizon = h5::attr_f8(f, g, "horizon");
-    m.contact_radius = h5::attr_f8(f, g, "contact_radius");
+    // Files before 2026-12-24 also hold contact_radius, which nothing used: left unread.
   }
   return mats;
 }

@@ -153,7 +153,6 @@ Model wrap_sample(const Model& in, const WrapOptions& opt) {
     Material pm = opt.platen;
     pm.horizon = 0;
     for (const auto& mat : in.materials) pm.horizon = std::max(pm.horizon, mat.horizon);
-    if (pm.contact_radius <= 0) pm.contact_radius = pm.horizon;
     const int mat = m.add_material(pm);
     const char* names[2] = {"platen-bottom", "platen-top"};
     const double z0[2] = {pmin - T, pmax};

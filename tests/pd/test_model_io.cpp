@@ -105,7 +105,6 @@ void expect_equal(const pd::Model& a, const pd::Model& b) {
     EXPECT_EQ(a.materials[i].poisson_ratio, b.materials[i].poisson_ratio);
     EXPECT_EQ(a.materials[i].critical_stretch, b.materials[i].critical_stretch);
     EXPECT_EQ(a.materials[i].horizon, b.materials[i].horizon);
-    EXPECT_EQ(a.materials[i].contact_radius, b.materials[i].contact_radius);
   }
   ASSERT_EQ(a.packing.has_value(), b.packing.has_value());
   if (a.packing) {
@@ -183,6 +182,28 @@ TEST(ModelIO, RoundTripOfEveryField) {
   m.sample.reset();
   m.info.stage = pd::Stage::particles;
   pd::write_model(path, m);
+  expect_equal(m, pd::read_model(path));
+}
+
+// Files before 2026-12-24 give each material a contact_radius, which nothing reads now.
+TEST(ModelIO, AnOldFilesMaterialContactRadiusIsIgnored) {
+  auto dir = test::scratch_dir("model_io_contact_radius");
+  const auto m = full_model();
+  const std::string path = (dir / "old.h5").string();
+  pd::write_model(path, m);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const std::string group = "/materials/" + m.materials[0].name;
+  hid_t g = H5Gopen2(f, group.c_str(), H5P_DEFAULT);
+  ASSERT_GE(g, 0);
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(g, "contact_radius", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+  const double rc = 0.01;
+  H5Awrite(a, H5T_NATIVE_DOUBLE, &rc);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Gclose(g);
+  H5Fclose(f);
   expect_equal(m, pd::read_model(path));
 }
 

@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
     if (*ym) m.youngs_modulus = props.youngs_modulus;
     if (*nu) m.poisson_ratio = props.poisson_ratio;
     if (*sc) m.critical_stretch = props.critical_stretch;
-    if (*horizon) m.horizon = props.horizon, m.contact_radius = props.horizon;
+    if (*horizon) m.horizon = props.horizon;
     pd::check_material(m, "cement material");
     if (!common.quiet) opt.log = [](const std::string& line) { std::cerr << "cement: " << line << "\n"; };
     pd::Model in = pd::read_model(input, {pd::Stage::particles, pd::Stage::packing}, "cement");

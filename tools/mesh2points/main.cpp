@@ -47,8 +47,6 @@ int main(int argc, char** argv) {
   auto* sc = app.add_option("--critical-stretch", props.critical_stretch,
                             "critical bond stretch s_c [-] (0 = unbreakable)");
   auto* horizon = cli::length(common, app.add_option("--horizon", props.horizon, "PD horizon delta [m]"), props.horizon);
-  auto* rc = cli::length(common, app.add_option("--contact-radius", props.contact_radius, "contact radius r_c [m]"),
-                         props.contact_radius);
   cli::add_common(app, common);
   return cli::run(app, common, argc, argv, [&] {
     opt.unit = unit == "mm" ? 1e-3 : 1.0;
@@ -61,7 +59,6 @@ int main(int argc, char** argv) {
     if (*nu) m.poisson_ratio = props.poisson_ratio;
     if (*sc) m.critical_stretch = props.critical_stretch;
     if (*horizon) m.horizon = props.horizon;
-    if (*rc) m.contact_radius = props.contact_radius;
     pd::check_material(m, output);
     opt.material = m;
     opt.kind = material == "cement" ? pd::BodyKind::cement

@@ -36,13 +36,12 @@ struct Material {
   double poisson_ratio = 0.2;       ///< ν [-]
   double critical_stretch = 2.7e-4; ///< s_c [-]; 0 = unbreakable
   double horizon = 0.01;            ///< δ [m]
-  double contact_radius = 0.01;     ///< r_c [m], touch-aware contact neighbourhood
 
   double bulk_modulus() const { return youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
   double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
 };
 
-/// Checks that a material is physical: ρ > 0, E > 0, −1 < ν < 0.5, s_c ≥ 0, δ > 0, r_c ≥ 0,
+/// Checks that a material is physical: ρ > 0, E > 0, −1 < ν < 0.5, s_c ≥ 0, δ > 0,
 /// all finite. @throws geom::InputError naming `what`, the property and its value
 void check_material(const Material& m, const std::string& what);
 
