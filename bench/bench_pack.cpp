@@ -78,7 +78,7 @@ void BM_PackPdSmall(benchmark::State& state) {
   o.model = pd::PackModel::pd;
   o.count = 4;
   o.pd_modulus_scale = 1e-3;
-  o.contact_stiffness = 550e6 * 1e-3;
+  o.contact.stiffness = 550e6 * 1e-3;
   o.max_time = 3;
   pd::PackReport r;
   for (auto _ : state) benchmark::DoNotOptimize(pd::pack(p, o, &r));

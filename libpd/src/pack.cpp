@@ -28,16 +28,17 @@ void check_options(const PackOptions& o) {
   if (o.count < 1) throw InputError("pack: --count " + std::to_string(o.count) + " must be at least 1");
   if (!(o.mould_diameter > 0) || !finite(o.mould_diameter))
     throw InputError("pack: --mould-diameter " + num(o.mould_diameter) + " m must be positive (the paper: 0.05)");
-  if (!(o.friction >= 0) || !finite(o.friction))
-    throw InputError("pack: --friction " + num(o.friction) + " must be ≥ 0 (the paper: 0.5)");
+  const ContactOptions& c = o.contact;
+  if (!(c.friction >= 0) || !finite(c.friction))
+    throw InputError("pack: --friction " + num(c.friction) + " must be ≥ 0 (the paper: 0.5)");
   if (!finite(o.mould_friction)) throw InputError("pack: --mould-friction must be finite (< 0: --friction)");
   if (!(o.gravity > 0) || !finite(o.gravity))
     throw InputError("pack: --gravity " + num(o.gravity) + " m/s² must be positive (9.81)");
-  if (!(o.contact_stiffness >= 0) || !finite(o.contact_stiffness))
-    throw InputError("pack: --contact-stiffness " + num(o.contact_stiffness) + " N/m must be ≥ 0 (0 = default)");
-  if (!(o.damping_ratio >= 0 && o.damping_ratio < 1))
-    throw InputError("pack: --damping " + num(o.damping_ratio) + " must be in [0, 1) (the paper: 0.05)");
-  if (!(o.contact_radius >= 0) || !finite(o.contact_radius) || !(o.skin >= 0) || !finite(o.skin))
+  if (!(c.stiffness >= 0) || !finite(c.stiffness))
+    throw InputError("pack: --contact-stiffness " + num(c.stiffness) + " N/m must be ≥ 0 (0 = default)");
+  if (!(c.damping_ratio >= 0 && c.damping_ratio < 1))
+    throw InputError("pack: --damping " + num(c.damping_ratio) + " must be in [0, 1) (the paper: 0.05)");
+  if (!(c.contact_radius >= 0) || !finite(c.contact_radius) || !(c.skin >= 0) || !finite(c.skin))
     throw InputError("pack: contact radius and skin must be ≥ 0 (0 = automatic)");
   if (!(o.ball_radius > 0) || !finite(o.ball_radius))
     throw InputError("pack: ball radius factor " + num(o.ball_radius) + " must be positive");
@@ -219,7 +220,7 @@ Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
   const detail::PackStart st = pack_start(placed, popt.mould, opt);
 
   PackOptions o = opt;
-  if (o.contact_stiffness == 0 && opt.model == PackModel::pd) o.contact_stiffness = 550e6;
+  if (o.contact.stiffness == 0 && opt.model == PackModel::pd) o.contact.stiffness = ContactOptions{}.stiffness;
   detail::PackEnd end = opt.model == PackModel::rigid ? detail::run_rigid(st, o) : detail::run_pd(st, o);
 
   PackingInfo info;
@@ -237,7 +238,7 @@ Model pack(const Model& particles, const PackOptions& opt, PackReport* report) {
   info.body_force_magnitude = opt.gravity;
   info.mould_diameter = opt.mould_diameter;
   info.mould_floor_z = st.mould.floor_z;
-  info.friction = opt.friction;
+  info.friction = opt.contact.friction;
   info.rock_fraction = fraction.fraction;
   info.coordination_number = end.coordination_number;
   info.seed = opt.seed;

@@ -60,16 +60,10 @@ PackEnd run_pd(const PackStart& st, const PackOptions& opt) {
   const SolverPoints& P = sim.points();
   const std::size_t N = P.size(), B = model.bodies.size();
 
-  ContactOptions copt;
-  copt.stiffness = opt.contact_stiffness;
-  copt.friction = opt.friction;
-  copt.damping_ratio = opt.damping_ratio;
-  copt.contact_radius = opt.contact_radius;
-  copt.skin = opt.skin;
-  auto contact = std::make_shared<ContactForce>(sim, copt);
+  auto contact = std::make_shared<ContactForce>(sim, opt.contact);
   MouldContactOptions mopt;
-  mopt.friction = opt.mould_friction >= 0 ? opt.mould_friction : opt.friction;
-  mopt.damping_ratio = opt.damping_ratio;
+  mopt.friction = opt.mould_friction >= 0 ? opt.mould_friction : opt.contact.friction;
+  mopt.damping_ratio = opt.contact.damping_ratio;
   auto mould = std::make_shared<MouldForce>(sim, st.mould, mopt);
   auto drag = std::make_shared<Drag>(opt.drag);
   sim.add_external_force(contact);
@@ -113,7 +107,7 @@ PackEnd run_pd(const PackStart& st, const PackOptions& opt) {
   };
 
   PackEnd end;
-  end.contact_stiffness = opt.contact_stiffness;
+  end.contact_stiffness = opt.contact.stiffness;
   PackReport& rep = end.report;
   sim.compute_forces();
   run_to_rest(dt, opt, st.reference_energy, [&] {

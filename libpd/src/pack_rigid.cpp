@@ -222,22 +222,20 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
     return ContactPoints{x0, y, v, radius, volume, cmass, bulk, cbody, csurf};
   };
 
-  ContactOptions copt;
-  copt.friction = opt.friction;
-  copt.damping_ratio = opt.damping_ratio;
+  ContactOptions copt = opt.contact;
   // r_c must exceed the touch distance 2r'; 2.2 r' keeps the contact neighbourhoods small
   // (cost ∝ r_c⁴) while the balls themselves, r' ≥ h, already cover the surface smoothly.
-  copt.contact_radius = opt.contact_radius > 0 ? opt.contact_radius : 2.2 * r_ball;
+  copt.contact_radius = opt.contact.contact_radius > 0 ? opt.contact.contact_radius : 2.2 * r_ball;
   copt.repulsion = false;  // rigid: no broken bonds
   // Particles move as wholes, so the candidate lists stay good for longer: a skin of one
   // surface-point spacing cuts the searches against the contact's default (half the median
   // radius) for a few % more candidates (docs/pack.md §4).
-  copt.skin = opt.skin > 0 ? opt.skin : h_s;
+  copt.skin = opt.contact.skin > 0 ? opt.contact.skin : h_s;
   const std::vector<BodyKind> kinds(B, BodyKind::rock);
   // Built once at a trial stiffness to find r_c, the families and the stiffness per point
   // (all linear in s), then at the stiffness used.
   constexpr double kTrialStiffness = 1e6;
-  copt.stiffness = opt.contact_stiffness > 0 ? opt.contact_stiffness : kTrialStiffness;
+  copt.stiffness = opt.contact.stiffness > 0 ? opt.contact.stiffness : kTrialStiffness;
   auto contact = std::make_unique<TouchAwareContact>(copt, horizon, ContactBodies{kinds, {}}, points());
 
   // Families H_i: the balls of the same body within min(δ, r_c), ascending, all intact. The
@@ -310,7 +308,7 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   std::nth_element(sorted.begin(), sorted.begin() + C / 2, sorted.end());
   const double kn_median = sorted[C / 2];
   double stiffness = copt.stiffness;
-  if (!(opt.contact_stiffness > 0)) {
+  if (!(opt.contact.stiffness > 0)) {
     // Automatic s: one ball of median stiffness carrying the weight of a mean particle
     // overlaps by overlap_ratio × r' (docs/pack.md §4).
     double mass_sum = 0;
@@ -332,8 +330,8 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
     wall_mass[c] = rb.mass[cbody[c]];
   }
   MouldContactOptions mopt;
-  mopt.friction = opt.mould_friction >= 0 ? opt.mould_friction : opt.friction;
-  mopt.damping_ratio = opt.damping_ratio;
+  mopt.friction = opt.mould_friction >= 0 ? opt.mould_friction : opt.contact.friction;
+  mopt.damping_ratio = opt.contact.damping_ratio;
   MouldContact mould(st.mould, mopt, k_wall, wall_mass);
 
   // Stable step (docs/pack.md §4): kContactBalls balls of the 99th-percentile stiffness
@@ -454,12 +452,12 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   // rotation since then, ρ its bounding radius), so the epoch lasts while that bound stays
   // below the skin for every body, and in it only the watched balls are moved and read. The
   // bound ends an epoch no later than the contact's own test would: the forces are the same.
-  // Adaptive skin (opt.skin = 0): the forces do not depend on the skin either (set_skin), only
+  // Adaptive skin (opt.contact.skin = 0): the forces do not depend on the skin either (set_skin), only
   // the cost does. A skin of about kSkinSteps steps of the fastest ball's motion keeps the
   // searches that far apart while the evaluations walk the fewest candidates: during the fall
   // that is the default h, at rest h/8 (the candidate lists of a ball shrink ~2.5×).
   constexpr double kSkinSteps = 25;
-  const double skin_max = copt.skin, skin_min = opt.skin > 0 ? copt.skin : 0.125 * copt.skin;
+  const double skin_max = copt.skin, skin_min = opt.contact.skin > 0 ? copt.skin : 0.125 * copt.skin;
   double skin = skin_max;
   std::vector<double> x_epoch(3 * B), q_epoch(4 * B);
   auto epoch_over = [&] {

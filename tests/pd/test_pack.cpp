@@ -146,10 +146,10 @@ TEST(Pack, SameBitsForAnySkin) {
   pd::PackOptions o = short_drop();
   o.count = 16;
   o.max_time = 0.25;
-  o.skin = 0.5e-3;
+  o.contact.skin = 0.5e-3;
   pd::PackReport r_small, r_large;
   const pd::Model small = pd::pack(particles, o, &r_small);
-  o.skin = 2.5e-3;
+  o.contact.skin = 2.5e-3;
   const pd::Model large = pd::pack(particles, o, &r_large);
   EXPECT_GT(r_small.contact_searches, 2 * r_large.contact_searches);
   ASSERT_EQ(small.points.x.size(), large.points.x.size());
@@ -176,6 +176,6 @@ TEST(Pack, NamedErrorsForBadInput) {
   none.count = 0;
   EXPECT_NE(message(particles, none).find("--count 0"), std::string::npos);
   pd::PackOptions mu = short_drop();
-  mu.friction = -0.1;
+  mu.contact.friction = -0.1;
   EXPECT_NE(message(particles, mu).find("--friction"), std::string::npos);
 }

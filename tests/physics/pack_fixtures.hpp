@@ -113,7 +113,7 @@ inline pd::Model paper_packing(const std::string& set, double mu, std::uint64_t 
   return cached(name, [&] {
     const pd::Model particles = set == "nist" ? nist_particles() : rockgen_particles();
     pd::PackOptions o;
-    o.friction = mu;
+    o.contact.friction = mu;
     o.seed = seed;
     return pd::pack(particles, o);
   });

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   // pdsolve's --friction is the platens' friction: say which one this is; --contact-friction
   // is pdsolve's name for the same friction between bodies.
-  app.add_option("--friction,--contact-friction", opt.friction,
+  app.add_option("--friction,--contact-friction", opt.contact.friction,
                  "particle friction: the friction coefficient between two particles while packing (pdsolve's "
                  "--contact-friction; not the platens' friction, pdsolve's --platen-friction)")
       ->capture_default_str();
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", opt.seed, "seed of rotations, scales and positions")->capture_default_str();
   app.add_option("--scale-range", scale_range, "MIN:MAX random scale of each particle about its centroid")
       ->capture_default_str();
-  app.add_option("--contact-stiffness", opt.contact_stiffness,
+  app.add_option("--contact-stiffness", opt.contact.stiffness,
                  "touch-aware contact stiffness s [N/m] (0: rigid: one ball under one particle weight overlaps --overlap-ratio; pd: 550e6)")
       ->capture_default_str();
   app.add_option("--ball-radius", opt.ball_radius,
@@ -60,16 +60,16 @@ int main(int argc, char** argv) {
   app.add_option("--overlap-ratio", opt.overlap_ratio,
                  "rigid model, automatic stiffness: overlap of one ball under one particle's weight / ball radius")
       ->capture_default_str();
-  app.add_option("--damping", opt.damping_ratio, "contact damping ratio zeta")->capture_default_str();
+  app.add_option("--damping", opt.contact.damping_ratio, "contact damping ratio zeta")->capture_default_str();
   cli::length(common,
-              app.add_option("--contact-radius", opt.contact_radius,
+              app.add_option("--contact-radius", opt.contact.contact_radius,
                              "contact radius r_c [m] (0: rigid 2.2 x ball radius; pd 1.5 x point spacing)")
                   ->capture_default_str(),
-              opt.contact_radius, true);
+              opt.contact.contact_radius, true);
   cli::length(common,
-              app.add_option("--skin", opt.skin, "Verlet skin of the contact search [m] (0: automatic)")
+              app.add_option("--skin", opt.contact.skin, "Verlet skin of the contact search [m] (0: automatic)")
                   ->capture_default_str(),
-              opt.skin, true);
+              opt.contact.skin, true);
   app.add_option("--drag", opt.drag, "mass-proportional drag gamma [1/s] (f = -gamma m v)")->capture_default_str();
   app.add_option("--time-step", opt.time_step, "time step [s] (0: safety x stable estimate)")->capture_default_str();
   app.add_option("--safety-factor", opt.safety_factor, "fraction of the stable step estimate")->capture_default_str();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pd/body_force.hpp"
+#include "pd/contact.hpp"
 #include "pd/model.hpp"
 
 namespace pd {
@@ -38,18 +39,26 @@ struct PackOptions {
   int count = 70;                ///< N particles, cycling through the bodies of the input
   double mould_diameter = 0.05;  ///< inner diameter D of the mould [m] (the paper: 50 mm)
   PackModel model = PackModel::rigid;
-  double friction = 0.5;         ///< μ between particles (the paper: 0.5; 0.45 and 0.4 too)
-  double mould_friction = -1;    ///< μ between particles and mould; < 0: `friction`
+  /// The touch-aware contact between the particles (DESIGN §3.4), ContactOptions' defaults
+  /// but for the stiffness. friction: μ between particles (the paper: 0.5; 0.45 and 0.4 too);
+  /// damping_ratio: ζ (the paper: 5 %). Pack reads stiffness, friction, damping_ratio,
+  /// contact_radius and skin, each 0 of the last three "chosen from the particles":
+  /// - stiffness s [N/m] (c = 18 s/(π δ⁴)); 0: rigid model the s at which a contact ball of
+  ///   median stiffness carrying the weight of a mean particle overlaps by `overlap_ratio` of
+  ///   its radius, pd model 550e6 N/m (the paper's);
+  /// - contact_radius r_c [m]; 0: rigid model 2.2 r' (it must exceed the touch distance 2r'),
+  ///   pd model the contact's default (1.5 × the median point spacing, at least 2.5 r_max);
+  /// - skin of the contact search [m]; 0: rigid model adaptive, 25 steps of the fastest
+  ///   ball's motion between h/8 and h (h the ball spacing; the forces do not depend on it,
+  ///   docs/pack.md §4), pd model the contact's own default (half the median point radius).
+  ContactOptions contact{.stiffness = 0};
+  double mould_friction = -1;    ///< μ between particles and mould; < 0: contact.friction
   BodyForceField::Kind body_force = BodyForceField::Kind::gravity;
   double gravity = 9.81;         ///< g = |f|/ρ [m/s²]
   std::uint64_t seed = 1;        ///< seeds the rotations, scales and positions
   double scale_min = 1.0;        ///< each particle is scaled about its centroid by a factor
   double scale_max = 1.0;        ///< drawn uniformly in [scale_min, scale_max]
 
-  /// Touch-aware contact stiffness s [N/m] (c = 18 s/(π δ⁴), DESIGN §3.4). 0: rigid model
-  /// the s at which a contact ball of median stiffness carrying the weight of a mean particle
-  /// overlaps by `overlap_ratio` of its radius; pd model 550e6 N/m (the paper's).
-  double contact_stiffness = 0;
   /// Rigid model, automatic stiffness: overlap of one ball under one particle's weight, as a
   /// fraction of the ball radius (docs/pack.md §4).
   double overlap_ratio = 0.02;
@@ -61,15 +70,6 @@ struct PackOptions {
   /// Rigid model: spacing h of the contact balls on each particle's surface mesh [m]; 0: the
   /// median spacing V^(1/3) of the surface points of the particles file.
   double ball_spacing = 0;
-  double damping_ratio = 0.05;   ///< contact damping ζ (the paper: 5 %)
-  /// Contact radius r_c [m] of the touch-aware contact; 0: rigid model 2.2 r' (it must
-  /// exceed the touch distance 2r'), pd model the contact's default (1.5 × the median point
-  /// spacing, at least 2.5 r_max).
-  double contact_radius = 0;
-  /// Verlet skin of the contact search [m]; 0: rigid model adaptive, 25 steps of the fastest
-  /// ball's motion between h/8 and h (h the ball spacing; the forces do not depend on it,
-  /// docs/pack.md §4), pd model the contact's own default (half the median point radius).
-  double skin = 0;
   /// Mass-proportional drag γ [1/s]: f = −γ m v on every particle (and −γ L on its spin).
   /// It bounds the falling speed (terminal speed g/γ ≈ 0.5 m/s at 20/s), so impacts do not
   /// push points through the surface layer the touch-aware contact sees, and removes the
