@@ -71,7 +71,7 @@ class OptionTable {
     Member member;
     /// A flag whose presence sets the member false (--no-damage).
     bool inverse = false;
-    std::optional<OptionRange> range;          ///< checked by check()
+    std::optional<OptionRange> range;          ///< checked by check() (real entries)
     std::function<bool(const O&)> checked_if;  ///< empty: the range is always checked
     /// A key added later: the recorded text of the value a file without it ran with.
     std::optional<std::string> fallback;
@@ -83,14 +83,22 @@ class OptionTable {
 
     /// The first of `flags` ("--platen-friction").
     std::string flag() const { return flags.substr(0, flags.find(',')); }
+    /// The setters of the optional parts, each returning the entry for the next.
     Entry& in(OptionRange r) { range = std::move(r); return *this; }
+    /// @param when  the range applies only where this holds (the adr options under adr)
     Entry& checked_when(std::function<bool(const O&)> when) { checked_if = std::move(when); return *this; }
+    /// @param recorded  the value older files ran with, as encode() writes it ("0", "1", %.17g)
     Entry& added_later(std::string recorded) { fallback = std::move(recorded); return *this; }
     Entry& shown_default(std::string text) { cli_default = std::move(text); return *this; }
     Entry& unset_by_flag() { inverse = true; return *this; }
   };
 
-  /// A double member, recorded as %.17g.
+  /// A double member, recorded as %.17g. The other kinds take the same arguments.
+  /// @param key    the recorded key ("": not recorded)
+  /// @param flags  CLI11 names ("": not on the command line)
+  /// @param ref    the member: a lambda without captures, [](O& o) -> double& { return o.x; }
+  /// @param unit   "m" for a length in metres, else for the reader ("s", "N/m", "")
+  /// @param help   the --help text
   Entry& real(std::string key, std::string flags, double& (*ref)(O&), std::string unit, std::string help) {
     return add(std::move(key), std::move(flags), std::move(unit), std::move(help), ref);
   }
