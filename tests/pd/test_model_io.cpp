@@ -105,7 +105,6 @@ void expect_equal(const pd::Model& a, const pd::Model& b) {
     EXPECT_EQ(a.materials[i].poisson_ratio, b.materials[i].poisson_ratio);
     EXPECT_EQ(a.materials[i].critical_stretch, b.materials[i].critical_stretch);
     EXPECT_EQ(a.materials[i].horizon, b.materials[i].horizon);
-    EXPECT_EQ(a.materials[i].contact_radius, b.materials[i].contact_radius);
   }
   ASSERT_EQ(a.packing.has_value(), b.packing.has_value());
   if (a.packing) {
@@ -144,15 +143,6 @@ void expect_equal(const pd::Model& a, const pd::Model& b) {
     EXPECT_EQ(s.platen_diameter, t.platen_diameter);
     EXPECT_EQ(s.platen_bodies, t.platen_bodies);
   }
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const geom::InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 /// Rewrites one root attribute of an existing file with raw HDF5 calls.
@@ -195,6 +185,28 @@ TEST(ModelIO, RoundTripOfEveryField) {
   expect_equal(m, pd::read_model(path));
 }
 
+// Files before 2026-12-24 give each material a contact_radius, which nothing reads now.
+TEST(ModelIO, AnOldFilesMaterialContactRadiusIsIgnored) {
+  auto dir = test::scratch_dir("model_io_contact_radius");
+  const auto m = full_model();
+  const std::string path = (dir / "old.h5").string();
+  pd::write_model(path, m);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const std::string group = "/materials/" + m.materials[0].name;
+  hid_t g = H5Gopen2(f, group.c_str(), H5P_DEFAULT);
+  ASSERT_GE(g, 0);
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(g, "contact_radius", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+  const double rc = 0.01;
+  H5Awrite(a, H5T_NATIVE_DOUBLE, &rc);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Gclose(g);
+  H5Fclose(f);
+  expect_equal(m, pd::read_model(path));
+}
+
 TEST(ModelIO, H5dumpReadsTheFile) {
   if (std::system("command -v h5dump > /dev/null 2>&1") != 0) GTEST_SKIP() << "h5dump absent";
   auto dir = test::scratch_dir("model_io_h5dump");
@@ -214,13 +226,13 @@ TEST(ModelIO, ReaderRefusesWrongSchemaAndNewerVersion) {
   std::string path = (dir / "m.h5").string();
   pd::write_model(path, full_model());
   set_root_attr(path, "schema_version", nullptr, pd::kSchemaVersion + 1, false);
-  std::string e = error_of([&] { pd::read_model(path); });
+  std::string e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("newer"), std::string::npos) << e;
   EXPECT_NE(e.find("update pdcgm"), std::string::npos) << e;
 
   pd::write_model(path, full_model());
   set_root_attr(path, "schema", "otherschema", 0, true);
-  e = error_of([&] { pd::read_model(path); });
+  e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("schema is 'otherschema'"), std::string::npos) << e;
 }
 
@@ -231,14 +243,14 @@ TEST(ModelIO, ReaderNamesWrongStageMissingDatasetAndShape) {
   m.info.stage = pd::Stage::particles;
   m.sample.reset();
   pd::write_model(path, m);
-  std::string e = error_of([&] { pd::read_model(path, {pd::Stage::sample}, "pdsolve"); });
+  std::string e = test::input_error_of([&] { pd::read_model(path, {pd::Stage::sample}, "pdsolve"); });
   EXPECT_NE(e.find("stage is 'particles', pdsolve needs 'sample' — run cement first"),
             std::string::npos) << e;
 
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   H5Ldelete(f, "/points/radius", H5P_DEFAULT);
   H5Fclose(f);
-  e = error_of([&] { pd::read_model(path); });
+  e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("missing dataset /points/radius"), std::string::npos) << e;
 
   pd::write_model(path, m);
@@ -250,7 +262,7 @@ TEST(ModelIO, ReaderNamesWrongStageMissingDatasetAndShape) {
   H5Dclose(ds);
   H5Sclose(sp);
   H5Fclose(f);
-  e = error_of([&] { pd::read_model(path); });
+  e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("/points/normal has shape [7,2], expected [7,3]"), std::string::npos) << e;
 }
 
@@ -258,8 +270,8 @@ TEST(ModelIO, ReaderRefusesNonHdf5AndMissingFiles) {
   auto dir = test::scratch_dir("model_io_garbage");
   std::string path = (dir / "garbage.h5").string();
   std::ofstream(path) << "this is not HDF5";
-  EXPECT_NE(error_of([&] { pd::read_model(path); }).find("not an HDF5 file"), std::string::npos);
-  EXPECT_NE(error_of([&] { pd::read_model((dir / "nope.h5").string()); }).find("no such file"),
+  EXPECT_NE(test::input_error_of([&] { pd::read_model(path); }).find("not an HDF5 file"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { pd::read_model((dir / "nope.h5").string()); }).find("no such file"),
             std::string::npos);
 }
 
@@ -304,7 +316,7 @@ TEST(ModelIO, FlippedDataIsNamedACorruptedFile) {
     io.seekp(static_cast<std::streamoff>(addr + 20));
     io.write(&c, 1);
   }
-  std::string e = error_of([&] { pd::read_model(path); });
+  std::string e = test::input_error_of([&] { pd::read_model(path); });
   EXPECT_NE(e.find("m.h5: dataset /points/x failed its checksum: the file is corrupted; "
                    "regenerate it with cement"),
             std::string::npos)
