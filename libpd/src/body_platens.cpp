@@ -28,6 +28,7 @@ BodyPlatenOptions body_platen_options(const SampleInfo& s) {
   o.top_body = s.platen_bodies[1];
   o.height = s.height;
   o.diameter = s.diameter;
+  o.area = loaded_area(s);
   if (!(o.height > 0)) throw geom::InputError("sample: height " + num(o.height) + " m must be positive");
   if (!(o.diameter > 0)) throw geom::InputError("sample: diameter " + num(o.diameter) + " m must be positive");
   return o;
@@ -95,7 +96,9 @@ BodyPlatens::BodyPlatens(Simulation& sim, const BodyPlatenOptions& opt, std::sha
   }
 }
 
-double BodyPlatens::area() const { return 0.25 * std::numbers::pi * opt_.diameter * opt_.diameter; }
+double BodyPlatens::area() const {
+  return opt_.area > 0 ? opt_.area : 0.25 * std::numbers::pi * opt_.diameter * opt_.diameter;
+}
 
 void BodyPlatens::add_stiffness(const Simulation& sim, std::span<double> kappa) const {
   contact_->add_stiffness(sim, kappa);

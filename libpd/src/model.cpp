@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "geom/error.hpp"
@@ -186,6 +187,11 @@ double sample_point_spacing(const Model& model) {
   auto mid = spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2);
   std::nth_element(spacing.begin(), mid, spacing.end());
   return *mid;
+}
+
+double loaded_area(const SampleInfo& s) {
+  if (s.test == "brazilian") return 0.5 * std::numbers::pi * s.diameter * s.thickness;
+  return 0.25 * std::numbers::pi * s.diameter * s.diameter;
 }
 
 }  // namespace pd

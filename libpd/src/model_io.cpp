@@ -126,6 +126,11 @@ void write_sample(hid_t f, const SampleInfo& s) {
   attr(f, g, "platen_top", s.platen_top);
   attr(f, g, "platen_diameter", s.platen_diameter);
   attr(f, g, "interface_critical_stretch", s.interface_critical_stretch);
+  // Only a disc says so: a uniaxial sample's file stays as it was before the Brazilian test.
+  if (s.test != "uniaxial") {
+    attr(f, g, "test", s.test);
+    attr(f, g, "thickness", s.thickness);
+  }
 }
 
 SampleInfo read_sample(const h5::File& f) {
@@ -153,6 +158,10 @@ SampleInfo read_sample(const h5::File& f) {
   // Samples written before the interface rule have none: the smaller of the two materials'.
   if (h5::has_attr(f, g, "interface_critical_stretch"))
     s.interface_critical_stretch = h5::attr_f8(f, g, "interface_critical_stretch");
+  if (h5::has_attr(f, g, "test")) {
+    s.test = h5::attr_str(f, g, "test");
+    s.thickness = h5::attr_f8(f, g, "thickness");
+  }
   return s;
 }
 

@@ -27,6 +27,7 @@ RigidPlatenOptions rigid_platen_options(const SampleInfo& s) {
   o.bottom = s.platen_bottom;
   o.top = s.platen_top;
   o.diameter = s.diameter;
+  o.area = loaded_area(s);
   if (!(o.top > o.bottom))
     throw geom::InputError("sample: top platen at " + num(o.top) + " m is not above the bottom one at " +
                            num(o.bottom) + " m");
@@ -119,7 +120,9 @@ PlatenReading RigidPlatens::distributed_reading(Subdomain& sub) const {
   return out;
 }
 
-double RigidPlatens::area() const { return 0.25 * std::numbers::pi * opt_.diameter * opt_.diameter; }
+double RigidPlatens::area() const {
+  return opt_.area > 0 ? opt_.area : 0.25 * std::numbers::pi * opt_.diameter * opt_.diameter;
+}
 
 double RigidPlatens::speed(double t) const {
   if (t <= 0) return 0;

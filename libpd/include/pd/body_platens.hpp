@@ -22,6 +22,9 @@ struct BodyPlatenOptions {
   int top_body = -1;                    ///< body index of the top platen
   double height = 0;                    ///< H₀ of the sample [m] (strain = approach/H₀)
   double diameter = 0;                  ///< sample diameter D for σ = F/(π D²/4) [m]
+  /// Area the stress divides the mean platen force by [m²] (pd::loaded_area: π D t/2 for a
+  /// Brazilian disc); 0: π D²/4.
+  double area = 0;
   double strain_rate = 0.01;            ///< ε̇ [1/s]: the top grip moves at v = ε̇ H₀
   /// Half-cosine speed ramp [s] (as RigidPlatenOptions); < 0: 10 transit times 10 H₀ sqrt(ρ/E)
   /// of the stiffest sample material.

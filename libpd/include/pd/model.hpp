@@ -116,7 +116,22 @@ struct SampleInfo {
   /// s_c of the rock–cement bonds (DESIGN §3.3, set by `cement --interface-factor`); < 0: the
   /// smaller s_c of the two materials (files made before the option, and samples without cement).
   double interface_critical_stretch = -1;
+  /// The test the sample is made for: "uniaxial" (a D × H cylinder along the axis, the
+  /// default) or "brazilian" (a D × t disc whose axis is x, loaded along z across its
+  /// vertical diameter: ASTM D3967, ISRM 1978; docs/cement.md). /sample@test is written only
+  /// for a Brazilian disc (a file without it is uniaxial).
+  std::string test = "uniaxial";
+  /// Brazilian disc: its thickness t along x [m] (then diameter is D and height the loaded
+  /// extent along z, D as well); 0 for a uniaxial sample.
+  double thickness = 0;
 };
+
+/// The area pdsolve divides the mean platen force P by for /history/stress [m²]: π D²/4 for a
+/// uniaxial cylinder (σ the axial stress); π D t / 2 for a Brazilian disc, so that the stress
+/// is the disc's indirect tensile stress σ_t = 2P/(π D t) at its centre (Hertz 1883; ASTM
+/// D3967 eq. 1) and its peak the tensile strength.
+/// @param[in] s  the sample (test, diameter, thickness)
+double loaded_area(const SampleInfo& s);
 
 /// Root attributes of every file.
 struct FileInfo {

@@ -37,6 +37,9 @@ struct RigidPlatenOptions {
   double bottom = 0;    ///< height of the bottom platen face along the axis, axis·x [m]
   double top = 0;       ///< height of the top platen face at t = 0 [m]; H₀ = top − bottom
   double diameter = 0;  ///< sample diameter D for the stress σ = F/(π D²/4) [m]
+  /// Area the stress divides the mean platen force by [m²] (pd::loaded_area: π D t/2 for a
+  /// Brazilian disc); 0: π D²/4.
+  double area = 0;
   double strain_rate = 0.01;  ///< ε̇ [1/s]: the top platen moves down at v = ε̇ H₀
   /// Length of the half-cosine speed ramp [s]: v(t) = v₀ (1 − cos(π t/t_r))/2 for t < t_r,
   /// then v₀ (no velocity jump, so no shock wave). < 0: 10 longitudinal transit times
