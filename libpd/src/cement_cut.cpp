@@ -175,6 +175,44 @@ geom::SampleCylinder sample_cylinder(const Model& in, const CementSampleOptions&
   return cyl;
 }
 
+geom::SampleCylinder disc_cylinder(const Model& in, const CementSampleOptions& opt, CementSummary& sum) {
+  CementSampleOptions window = opt;
+  window.diameter = std::hypot(opt.diameter, opt.thickness);
+  window.height = opt.diameter;
+  const geom::SampleCylinder w = sample_cylinder(in, window, sum);
+  // The disc's centre in the packing, then its cylinder in the working frame (y, z, x).
+  const double c[3] = {w.cx, w.cy, w.z0 + 0.5 * opt.diameter};
+  geom::SampleCylinder cyl = w;
+  cyl.radius = 0.5 * opt.diameter;
+  cyl.height = opt.thickness;
+  cyl.cx = c[1], cyl.cy = c[2], cyl.z0 = c[0] - 0.5 * opt.thickness;
+  return cyl;
+}
+
+namespace {
+
+// The positions, normals and surfaces of m turned by (x, y, z) → (y, z, x), or back.
+void turn_model(Model& m, bool back) {
+  auto turn = [back](double* v) {
+    const double a = v[0], b = v[1], c = v[2];
+    if (back) v[0] = c, v[1] = a, v[2] = b;
+    else v[0] = b, v[1] = c, v[2] = a;
+  };
+  for (std::size_t i = 0; i < m.points.size(); ++i) turn(&m.points.x[3 * i]), turn(&m.points.normal[3 * i]);
+  for (auto& surface : m.bodies.surface)
+    for (std::size_t v = 0; v < surface.num_vertices(); ++v) turn(&surface.V[3 * v]);
+}
+
+}  // namespace
+
+Model to_disc_frame(const Model& in) {
+  Model m = in;
+  turn_model(m, false);
+  return m;
+}
+
+void from_disc_frame(Model& m) { turn_model(m, true); }
+
 CutRocks truncate_rocks(const Model& in, const CementSampleOptions& opt, const geom::SampleCylinder& cyl,
                         CementSummary& sum) {
   const std::size_t B = in.bodies.size();

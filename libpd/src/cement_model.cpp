@@ -127,6 +127,19 @@ SampleBodies sample_bodies(const Model& in, const std::vector<RockBody>& rocks, 
   return out;
 }
 
+// A Brazilian disc made in the working frame (to_disc_frame), turned back into the packing's:
+// its axis along x, loaded along z; /sample says so, with D, t and H₀ = D, and the platens'
+// lattice lies on the disc's grid there (a cube face on the disc's face and on its centre).
+void turn_disc_back(Model& m, const geom::SampleCylinder& cyl, WrapOptions& wrap) {
+  from_disc_frame(m);
+  SampleInfo& s = *m.sample;
+  s.test = "brazilian";
+  s.thickness = cyl.height;
+  s.height = s.diameter;
+  s.center = {cyl.z0 + 0.5 * cyl.height, cyl.cx, cyl.cy};
+  if (!std::isnan(wrap.grid_origin[0])) wrap.grid_origin = {cyl.z0, cyl.cx};
+}
+
 }  // namespace
 
 Model sample_model(const Model& in, const std::vector<RockBody>& rocks, const geom::CementGeometry& g,
@@ -164,6 +177,7 @@ Model sample_model(const Model& in, const std::vector<RockBody>& rocks, const ge
     wrap.grid_origin = {cyl.cx, cyl.cy};
     if (wrap.spacing <= 0) wrap.spacing = opt.spacing;
   }
+  if (opt.test == "brazilian") turn_disc_back(m, cyl, wrap);
   m = wrap_sample(m, wrap);
   // Bondable pairs: rock–cement bodies whose surfaces meet (the Booleans' interfaces), which
   // point proximity (wrap_sample's estimate) can miss where tet points lie deep.

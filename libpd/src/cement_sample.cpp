@@ -50,19 +50,25 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
     if (opt.log) opt.log(line);
   };
   if (opt.scheme == "none") {
-    Model out = wrap_sample(in, opt.wrap);
+    WrapOptions wrap = opt.wrap;
+    wrap.test = opt.test;
+    Model out = wrap_sample(in, wrap);
     if (summary) *summary = sum;
     return out;
   }
   check_cement_input(in, opt);
   const std::size_t B = in.bodies.size();
   auto t0 = std::chrono::steady_clock::now();
-  const geom::SampleCylinder cyl = sample_cylinder(in, opt, sum);
+  // A disc is cut, cemented and pointed in a frame where its axis is z (cement_steps.hpp).
+  const bool disc = opt.test == "brazilian";
+  const geom::SampleCylinder cyl = disc ? disc_cylinder(in, opt, sum) : sample_cylinder(in, opt, sum);
+  const Model turned = disc ? to_disc_frame(in) : Model{};
+  const Model& work = disc ? turned : in;
 
   // The rocks: cut (bodies independent: OpenMP, results joined in body order), then pointed.
   log("truncating " + std::to_string(B) + " rocks by the " + metres(2 * cyl.radius) + " x " + metres(cyl.height) +
       " cylinder at z = " + metres(cyl.z0));
-  CutRocks cut = truncate_rocks(in, opt, cyl, sum);
+  CutRocks cut = truncate_rocks(work, opt, cyl, sum);
   const ParticleOptions po = sample_particle_options(opt, cyl);
   const double grid_top = lattice_top(opt, cyl);
   discretise_rocks(cut, B, opt, po, grid_top, sum);
@@ -88,11 +94,27 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   // The cement's points (same rules as the rocks), then the model: rocks, then cement, then
   // (wrap_sample) the platens.
   log("discretising " + std::to_string(g.solids.size()) + " cement bodies (" + opt.cement_method + ")");
-  const std::vector<geom::PointSample> cp = cement_points(in, rocks, ci, g, opt, po, grid_top, sum);
-  Model m = sample_model(in, rocks, g, cp, co, cyl, opt, grid_top, sum);
+  const std::vector<geom::PointSample> cp = cement_points(work, rocks, ci, g, opt, po, grid_top, sum);
+  Model m = sample_model(work, rocks, g, cp, co, cyl, opt, grid_top, sum);
   sum.seconds_points = seconds_since(t0);
   if (summary) *summary = std::move(sum);
   return m;
+}
+
+// The test and its disc: --test uniaxial or brazilian, a thickness in (0, D].
+void check_test(const CementSampleOptions& opt) {
+  if (opt.test != "uniaxial" && opt.test != "brazilian")
+    throw InputError("--test '" + opt.test + "': use uniaxial (a D x H cylinder) or brazilian (a D x t disc)");
+  if (opt.test != "brazilian" || opt.scheme == "none") return;
+  if (!(opt.thickness > 0) || !std::isfinite(opt.thickness))
+    throw InputError("--thickness " + std::to_string(opt.thickness) + " must be a positive length in metres: the "
+                     "Brazilian disc's thickness t (default 0.025)");
+  if (opt.thickness > opt.diameter)
+    throw InputError("--thickness " + metres(opt.thickness) + " exceeds --diameter " + metres(opt.diameter) +
+                     ": a Brazilian disc is at most as thick as it is wide (ASTM D3967: t/D 0.2-0.75); lower "
+                     "--thickness or raise --diameter");
+  if (!opt.truncate)
+    throw InputError("--test brazilian cuts a disc: --no-truncate (the whole packing) cannot be one; leave it out");
 }
 
 }  // namespace
@@ -115,6 +137,7 @@ Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSumma
   if (opt.cement.fill_voids && opt.cement_method != "lattice")
     throw InputError("--fill-voids puts the cement points on the sample's lattice (the points in the cylinder and in "
                      "no rock): use --cement-method lattice, not " + opt.cement_method);
+  check_test(opt);
   if (opt.rock_horizon > 0)
     return with_material_rules(cement_geometry_sample(with_rock_horizon(in, opt.rock_horizon), opt, summary), opt);
   return with_material_rules(cement_geometry_sample(in, opt, summary), opt);

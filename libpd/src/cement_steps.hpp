@@ -56,6 +56,22 @@ void check_cement_input(const Model& in, const CementSampleOptions& opt);
 /// @param[in] in  the packing, #B rock bodies with surfaces
 geom::SampleCylinder sample_cylinder(const Model& in, const CementSampleOptions& opt, CementSummary& sum);
 
+/// A Brazilian disc's cylinder in the working frame (to_disc_frame): the disc (D × t, axis
+/// along x in the packing) is placed as sample_cylinder places a vertical window of height D
+/// and diameter sqrt(D² + t²), the vertical cylinder around the disc, on the mould's axis in
+/// the bed's dense interior; the disc's centre is that window's. Writes the summary as
+/// sample_cylinder does.
+/// @param[in] in  the packing, in its own frame
+geom::SampleCylinder disc_cylinder(const Model& in, const CementSampleOptions& opt, CementSummary& sum);
+
+/// The working frame of a Brazilian disc: (x, y, z) → (y, z, x), a rotation that turns the
+/// disc's axis (x) into the z axis the cut, the lattices and the cement's steps work along.
+/// Moves the points, their normals and the body surfaces; the rest (materials, /packing) stays.
+Model to_disc_frame(const Model& in);
+
+/// The inverse of to_disc_frame, in place.
+void from_disc_frame(Model& m);
+
 /// The rocks cut by the sample cylinder.
 struct CutRocks {
   std::vector<RockBody> rocks;         ///< in input body order, the pieces of a body together
@@ -100,7 +116,8 @@ std::vector<geom::PointSample> cement_points(const Model& in, const std::vector<
 
 /// The sample: rocks, then cement (solids without points dropped), the close points thinned,
 /// SampleInfo, then (wrap_sample) the platens and the bondable rock–cement pairs. Writes the
-/// point counts and fractions of the summary.
+/// point counts and fractions of the summary. A Brazilian disc (opt.test) is made in the
+/// working frame (to_disc_frame) and turned back into the packing's before its platens.
 /// @param[in] cement_points  #solids, cement_points' result
 Model sample_model(const Model& in, const std::vector<RockBody>& rocks, const geom::CementGeometry& g,
                    const std::vector<geom::PointSample>& cement_points, const geom::CementOptions& co,

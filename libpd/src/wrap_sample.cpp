@@ -21,6 +21,21 @@ struct Extent {
   double zmin = 0, zmax = 0;
 };
 
+/// Calls take(x, y, z, r) for what bounds the model: the body surfaces' vertices (r = 0)
+/// where every body has one, else the points with their radii.
+template <class Take>
+void for_each_bound(const Model& m, Take&& take) {
+  const auto& p = m.points;
+  bool surfaces = true;
+  for (const auto& s : m.bodies.surface) surfaces = surfaces && s.num_faces() > 0;
+  if (surfaces) {
+    for (const auto& s : m.bodies.surface)
+      for (std::size_t v = 0; v < s.num_vertices(); ++v) take(s.V[3 * v], s.V[3 * v + 1], s.V[3 * v + 2], 0);
+  } else {
+    for (std::size_t i = 0; i < p.size(); ++i) take(p.x[3 * i], p.x[3 * i + 1], p.x[3 * i + 2], p.radius[i]);
+  }
+}
+
 Extent measure(const Model& m) {
   const auto& p = m.points;
   Extent e;
@@ -39,14 +54,7 @@ Extent measure(const Model& m) {
     e.zmin = std::min(e.zmin, z - r);
     e.zmax = std::max(e.zmax, z + r);
   };
-  bool surfaces = true;
-  for (const auto& s : m.bodies.surface) surfaces = surfaces && s.num_faces() > 0;
-  if (surfaces) {
-    for (const auto& s : m.bodies.surface)
-      for (std::size_t v = 0; v < s.num_vertices(); ++v) take(s.V[3 * v], s.V[3 * v + 1], s.V[3 * v + 2], 0);
-  } else {
-    for (std::size_t i = 0; i < p.size(); ++i) take(p.x[3 * i], p.x[3 * i + 1], p.x[3 * i + 2], p.radius[i]);
-  }
+  for_each_bound(m, take);
   return e;
 }
 
@@ -88,6 +96,57 @@ Points disc_points(double cx, double cy, double R, double z0, double T, double h
   return d;
 }
 
+
+/// The rock and cement volume fractions of a body as it is, of the nominal volume [m³].
+void body_fractions(const Model& in, double total, SampleInfo& s) {
+  double rock = 0, cement = 0;
+  for (std::size_t i = 0; i < in.points.size(); ++i)
+    (in.bodies.kind[in.points.body[i]] == static_cast<int>(BodyKind::cement) ? cement : rock) += in.points.volume[i];
+  s.rock_fraction = rock / total;
+  s.cement_fraction = cement / total;
+  s.void_fraction = 1.0 - s.rock_fraction - s.cement_fraction;
+}
+
+/// The input as a cylinder along z: D from the largest radial extent, H₀ the extent in z.
+SampleInfo measured_cylinder(const Model& in, const Extent& e) {
+  SampleInfo s;
+  s.scheme = "none";
+  s.diameter = 2.0 * e.radius;
+  s.height = e.zmax - e.zmin;
+  s.center = {e.cx, e.cy, 0.5 * (e.zmin + e.zmax)};
+  body_fractions(in, std::numbers::pi * 0.25 * s.diameter * s.diameter * s.height, s);
+  return s;
+}
+
+/// The input as a Brazilian disc, its axis along x through the centre of its extent in y and z
+/// (a disc's exactly; the points' centroid of a lattice can lie a fraction of a spacing off
+/// it): D from the largest distance from that axis, t the extent in x, H₀ the extent in z (the
+/// loaded diameter). Extents from the body surfaces where present, else from points ± radius.
+/// @throws geom::InputError for a body thicker along x than across (not a disc on its edge)
+SampleInfo measured_disc(const Model& in) {
+  std::array<double, 3> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for_each_bound(in, [&](double x, double y, double z, double r) {
+    const double p[3] = {x, y, z};
+    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c] - r), hi[c] = std::max(hi[c], p[c] + r);
+  });
+  const double cy = 0.5 * (lo[1] + hi[1]), cz = 0.5 * (lo[2] + hi[2]);
+  double radius = 0;
+  for_each_bound(in, [&](double, double y, double z, double r) { radius = std::max(radius, std::hypot(y - cy, z - cz) + r); });
+  SampleInfo s;
+  s.scheme = "none";
+  s.test = "brazilian";
+  s.diameter = 2.0 * radius;
+  s.thickness = hi[0] - lo[0];
+  s.height = hi[2] - lo[2];
+  s.center = {0.5 * (lo[0] + hi[0]), cy, cz};
+  if (!(s.thickness <= s.diameter))
+    throw InputError("--test brazilian: the input is " + std::to_string(s.thickness) + " m thick along x but " +
+                     std::to_string(s.diameter) + " m across: a Brazilian disc lies on its edge with its axis along "
+                     "x and t <= D (rockgen --disc D:t makes one)");
+  body_fractions(in, std::numbers::pi * 0.25 * s.diameter * s.diameter * s.thickness, s);
+  return s;
+}
+
 }  // namespace
 
 Model wrap_sample(const Model& in, const WrapOptions& opt) {
@@ -103,24 +162,13 @@ Model wrap_sample(const Model& in, const WrapOptions& opt) {
       throw InputError("the model already has platen bodies: wrap a particles or packing file, "
                        "not a sample");
 
+  if (opt.test != "uniaxial" && opt.test != "brazilian")
+    throw InputError("--test '" + opt.test + "': use uniaxial or brazilian");
+
   Model m = in;
   m.info.stage = Stage::sample;
   const Extent e = measure(in);
-  SampleInfo s = in.sample.value_or(SampleInfo{});
-  if (!in.sample) {
-    s.scheme = "none";
-    s.diameter = 2.0 * e.radius;
-    s.height = e.zmax - e.zmin;
-    s.center = {e.cx, e.cy, 0.5 * (e.zmin + e.zmax)};
-    double rock = 0, cement = 0;
-    for (std::size_t i = 0; i < in.points.size(); ++i)
-      (in.bodies.kind[in.points.body[i]] == static_cast<int>(BodyKind::cement) ? cement : rock) +=
-          in.points.volume[i];
-    const double total = std::numbers::pi * 0.25 * s.diameter * s.diameter * s.height;
-    s.rock_fraction = rock / total;
-    s.cement_fraction = cement / total;
-    s.void_fraction = 1.0 - s.rock_fraction - s.cement_fraction;
-  }
+  SampleInfo s = in.sample ? *in.sample : opt.test == "brazilian" ? measured_disc(in) : measured_cylinder(in, e);
   s.axis = {0, 0, 1};
   // Platen faces touch the outermost material points (contact at the point radius) without
   // overlap: an initial overlap would start the test with a force spike.

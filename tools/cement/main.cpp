@@ -46,6 +46,7 @@ const std::vector<std::string> clogged = {"clogs", "clogs-defects"};
 const std::vector<SchemeOption> scheme_options = {
     {"--cement-fraction", cemented},       {"--diameter", cemented},
     {"--height", cemented},                {"--no-truncate", cemented},
+    {"--thickness", cemented},
     {"--bond-gap", cemented},              {"--spacing", cemented},
     {"--cement-method", cemented},         {"--rock-method", cemented},
     {"--min-point-distance", cemented},    {"--seed", cemented},
@@ -65,12 +66,22 @@ const std::vector<SchemeOption> scheme_options = {
 // What --fill-voids makes idle: every void is cement, so no bond is built.
 const std::vector<const char*> bond_options = {"--bond-gap", "--max-bond-radius", "--bond-depth", "--bond-segments"};
 
+// --height sizes the uniaxial cylinder only, --thickness the Brazilian disc only.
+void refuse_test_options(const CLI::App& app, const std::string& test) {
+  if (test == "brazilian" && app.get_option("--height")->count())
+    throw geom::InputError("--height has no effect with --test brazilian (a D x t disc): give its thickness with "
+                           "--thickness, or leave --height out");
+  if (test != "brazilian" && app.get_option("--thickness")->count())
+    throw geom::InputError("--thickness has no effect with --test " + test + " (a D x H cylinder): add --test "
+                           "brazilian for a disc, or leave --thickness out");
+}
+
 // Refuses an option given (on the command line or in --config) that has no effect with this
 // --scheme, or --diameter/--height with --no-truncate (the sample is then the whole packing),
 // or a bond option with --fill-voids, or tet cement points there (the fill's points are the
 // lattice's).
 void refuse_idle_options(const CLI::App& app, const std::string& scheme, bool no_truncate, bool fill_voids,
-                         const std::string& cement_method) {
+                         const std::string& cement_method, const std::string& test) {
   for (const auto& o : scheme_options) {
     if (!app.get_option(o.name)->count()) continue;
     if (std::find(o.schemes.begin(), o.schemes.end(), scheme) != o.schemes.end()) continue;
@@ -85,6 +96,7 @@ void refuse_idle_options(const CLI::App& app, const std::string& scheme, bool no
       if (app.get_option(name)->count())
         throw geom::InputError(std::string(name) + " has no effect with --no-truncate (the sample is the whole "
                                "packing: D the mould's, H the rocks' extent); leave one of them out");
+  refuse_test_options(app, test);
   if (!fill_voids) return;
   for (const char* name : bond_options)
     if (app.get_option(name)->count())
@@ -130,6 +142,15 @@ int main(int argc, char** argv) {
               opt.diameter);
   cli::length(common, app.add_option("--height", opt.height, "sample height H [m]")->capture_default_str(),
               opt.height);
+  app.add_option("--test", opt.test,
+                 "uniaxial: a D x H cylinder along z; brazilian: a D x t disc on its edge (axis x) loaded across its "
+                 "vertical diameter, indirect tension (ASTM D3967); with --scheme none the input is that disc")
+      ->check(CLI::IsMember({"uniaxial", "brazilian"}))
+      ->capture_default_str();
+  cli::length(common,
+              app.add_option("--thickness", opt.thickness, "--test brazilian: disc thickness t along x, at most D [m]")
+                  ->capture_default_str(),
+              opt.thickness);
   app.add_flag("--no-truncate", no_truncate,
                "keep the whole packing (D: mould diameter, H: rock extent) instead of cutting a D x H cylinder");
   cli::length(common, app.add_option("--bond-gap", c.bond_gap, "rocks closer than this get a bond [m]")
@@ -230,7 +251,7 @@ int main(int argc, char** argv) {
   cli::add_common(app, common);
   return cli::run(app, common, argc, argv, [&] {
     if (fill_voids && !app.get_option("--cement-method")->count()) opt.cement_method = "lattice";
-    refuse_idle_options(app, opt.scheme, no_truncate, fill_voids, opt.cement_method);
+    refuse_idle_options(app, opt.scheme, no_truncate, fill_voids, opt.cement_method, opt.test);
     opt.truncate = !no_truncate;
     c.fill_voids = fill_voids;
     if (fill_voids && !app.get_option("--cement-fraction")->count()) c.cement_fraction = 0.5;
@@ -266,6 +287,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cement: %s: %zu points, %zu bodies, D = %.4g m, H0 = %.4g m, platens %s\n", output.c_str(),
                  out.points.size(), out.bodies.size(), out.sample->diameter, out.sample->height,
                  out.sample->platen_mode.c_str());
+    if (out.sample->test == "brazilian")
+      std::fprintf(stderr, "cement: Brazilian disc D = %.4g m, t = %.4g m (axis x, loaded along z)\n",
+                   out.sample->diameter, out.sample->thickness);
     if (opt.scheme == "none") return;
     std::fprintf(stderr,
                  "cement: sample z0 = %.4g m (bed over the sample's disc: top %.4g m above the floor, dense interior "

@@ -84,35 +84,54 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"mm", "m"}))
       ->needs(sh_opt);
-  std::string cylinder;
+  std::string cylinder, disc;
   double sphere = 0;
   auto* cyl_opt = app.add_option("--cylinder", cylinder,
                                  "write one circular cylinder D:H [m] (axis z, 256 sides, base at z = 0) "
                                  "to the -o .stl file instead, e.g. the paper's 0.05:0.1 specimen");
+  auto* disc_opt = app.add_option("--disc", disc,
+                                  "write one Brazilian disc D:t [m] (a cylinder of 256 sides on its edge: axis x from "
+                                  "x = 0 to t, lowest point at z = 0) to the -o .stl file instead, e.g. 0.05:0.025");
   auto* sph_opt = cli::length(common, app.add_option("--sphere", sphere,
                                                      "write one sphere of this diameter [m] (icosphere of --level) "
                                                      "to the -o .stl file instead"),
                               sphere);
   sh_opt->excludes(n_opt)->excludes(size_opt)->excludes(seed_opt);
-  for (auto* o : {cyl_opt, sph_opt}) o->excludes(n_opt)->excludes(size_opt)->excludes(seed_opt)->excludes(sh_opt);
-  cyl_opt->excludes(sph_opt);
+  for (auto* o : {cyl_opt, sph_opt, disc_opt})
+    o->excludes(n_opt)->excludes(size_opt)->excludes(seed_opt)->excludes(sh_opt);
+  cyl_opt->excludes(sph_opt)->excludes(disc_opt);
+  disc_opt->excludes(sph_opt);
   cli::add_common(app, common, true);
 
   return cli::run(app, common, argc, argv, [&] {
     const auto t0 = std::chrono::steady_clock::now();
-    if (!cylinder.empty() || sphere != 0) {
+    if (!cylinder.empty() || !disc.empty() || sphere != 0) {
       if (fs::is_directory(output))
-        throw geom::InputError(output + " is a folder; with --cylinder or --sphere, -o names the .stl file");
+        throw geom::InputError(output + " is a folder; with --cylinder, --disc or --sphere, -o names the .stl file");
       geom::Mesh mesh;
       if (!cylinder.empty()) {
         const auto dh = cli::parse_pair(cylinder, "--cylinder", "D:H in metres, e.g. --cylinder 0.05:0.1", false,
                                         true, "cylinder (D x H)");
         mesh = geom::cylinder_mesh({0.0, 0.0, 0.0}, 0.5 * dh[0], dh[1], 256);
+      } else if (!disc.empty()) {
+        const auto dt = cli::parse_pair(disc, "--disc", "D:t in metres, e.g. --disc 0.05:0.025", false, true,
+                                        "disc (D x t)");
+        if (dt[1] > dt[0])
+          throw geom::InputError("--disc " + disc + ": t exceeds D; a Brazilian disc is at most as thick as wide");
+        mesh = geom::cylinder_mesh({0.0, 0.0, 0.0}, 0.5 * dt[0], dt[1], 256);
+        // On its edge: (x, y, z) -> (z, x, y + D/2), a rotation (orientation kept).
+        for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
+          double* p = &mesh.V[3 * v];
+          const double x = p[0], y = p[1], z = p[2];
+          p[0] = z, p[1] = x, p[2] = y + 0.5 * dt[0];
+        }
       } else {
         mesh = geom::icosphere(opt.level);
         for (double& v : mesh.V) v *= 0.5 * sphere;
       }
-      geom::write_stl(mesh, output, cylinder.empty() ? "pdcgm rockgen --sphere" : "pdcgm rockgen --cylinder");
+      geom::write_stl(mesh, output,
+                      !cylinder.empty() ? "pdcgm rockgen --cylinder" : !disc.empty() ? "pdcgm rockgen --disc"
+                                                                        : "pdcgm rockgen --sphere");
       return;
     }
     if (!from_sh.empty()) {

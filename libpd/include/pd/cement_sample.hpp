@@ -17,7 +17,14 @@ struct CementSampleOptions {
   /// none | bonds | clogs | clogs-defects. none: the input as it is, only platens added.
   std::string scheme = "bonds";
   double diameter = 0.05;        ///< sample diameter D [m]
-  double height = 0.10;          ///< sample height H [m]
+  double height = 0.10;          ///< sample height H [m] (uniaxial)
+  /// uniaxial: a vertical D × H cylinder; brazilian: a D × t disc on its edge, its axis along
+  /// x, loaded across its vertical diameter (ASTM D3967, ISRM 1978; docs/cement.md). With
+  /// scheme none the input is measured as such a disc (wrap_sample).
+  std::string test = "uniaxial";
+  /// Brazilian disc thickness t along x [m]; in (0, D]: ASTM D3967 asks t/D of 0.2–0.75, ISRM
+  /// about 0.5 (the default with D = 0.05).
+  double thickness = 0.025;
   bool truncate = true;          ///< false: keep the whole packing (D, H from the mould and the rocks)
   double spacing = 0.003;        ///< point spacing of re-discretised rocks and of the cement [m]
   std::string cement_method = "tet";  ///< tet (as mesh2points) | lattice
@@ -143,6 +150,9 @@ struct CementSummary {
 ///    points are the sample grid's points in the cylinder and in no rock (geom::fill_points),
 ///    its fraction is 1 − the rock fraction, and /sample@void_fraction is 0.
 ///    With min_point_distance > 0, cement points too close to rock points are removed.
+/// With test brazilian the cylinder is a D × t disc with its axis along x (disc_cylinder: its
+/// centre where a vertical window of height D around it would be cut), made in a frame turned
+/// so that its axis is z (the steps above unchanged) and turned back before the platens.
 /// 3. platens (wrap_sample); /sample records the scheme, target and achieved cement fraction,
 ///    rock and void fractions, D, H, centre, axis z, seed, and the bondable rock–cement body
 ///    pairs: those whose surfaces meet (from the Booleans, not from point proximity).
@@ -154,7 +164,9 @@ struct CementSummary {
 /// @throws geom::InputError for a sample larger than the packing ("sample height 0.1 m
 ///         exceeds the packing's 0.08 m: …"), a cement fraction above the void fraction or
 ///         beyond the scheme's reach, bodies without surfaces, bad options (fill_voids with a
-///         scheme other than bonds or with tet cement points)
+///         scheme other than bonds or with tet cement points, a test other than uniaxial or
+///         brazilian, a disc thickness that is not in (0, D] or not finite, brazilian with
+///         truncate false)
 Model cement_sample(const Model& in, const CementSampleOptions& opt, CementSummary* summary = nullptr);
 
 }  // namespace pd

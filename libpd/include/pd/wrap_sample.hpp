@@ -23,6 +23,10 @@ struct WrapOptions {
   /// grids offset sideways a platen first met a few points: the stress stayed near zero
   /// for the first 0.09 % of strain of a 100 mm sample).
   std::array<double, 2> grid_origin{NAN, NAN};
+  /// uniaxial: a model without /sample is measured as a cylinder along z; brazilian: as a disc
+  /// on its edge, axis along x, loaded across its vertical diameter (/sample@test, thickness).
+  /// A model with /sample keeps its own test.
+  std::string test = "uniaxial";
 };
 
 /// Wraps every body of a particles or packing model into a sample loaded along z: measures
@@ -31,10 +35,14 @@ struct WrapOptions {
 /// its lowest and highest material points (faces at min/max of z ∓ radius, so nothing
 /// overlaps at the start). Rock–cement body pairs whose points touch are
 /// recorded as bondable. An existing /sample (from `cement`) keeps its D, H₀ and fractions.
+/// With opt.test brazilian a model without /sample is a disc: D twice the largest distance
+/// from the x axis through the centroid, t its extent in x, H₀ its extent in z; the platens
+/// then touch it at the bottom and top of its vertical diameter.
 /// @param[in] in   model of stage particles, packing or sample, ≥ 1 point
 /// @param[in] opt  options
 /// @return model of stage sample
-/// @throws geom::InputError for an empty model or impossible options
+/// @throws geom::InputError for an empty model or impossible options, a "disc" thicker than its
+///         diameter
 Model wrap_sample(const Model& in, const WrapOptions& opt);
 
 }  // namespace pd
