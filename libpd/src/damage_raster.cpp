@@ -28,6 +28,9 @@ SampleFrame frame_of(const SampleInfo& s) {
   std::size_t least = 0;
   for (std::size_t k = 1; k < 3; ++k)
     if (std::abs(f.axis[k]) < std::abs(f.axis[least])) least = k;
+  // A Brazilian disc (axis x, loaded along z) is seen along its own axis: e₁ = ŷ across its
+  // face, so that the crack along the loaded diameter shows as a line.
+  if (s.test == "brazilian") least = 1;
   // e₁ = (ê − (ê·n) n) / |…| for that world axis ê; |…|² = 1 − (ê·n)².
   const double along = f.axis[least], norm = std::sqrt(1 - along * along);
   for (std::size_t k = 0; k < 3; ++k) f.e1[k] = ((k == least ? 1.0 : 0.0) - along * f.axis[k]) / norm;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <string>
 #include <utility>
 
@@ -80,6 +81,21 @@ ExtensometerCurve extensometer_analysis(const History& h, const std::vector<doub
   return out;
 }
 
+/// A Brazilian disc's row: the tensile strength σ_t = 2P/(π D t) at the peak load P (ISRM
+/// 1978; ASTM D3967 eq. 1), P the mean platen force of the peak row, and D, t; its UCS and
+/// moduli are no property of the material (the disc is not in uniaxial stress), so NaN.
+void brazilian_columns(const History& h, const CurveAnalysis& a, const SampleInfo& s, ResultRow& row) {
+  row.test = s.test;
+  row.ucs = row.youngs_modulus = kNaN;
+  for (auto& [name, value] : row.extra)
+    if (name.rfind("youngs_modulus", 0) == 0) value = kNaN;
+  const double load = 0.5 * (h.at("force_top")[a.peak_index] + h.at("force_bottom")[a.peak_index]);
+  row.extra.insert(row.extra.end(), {{"tensile_strength_pa", 2 * load / (std::numbers::pi * s.diameter * s.thickness)},
+                                     {"peak_load_n", load},
+                                     {"disc_diameter_m", s.diameter},
+                                     {"disc_thickness_m", s.thickness}});
+}
+
 /// The summary.csv row of one result (docs/postproc.md lists every column).
 /// @param[in] rel  the result file relative to the report folder
 ResultRow summary_row(const ResultData& d, const CurveAnalysis& a, const ExtensometerCurve& ext,
@@ -117,6 +133,7 @@ ResultRow summary_row(const ResultData& d, const CurveAnalysis& a, const Extenso
                                      {"youngs_modulus_extensometer_pa", ext.youngs_modulus},
                                      {"youngs_modulus_tangent50_extensometer_pa", ext.tangent_modulus},
                                      {"strain_at_peak_extensometer", ext.strain_at_peak}});
+  if (s.test == "brazilian") brazilian_columns(d.history, a, s, row);
   return row;
 }
 
@@ -283,7 +300,8 @@ void plot_scheme_curves(const std::vector<CurveSeries>& curves, const std::vecto
   for (const std::string& scheme : cemented_schemes(rep.campaign)) {
     std::vector<std::size_t> mine;
     for (std::size_t i = 0; i < rep.rows.size(); ++i)
-      if (rep.rows[i].scheme == scheme) mine.push_back(i);
+      if (rep.rows[i].scheme == scheme && rep.rows[i].test == "uniaxial") mine.push_back(i);
+    if (mine.empty()) continue;
     std::stable_sort(mine.begin(), mine.end(), [&](std::size_t a, std::size_t b) {
       if (rep.rows[a].cement_fraction != rep.rows[b].cement_fraction)
         return rep.rows[a].cement_fraction < rep.rows[b].cement_fraction;
@@ -339,66 +357,122 @@ std::string caption(const State& s) {
 }
 
 /// The sheet's title: what it shows, and the slab of its sections.
-std::string damage_sheet_title(const std::string& scheme, double h, bool one_h) {
-  return scheme_label(scheme) + ": damage at the peak and at the end\nfirst seed of each fraction; section: points within ±" +
-         (one_h ? format("%.3g mm", 1e3 * h) : std::string("h")) + " of the axial plane";
+std::string damage_sheet_title(const std::string& what, const std::string& plane, double h, bool one_h) {
+  return what + "; section: points within ±" + (one_h ? format("%.3g mm", 1e3 * h) : std::string("h")) + " of " +
+         plane;
+}
+
+/// One damage sheet: a column per result of `chosen` (titled by `column_titles`); rows: at the
+/// peak frame (as <name>_peak.xmf: the nearest where none is at the peak) seen through and in
+/// the section, and the same at the last frame.
+/// @param[in] what, plane  the title's head and the section's plane
+void draw_damage_sheet(const std::vector<std::string>& results, const std::vector<std::size_t>& chosen,
+                       std::vector<std::string> column_titles, const std::string& what, const std::string& plane,
+                       const std::vector<Frames>& frames, const std::vector<CurveAnalysis>& analyses,
+                       const fs::path& png, const PlotOptions& opt) {
+  DamageSheet sheet;
+  sheet.row_titles = {"at the peak: seen through", "at the peak: section", "at the end: seen through",
+                      "at the end: section"};
+  sheet.column_titles = std::move(column_titles);
+  std::vector<FramePictures> peak, end;
+  std::vector<std::string> peak_caption, end_caption;
+  double h_first = 0;
+  bool one_h = true;
+  for (std::size_t i : chosen) {
+    const ResultData d = read_result(results[i]);
+    const double h = sample_point_spacing(d.model);
+    if (h_first == 0) h_first = h;
+    one_h = one_h && std::abs(h - h_first) <= 1e-9 * h_first;
+    const Frames& fr = frames[i];
+    const State at_peak = peak_state(fr.history, analyses[i].peak_index);
+    const std::size_t kp = peak_frame(fr.frame_times, at_peak.t), ke = fr.frame_times.size() - 1;
+    peak.push_back(frame_pictures(results[i], d.model, kp, h));
+    end.push_back(frame_pictures(results[i], d.model, ke, h));
+    const State shown = frame_state(fr, kp), last = frame_state(fr, ke);
+    peak_caption.push_back(caption(shown) + (fr.frame_times[kp] == at_peak.t ? "" : "\n(frame nearest the peak)"));
+    end_caption.push_back(format("ε %.3g %%", 100 * last.strain) + ", σ/σ_c " + format("%.2g", last.stress / at_peak.stress));
+  }
+  sheet.title = damage_sheet_title(what, plane, h_first, one_h);
+  const std::size_t cols = chosen.size();
+  for (int row = 0; row < 4; ++row)
+    for (std::size_t c = 0; c < cols; ++c) {
+      const FramePictures& p = row < 2 ? peak[c] : end[c];
+      sheet.pictures.push_back(row % 2 == 0 ? p.projection : p.section);
+      // The state once per frame, above its seen-through picture.
+      sheet.captions.push_back(row % 2 == 1 ? "" : row < 2 ? peak_caption[c] : end_caption[c]);
+    }
+  plot_damage_sheet(png.string(), sheet, opt);
+}
+
+/// Whether result i can have damage pictures: frames, and a sample with a shape; warns if not.
+bool has_pictures(const std::vector<std::string>& results, const std::vector<SampleInfo>& samples,
+                  const std::vector<Frames>& frames, std::size_t i, Report& rep) {
+  if (frames[i].frame_times.empty()) return false;
+  if (samples[i].diameter > 0 && samples[i].height > 0) return true;
+  rep.warnings.push_back(results[i] + ": the sample has no cylinder (diameter, height); no damage picture of it");
+  return false;
 }
 
 /// damage_<scheme>.png per cemented scheme (paper Fig. 20): a column per cement fraction,
-/// the result of its smallest seed among those with frames (the first given where seeds
-/// tie); rows: at the peak frame (as <name>_peak.xmf: the nearest where none is at the peak)
-/// seen through and in the section, and the same at the last frame.
+/// the uniaxial result of its smallest seed among those with frames (the first given where
+/// seeds tie).
 void plot_damage_sheets(const std::vector<std::string>& results, const std::vector<SampleInfo>& samples,
                         const std::vector<Frames>& frames, const std::vector<CurveAnalysis>& analyses,
                         const fs::path& out, const PlotOptions& opt, Report& rep) {
   for (const std::string& scheme : cemented_schemes(rep.campaign)) {
     std::map<double, std::size_t> chosen;  // cement fraction -> result
     for (std::size_t i = 0; i < rep.rows.size(); ++i) {
-      if (rep.rows[i].scheme != scheme || frames[i].frame_times.empty()) continue;
-      if (!(samples[i].diameter > 0 && samples[i].height > 0)) {
-        rep.warnings.push_back(results[i] + ": the sample has no cylinder (diameter, height); no damage picture of it");
+      if (rep.rows[i].scheme != scheme || rep.rows[i].test != "uniaxial" || !has_pictures(results, samples, frames, i, rep))
         continue;
-      }
       const auto [it, added] = chosen.emplace(rep.rows[i].cement_fraction, i);
       if (!added && samples[i].seed < samples[it->second].seed) it->second = i;
     }
     if (chosen.empty()) continue;
-    DamageSheet sheet;
-    sheet.row_titles = {"at the peak: seen through", "at the peak: section", "at the end: seen through",
-                        "at the end: section"};
-    std::vector<FramePictures> peak, end;
-    std::vector<std::string> peak_caption, end_caption;
-    double h_first = 0;
-    bool one_h = true;
+    std::vector<std::size_t> columns;
+    std::vector<std::string> titles;
     for (const auto& [phi, i] : chosen) {
-      const ResultData d = read_result(results[i]);
-      const double h = sample_point_spacing(d.model);
-      if (h_first == 0) h_first = h;
-      one_h = one_h && std::abs(h - h_first) <= 1e-9 * h_first;
-      const Frames& fr = frames[i];
-      const State at_peak = peak_state(fr.history, analyses[i].peak_index);
-      const std::size_t kp = peak_frame(fr.frame_times, at_peak.t), ke = fr.frame_times.size() - 1;
-      peak.push_back(frame_pictures(results[i], d.model, kp, h));
-      end.push_back(frame_pictures(results[i], d.model, ke, h));
-      const State shown = frame_state(fr, kp), last = frame_state(fr, ke);
-      peak_caption.push_back(caption(shown) + (fr.frame_times[kp] == at_peak.t ? "" : "\n(frame nearest the peak)"));
-      end_caption.push_back(format("ε %.3g %%", 100 * last.strain) + ", σ/σ_c " + format("%.2g", last.stress / at_peak.stress));
-      sheet.column_titles.push_back("φ = " + percent(phi) + "\n" +
-                                    (samples[i].seed > 0 ? "seed " + std::to_string(samples[i].seed) : rep.names[i]));
+      columns.push_back(i);
+      titles.push_back("φ = " + percent(phi) + "\n" +
+                       (samples[i].seed > 0 ? "seed " + std::to_string(samples[i].seed) : rep.names[i]));
     }
-    sheet.title = damage_sheet_title(scheme, h_first, one_h);
-    const std::size_t cols = chosen.size();
-    for (int row = 0; row < 4; ++row)
-      for (std::size_t c = 0; c < cols; ++c) {
-        const FramePictures& p = row < 2 ? peak[c] : end[c];
-        sheet.pictures.push_back(row % 2 == 0 ? p.projection : p.section);
-        // The state once per frame, above its seen-through picture.
-        sheet.captions.push_back(row % 2 == 1 ? "" : row < 2 ? peak_caption[c] : end_caption[c]);
-      }
     const std::string png = "damage_" + file_safe(scheme) + ".png";
-    plot_damage_sheet((out / png).string(), sheet, opt);
+    draw_damage_sheet(results, columns, titles,
+                      scheme_label(scheme) + ": damage at the peak and at the end\nfirst seed of each fraction",
+                      "the axial plane", frames, analyses, out / png, opt);
     rep.files.push_back(png);
   }
+}
+
+/// The Brazilian discs' pictures: load_displacement.png (P against the platens' approach,
+/// ASTM D3967 §9) and damage_brazilian.png (the failure pattern: a column per disc with
+/// frames, seen along the disc's axis, the section its mid-plane).
+void plot_brazilian(const std::vector<std::string>& results, const std::vector<SampleInfo>& samples,
+                    const std::vector<Frames>& frames, const std::vector<CurveAnalysis>& analyses,
+                    const fs::path& out, const PlotOptions& opt, Report& rep) {
+  std::vector<CurveSeries> curves;
+  std::vector<std::size_t> pictured;
+  std::vector<std::string> titles;
+  for (std::size_t i = 0; i < rep.rows.size(); ++i) {
+    if (rep.rows[i].test != "brazilian") continue;
+    const History& h = frames[i].history;
+    const SampleInfo& s = samples[i];
+    // The approach is the platen strain times the platens' initial gap (pdsolve's H₀).
+    const double gap = s.platen_mode == "rigid" ? s.platen_top - s.platen_bottom : s.height;
+    CurveSeries c{rep.names[i], h.at("strain"), h.at("force_top"), ""};
+    for (std::size_t k = 0; k < c.strain.size(); ++k)
+      c.strain[k] *= gap, c.stress[k] = 0.5 * (c.stress[k] + h.at("force_bottom")[k]);
+    curves.push_back(std::move(c));
+    if (!has_pictures(results, samples, frames, i, rep)) continue;
+    pictured.push_back(i);
+    titles.push_back(rep.names[i] + "\nσ_t " + format("%.3g MPa", 1e-6 * analyses[i].ucs));
+  }
+  if (curves.empty()) return;
+  plot_load_displacement((out / "load_displacement.png").string(), curves, opt, "Brazilian discs");
+  rep.files.push_back("load_displacement.png");
+  if (pictured.empty()) return;
+  draw_damage_sheet(results, pictured, titles, "Brazilian discs:\ndamage at the peak and at the end\nseen along the axis",
+                    "the mid-plane", frames, analyses, out / "damage_brazilian.png", opt);
+  rep.files.push_back("damage_brazilian.png");
 }
 
 }  // namespace
@@ -453,15 +527,20 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
   write_campaign_csv((out / "campaign.csv").string(), rep.campaign);
   rep.files.insert(rep.files.begin(), {"summary.csv", "groups.csv", "campaign.csv"});
   if (opt.plots) {
-    plot_stress_strain((out / "stress_strain.png").string(), curves, opt.plot);
-    rep.files.push_back("stress_strain.png");
-    plot_vs_cement((out / "ucs_vs_cement.png").string(), rep.rows, CementPlot::ucs, measured, opt.plot);
-    plot_vs_cement((out / "modulus_vs_cement.png").string(), rep.rows, CementPlot::youngs_modulus,
-                   measured, opt.plot);
-    rep.files.push_back("ucs_vs_cement.png");
-    rep.files.push_back("modulus_vs_cement.png");
+    // The uniaxial curves: a Brazilian disc's σ is its σ_t, drawn in load_displacement.png.
+    std::vector<CurveSeries> uniaxial;
+    for (std::size_t i = 0; i < curves.size(); ++i)
+      if (rep.rows[i].test == "uniaxial") uniaxial.push_back(curves[i]);
+    if (!uniaxial.empty()) {
+      plot_stress_strain((out / "stress_strain.png").string(), uniaxial, opt.plot);
+      plot_vs_cement((out / "ucs_vs_cement.png").string(), rep.rows, CementPlot::ucs, measured, opt.plot);
+      plot_vs_cement((out / "modulus_vs_cement.png").string(), rep.rows, CementPlot::youngs_modulus,
+                     measured, opt.plot);
+      rep.files.insert(rep.files.end(), {"stress_strain.png", "ucs_vs_cement.png", "modulus_vs_cement.png"});
+    }
     plot_scheme_curves(curves, samples, out, opt.plot, rep);
     plot_damage_sheets(results, samples, frames, analyses, out, opt.plot, rep);
+    plot_brazilian(results, samples, frames, analyses, out, opt.plot, rep);
   }
   if (opt.paper_check) {
     rep.claims = paper_check(rep.campaign);

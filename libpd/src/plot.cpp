@@ -282,14 +282,26 @@ std::string scheme_label(const std::string& scheme) {
   return scheme.empty() ? "(no scheme)" : scheme;
 }
 
-void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeries>& curves,
-                        const PlotOptions& opt, const std::string& title) {
+namespace {
+
+/// What a curve plot shows: its name, the axes' labels and the scale of each column.
+struct CurveAxes {
+  const char* name;     ///< "stress–strain curves"
+  const char* heading;  ///< the plot's name in the preamble
+  const char* columns;  ///< the .dat's column names
+  const char* xlabel;
+  const char* ylabel;
+  double x_scale, y_scale;  ///< drawn = value × scale
+};
+
+void plot_curves(const std::string& png_path, const std::vector<CurveSeries>& curves, const PlotOptions& opt,
+                 const std::string& title, const CurveAxes& axes) {
   if (curves.empty())
-    throw geom::InputError("no stress–strain curves to plot in " + png_path);
+    throw geom::InputError(std::string("no ") + axes.name + " to plot in " + png_path);
   const std::string stem = fs::path(png_path).stem().string();
-  // Data: one block per curve (gnuplot `index`), strain in %, stress in MPa.
+  // Data: one block per curve (gnuplot `index`), in the axes' units.
   std::ostringstream dat;
-  dat << "# pdcgm postproc: stress–strain curves, one block per result (gnuplot index)\n";
+  dat << "# pdcgm postproc: " << axes.name << ", one block per result (gnuplot index)\n";
   std::map<std::string, int> colour;  // family -> linetype
   std::map<std::string, int> dash;    // label -> its place in its family (0, 1, …)
   std::map<std::string, int> family_size;
@@ -300,9 +312,9 @@ void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeri
     colour.emplace(family, int(colour.size()) + 1);
     if (!dash.count(c.label)) dash[c.label] = family_size[family]++;
     if (i) dat << "\n\n";
-    dat << "# " << i << ": " << c.label << "\n# strain[%] stress[MPa]\n";
+    dat << "# " << i << ": " << c.label << "\n# " << axes.columns << "\n";
     for (std::size_t k = 0; k < c.strain.size(); ++k)
-      dat << g10(100.0 * c.strain[k]) << ' ' << g10(1e-6 * c.stress[k]) << '\n';
+      dat << g10(axes.x_scale * c.strain[k]) << ' ' << g10(axes.y_scale * c.stress[k]) << '\n';
   }
   std::ostringstream gp;
   // The legend below holds as many entries a row as its longest label allows (the label and
@@ -314,9 +326,9 @@ void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeri
   const int per_row = std::max(1, int((opt.width - 100) / (kGlyphEm * opt.font_size * longest + 110)));
   const int legend_rows = int((dash.size() + std::size_t(per_row) - 1) / std::size_t(per_row));
   if (legend_rows > 2) look.height += int(1.3 * opt.font_size * (legend_rows - 2));
-  gp << preamble("Stress–strain curves", stem, look)
-     << "set xlabel 'Axial strain ε [%]'\n"
-     << "set ylabel 'Axial stress σ [MPa]'\n"
+  gp << preamble(axes.heading, stem, look)
+     << "set xlabel '" << axes.xlabel << "'\n"
+     << "set ylabel '" << axes.ylabel << "'\n"
      << "set xrange [0:*]\n"
      << "set yrange [*<0:*]\n"
      << "set offsets 0, graph 0.02, graph 0.05, 0\n"
@@ -343,6 +355,22 @@ void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeri
     gp << (i + 1 < curves.size() ? ", \\\n" : "\n");
   }
   draw(png_path, dat.str(), gp.str(), look);
+}
+
+}  // namespace
+
+void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeries>& curves,
+                        const PlotOptions& opt, const std::string& title) {
+  plot_curves(png_path, curves, opt, title,
+              {"stress–strain curves", "Stress–strain curves", "strain[%] stress[MPa]", "Axial strain ε [%]",
+               "Axial stress σ [MPa]", 100.0, 1e-6});
+}
+
+void plot_load_displacement(const std::string& png_path, const std::vector<CurveSeries>& curves,
+                            const PlotOptions& opt, const std::string& title) {
+  plot_curves(png_path, curves, opt, title,
+              {"load–displacement curves", "Load–displacement curves", "displacement[mm] load[kN]",
+               "Platen displacement [mm]", "Load P [kN]", 1e3, 1e-3});
 }
 
 void plot_vs_cement(const std::string& png_path, const std::vector<ResultRow>& rows,

@@ -17,6 +17,8 @@ using detail::format_g10;
 const std::vector<std::string> kSummaryColumns{"file",          "scheme",
                                                "cement_fraction", "ucs_pa",
                                                "youngs_modulus_pa", "strain_at_peak"};
+// The test type's text column (ResultRow::test), written only when a row is not uniaxial.
+const std::string kTestColumn = "test";
 
 std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -142,12 +144,15 @@ void write_summary_csv(const std::string& path, const std::vector<ResultRow>& ro
   const auto extras = checked_extra_names(rows);
   std::vector<std::string> header = kSummaryColumns;
   header.insert(header.end(), extras.begin(), extras.end());
+  const bool tests = std::any_of(rows.begin(), rows.end(), [](const ResultRow& r) { return r.test != "uniaxial"; });
+  if (tests) header.push_back(kTestColumn);
   std::string out = join(header);
   for (const auto& r : rows) {
     std::vector<std::string> cells{r.file,           r.scheme,
                                    format_g10(r.cement_fraction), format_g10(r.ucs),
                                    format_g10(r.youngs_modulus),  format_g10(r.strain_at_peak)};
     for (const auto& name : extras) cells.push_back(format_g10(extra_value(r, name)));
+    if (tests) cells.push_back(r.test);
     out += join(cells);
   }
   detail::write_file_atomic(path, out);
@@ -158,8 +163,12 @@ std::vector<ResultRow> read_summary_csv(const std::string& path) {
   std::vector<int> fixed;
   for (const auto& name : kSummaryColumns) fixed.push_back(t.required({name}, "summary.csv"));
   std::vector<int> extra_cols;
-  for (std::size_t c = 0; c < t.header.size(); ++c)
-    if (std::find(fixed.begin(), fixed.end(), int(c)) == fixed.end()) extra_cols.push_back(int(c));
+  int test_col = -1;
+  for (std::size_t c = 0; c < t.header.size(); ++c) {
+    if (std::find(fixed.begin(), fixed.end(), int(c)) != fixed.end()) continue;
+    if (t.names[c] == kTestColumn) test_col = int(c);
+    else extra_cols.push_back(int(c));
+  }
   std::vector<ResultRow> rows;
   for (const auto& rec : t.rows) {
     ResultRow r;
@@ -169,6 +178,7 @@ std::vector<ResultRow> read_summary_csv(const std::string& path) {
     r.ucs = t.number(rec, fixed[3], true);
     r.youngs_modulus = t.number(rec, fixed[4], true);
     r.strain_at_peak = t.number(rec, fixed[5], true);
+    if (test_col >= 0 && !rec.fields[std::size_t(test_col)].empty()) r.test = rec.fields[std::size_t(test_col)];
     for (int c : extra_cols) {
       const double v = t.number(rec, c, true);
       if (!std::isnan(v)) r.extra.emplace_back(t.names[std::size_t(c)], v);

@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
       const pd::ResultRow& r = rep.rows[i];
       std::printf("%-40s %-14s %7.2f%% %10.3f %10.3f %10.3e\n", rep.names[i].c_str(), r.scheme.c_str(),
                   100 * r.cement_fraction, r.ucs / 1e6, r.youngs_modulus / 1e9, r.strain_at_peak);
+      for (const auto& [name, value] : r.extra)
+        if (name == "tensile_strength_pa")
+          std::printf("%-40s Brazilian disc: tensile strength 2P/(pi D t) = %.3f MPa\n", "", value / 1e6);
     }
     std::cerr << "postproc: wrote";
     for (const auto& f : rep.files) std::cerr << " " << f;

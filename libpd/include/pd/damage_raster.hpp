@@ -29,8 +29,8 @@ struct DamageRasterOptions {
 
 /// A picture of the damage in the sample's frame: lateral coordinate a = (x − c)·e₁ across
 /// the axis, height z = (x − c)·axis + H/2 above the sample's bottom face, c its centre; e₁ ⊥
-/// axis (x̂ for the z axis), the view along e₂ = axis × e₁ (ŷ) and the section the plane
-/// (x − c)·e₂ = 0.
+/// axis (x̂ for the z axis; ŷ for a Brazilian disc, seen along its axis x̂), the view along
+/// e₂ = axis × e₁ (ŷ; −x̂ for the disc) and the section the plane (x − c)·e₂ = 0.
 struct DamageRaster {
   int width = 0;       ///< pixels across (a); 0: no picture
   int height = 0;      ///< pixels along the axis (z)

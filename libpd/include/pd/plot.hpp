@@ -64,6 +64,13 @@ std::string scheme_label(const std::string& scheme);
 void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeries>& curves,
                         const PlotOptions& opt = {}, const std::string& title = "");
 
+/// Load–displacement curves (a Brazilian disc's, ASTM D3967 §9): as plot_stress_strain, with
+/// CurveSeries::strain the platens' approach [m] (drawn in mm) and CurveSeries::stress the
+/// load P [N] (drawn in kN).
+/// @throws geom::InputError as plot_stress_strain
+void plot_load_displacement(const std::string& png_path, const std::vector<CurveSeries>& curves,
+                            const PlotOptions& opt = {}, const std::string& title = "");
+
 /// UCS (MPa) or Young's modulus (GPa) against cement volume fraction (%): per scheme the
 /// mean ± sample std of the rows of each cement fraction (error bars; none for a group of
 /// one), joined by lines, plus the measured points (black squares with their std) if given;

@@ -22,6 +22,9 @@ struct ResultRow {
   double ucs = std::numeric_limits<double>::quiet_NaN();             ///< σ_c [Pa]
   double youngs_modulus = std::numeric_limits<double>::quiet_NaN();  ///< Ē [Pa]
   double strain_at_peak = std::numeric_limits<double>::quiet_NaN();  ///< [-]
+  /// uniaxial | brazilian (/sample@test). summary.csv has a `test` column, after the extra
+  /// ones, only when a row is not uniaxial (a uniaxial table is as it was before the test).
+  std::string test = "uniaxial";
   /// Free-form numeric columns (name, value), written after the fixed ones in the order in
   /// which the names first appear over all rows; NaN (or a name missing from a row) is an
   /// empty cell. E.g. {"achieved_cement_fraction", 0.1497}, {"r_squared", 0.9993}.
