@@ -8,12 +8,8 @@
 set -u
 bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
 bin="$bindir/cement"
-packing="$bindir/../tests/cement_packing/packing.h5"
-if [ ! -e "$packing" ]; then
-  "$bindir/../tests/test_pd" --gtest_filter=CementPacking.FixtureIsPaperSized >/dev/null ||
-    { echo "FAIL: test_pd could not make the test packing"; exit 1; }
-fi
 source "${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}/tests/support/cli_common.sh"
+packing="$(test_packing)" || exit 1
 
 
 "$bin" --help >help.txt 2>&1 || fail "cement --help exited $?"

@@ -2,6 +2,7 @@
 /// @file pd_fixtures.hpp
 /// Small point clouds for the solver tests (header-only, shared by tests/pd and
 /// tests/physics): cubic lattices in a box or a cylinder, optionally jittered, as pd::Model.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -94,6 +95,45 @@ inline pd::Model cylinder_sample(double D, double H, double h, const pd::Materia
   s.platen_bottom = 0;
   s.platen_top = H;
   s.platen_diameter = D;
+  m.sample = s;
+  return m;
+}
+
+/// Cell centres of a lattice of spacing h in a Brazilian disc of diameter D and thickness t on
+/// its edge, as `rockgen --disc D:t` and `mesh2points --method lattice` make it: axis x over
+/// [0, t], centre (y, z) = (0, D/2), the cells' corners on multiples of h from the origin (so
+/// the centre lies on a cell corner only when D/2 is a multiple of h).
+inline std::vector<double> lattice_disc(double D, double t, double h) {
+  const double R = 0.5 * D;
+  const int n = static_cast<int>(std::ceil(D / h)), nx = static_cast<int>(std::ceil(t / h));
+  std::vector<double> x;
+  for (int k = 0; k < n; ++k)
+    for (int j = -n; j < n; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double px = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
+        if (px < t && y * y + (z - R) * (z - R) < R * R) x.insert(x.end(), {px, y, z});
+      }
+  return x;
+}
+
+/// The disc as a Brazilian sample (/sample@test brazilian) between rigid platens touching its
+/// lowest and highest points (their faces at z ∓ h/2 of those points).
+inline pd::Model disc_sample(double D, double t, double h, const pd::Material& material) {
+  pd::Model m = one_body_model(lattice_disc(D, t, h), h, material);
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+    zlo = std::min(zlo, m.points.x[3 * i + 2] - 0.5 * h), zhi = std::max(zhi, m.points.x[3 * i + 2] + 0.5 * h);
+  pd::SampleInfo s;
+  s.test = "brazilian";
+  s.axis = {0, 0, 1};
+  s.center = {0.5 * t, 0, 0.5 * D};
+  s.diameter = D;
+  s.thickness = t;
+  s.height = zhi - zlo;
+  s.platen_mode = "rigid";
+  s.platen_bottom = zlo;
+  s.platen_top = zhi;
+  s.platen_diameter = 1.2 * D;
   m.sample = s;
   return m;
 }

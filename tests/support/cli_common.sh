@@ -42,6 +42,17 @@ cylinder_sample() {
   run "$bindir/cement" cyl.h5 --platens rigid -o sample.h5 -q
 }
 
+# test_packing: prints the path of the paper-sized test packing of tests/pd
+# (test_cement_packing.hpp), which test_pd makes once per build tree; needs `bindir`.
+test_packing() {
+  local packing="$bindir/../tests/cement_packing/packing.h5"
+  if [ ! -e "$packing" ]; then
+    "$bindir/../tests/test_pd" --gtest_filter=CementPacking.FixtureIsPaperSized >/dev/null ||
+      { echo "FAIL: test_pd could not make the test packing" >&2; return 1; }
+  fi
+  echo "$packing"
+}
+
 # wait_for FILE: returns once FILE exists, or with status 1 after 20 s.
 wait_for() {
   local k
