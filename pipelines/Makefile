@@ -378,3 +378,46 @@ rate-study: $(OUT)/cylinder/sample.h5
 
 clean:
 	rm -rf $(OUT)
+
+# --- the Brazilian disc (indirect tension: ASTM D3967, ISRM 1978; docs/cement.md) -----------
+# The quickstart's samples (QUICK_SAMPLES, seed 1) and the pure-cement disc, each a D × t disc
+# (DISC_SIZE) on its edge loaded across its diameter to failure → $(OUT)/brazilian/report/
+# (summary.csv: tensile_strength_pa = 2P/(π D t); load_displacement.png, damage_brazilian.png).
+DISC_SIZE ?= 0.05:0.025
+disc_size = $(word $(1),$(subst :, ,$(DISC_SIZE)))
+BRAZILIAN_RESULTS = $(foreach s,$(QUICK_SAMPLES),$(OUT)/brazilian/$(s)/seed1/result.h5) \
+                    $(OUT)/brazilian/pure-cement.h5
+.PHONY: brazilian
+brazilian: $(OUT)/brazilian/report/summary.csv
+	@column -s, -t < $< | cut -c1-200
+
+$(OUT)/brazilian/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
+	@mkdir -p $(@D)
+	$(BIN)/cement $< -o $@ --test brazilian --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
+	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(call disc_size,1) --thickness $(call disc_size,2) \
+	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
+	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
+	  --interface-factor $(INTERFACE_FACTOR) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
+	  $(call scheme_flags,$*) \
+	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
+
+$(OUT)/brazilian/%/result.h5: $(OUT)/brazilian/%/sample.h5
+	$(PDSOLVE) $< -o $@ --continue --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
+
+# The pure-cement disc as the calibration cylinder: lattice points, rigid platens.
+$(OUT)/brazilian/disc.stl:
+	@mkdir -p $(@D)
+	$(BIN)/rockgen --disc $(DISC_SIZE) -o $@ -q
+
+$(OUT)/brazilian/disc.h5: $(OUT)/brazilian/disc.stl $(CEMENT_CALIBRATION)
+	$(BIN)/mesh2points $< --method $(CYL_METHOD) --spacing $(CYL_SPACING) --material cement \
+	  --critical-stretch $(CEMENT_SC) --horizon $(HORIZON) -o $@ $(T) -q
+
+$(OUT)/brazilian/pure-cement-sample.h5: $(OUT)/brazilian/disc.h5
+	$(BIN)/cement $< --scheme none --test brazilian --platens rigid -o $@ -q
+
+$(OUT)/brazilian/pure-cement.h5: $(OUT)/brazilian/pure-cement-sample.h5
+	$(PDSOLVE) $< -o $@ --continue --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(T) -q
+
+$(OUT)/brazilian/report/summary.csv: $(BRAZILIAN_RESULTS)
+	$(call report,$^)
