@@ -23,7 +23,7 @@ void warn_fractions(const pd::CementSummary& s, const pd::CementSampleOptions& o
     std::fprintf(stderr,
                  "cement: warning: the bed's dense interior (z %.4g..%.4g m) is shorter than the sample's %.4g m: the "
                  "sample includes the loose layer at the bed's bottom or top; pack more particles\n",
-                 s.dense_bottom, s.dense_top, opt.height);
+                 s.dense_bottom, s.dense_top, opt.test == "brazilian" ? opt.diameter : opt.height);
   if (s.rock_fraction >= 0.48 && s.rock_fraction <= 0.52) return;
   const bool wall = s.rock_fraction < 0.48 && opt.diameter > s.mould_diameter - 2 * s.mean_size * (1 - 1e-9);
   std::fprintf(stderr,
