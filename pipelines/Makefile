@@ -219,7 +219,7 @@ cylinder: $(OUT)/cylinder/report/summary.csv
 
 ifeq ($(strip $(SCHEDULER)),slurm)
 # One array task per sample; the report waits for all of them (pipelines/slurm_sweep.sh).
-quickstart scheme1 scheme2 scheme3 paper:
+quickstart scheme1 scheme2 scheme3 paper brazilian:
 	MAKEFILE=$(abspath $(firstword $(MAKEFILE_LIST))) $(ROOT)/pipelines/slurm_sweep.sh $@ $(OUT) $(MAKEOVERRIDES)
 else
 quickstart: $(OUT)/quickstart/report/summary.csv $(OUT)/cylinder/report/summary.csv
@@ -384,16 +384,23 @@ clean:
 	rm -rf $(OUT)
 
 # --- the Brazilian disc (indirect tension: ASTM D3967, ISRM 1978; docs/cement.md) -----------
-# The quickstart's samples (QUICK_SAMPLES, seed 1) and the pure-cement disc, each a D × t disc
-# (DISC_SIZE) on its edge loaded across its diameter to failure → $(OUT)/brazilian/report/
-# (summary.csv: tensile_strength_pa = 2P/(π D t); load_displacement.png, damage_brazilian.png).
+# BRAZILIAN_SAMPLES (SCHEME/FRACTION, default the quickstart's: one per scheme) × REPLICATES
+# (packing and cement seed K = 1..REPLICATES, as the sweeps) and the pure-cement disc, each a
+# D × t disc (DISC_SIZE) on its edge loaded across its diameter to failure →
+# $(OUT)/brazilian/report/ (summary.csv: tensile_strength_pa = 2P/(π D t); groups.csv: its
+# mean ± sd per sweep point; load_displacement.png, damage_brazilian.png). SCHEDULER=slurm
+# submits it as the sweeps are (one array task per disc).
 DISC_SIZE ?= 0.05:0.025
+BRAZILIAN_SAMPLES ?= $(QUICK_SAMPLES)
 disc_size = $(word $(1),$(subst :, ,$(DISC_SIZE)))
-BRAZILIAN_RESULTS = $(foreach s,$(QUICK_SAMPLES),$(OUT)/brazilian/$(s)/seed1/result.h5) \
+BRAZILIAN_RESULTS = $(foreach s,$(BRAZILIAN_SAMPLES),$(foreach k,$(seeds),$(OUT)/brazilian/$(s)/seed$(k)/result.h5)) \
                     $(OUT)/brazilian/pure-cement.h5
+brazilian_RESULT_FILES = $(BRAZILIAN_RESULTS)
 .PHONY: brazilian
+ifneq ($(strip $(SCHEDULER)),slurm)
 brazilian: $(OUT)/brazilian/report/summary.csv
 	@column -s, -t < $< | cut -c1-200
+endif
 
 $(OUT)/brazilian/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
 	@mkdir -p $(@D)

@@ -261,11 +261,12 @@ void write_snapshots(const Frames& d, std::size_t peak_row, const std::string& f
 }
 
 /// Keeps of each group's extra statistics those groups.csv reports: the samples' physics
-/// beside UCS, E and the strain at the peak. The runs' cost (wall time, memory, bond rates)
-/// and the fits' bookkeeping stay in summary.csv, per result.
+/// beside UCS, E and the strain at the peak (a Brazilian disc's σ_t and peak load, whose
+/// groups have no UCS). The runs' cost (wall time, memory, bond rates) and the fits'
+/// bookkeeping stay in summary.csv, per result.
 void keep_physics(std::vector<GroupRow>& groups) {
-  static const std::vector<std::string> physics{"achieved_cement_fraction",
-                                                "youngs_modulus_extensometer_pa"};
+  static const std::vector<std::string> physics{"achieved_cement_fraction", "youngs_modulus_extensometer_pa",
+                                                "tensile_strength_pa", "peak_load_n"};
   for (GroupRow& g : groups) {
     std::vector<std::pair<std::string, Statistic>> kept;
     for (const std::string& name : physics)

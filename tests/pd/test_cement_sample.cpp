@@ -387,7 +387,9 @@ TEST(CementSample, BodiesBelowTheResolutionAreDropped) {
   std::vector<double> body_volume(b.bodies.size(), 0.0);
   for (std::size_t i = 0; i < b.points.size(); ++i) body_volume[b.points.body[i]] += b.points.volume[i];
   for (std::size_t k = 0; k < b.bodies.size(); ++k) {
-    if (b.bodies.kind[k] == 1) EXPECT_GE(body_volume[k], 0.25 * h3 * (1 - 1e-9)) << b.bodies.name[k];
+    if (b.bodies.kind[k] == 1) {
+      EXPECT_GE(body_volume[k], 0.25 * h3 * (1 - 1e-9)) << b.bodies.name[k];
+    }
   }
   o.min_cement_body = 1;
   EXPECT_THROW(pd::cement_sample(packing(), o), geom::InputError);

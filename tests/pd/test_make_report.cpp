@@ -89,9 +89,10 @@ TEST(MakeReport, RecoversUcsAndModulusAndWritesTheFolder) {
   EXPECT_EQ(rep.groups[0].ucs.n, 2u);
   for (const char* f : {"summary.csv", "groups.csv", "a_peak.xmf", "a_end.xmf"})
     EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
-  if (opt.plots)
+  if (opt.plots) {
     for (const char* f : {"stress_strain.png", "ucs_vs_cement.png", "modulus_vs_cement.png"})
       EXPECT_GT(fs::file_size(dir / "report" / f), 1000u) << f;
+  }
 }
 
 TEST(MakeReport, NamesTheFileWithNaNs) {
