@@ -22,12 +22,14 @@
 #               the paper's figure types and its claims checked (paper_check.txt)
 #   smoke-paper `paper` at the smoke's size, two fractions per scheme, two replicates
 #               → $(OUT)/smoke/paper/report/ (CI's test of the campaign's whole path)
+#   brazilian   Brazilian discs (indirect tension) of BRAZILIAN_SAMPLES and the pure cement
+#               → $(OUT)/brazilian/report/; smoke-brazilian: at the smoke's size
 #   rate-study  the cylinder at RATES strain rates → $(OUT)/rate-study/rate_study.csv
 #   convergence the quickstart's samples at CONV_SPACINGS, recalibrated at each
 #               → $(OUT)/convergence/convergence.{csv,png}
 #   clean       remove $(OUT)
 #
-# SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke) to Slurm as job arrays
+# SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke, brazilian) to Slurm as job arrays
 # (pipelines/slurm_sweep.sh); otherwise they run here under make -j. RANKS=N runs each pdsolve
 # on N MPI ranks (docs/pipelines.md).
 
@@ -198,7 +200,7 @@ CYLINDER_RESULT = $(OUT)/cylinder/pure-cement.h5
 GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
-        rate-study convergence quick-sweep smoke-paper clean
+        rate-study convergence quick-sweep smoke-paper smoke-brazilian clean
 .DELETE_ON_ERROR:
 .SECONDARY:
 .SECONDEXPANSION:
@@ -212,6 +214,10 @@ SMOKE_PAPER_VARS ?= SCHEME1_FRACTIONS="0.1 0.15" SCHEME2_FRACTIONS="0.165 0.265"
                     SCHEME3_FRACTIONS="0.165 0.265" REPLICATES=2 FILL_SAMPLES=
 smoke-paper:
 	$(MAKE) paper OUT=$(OUT)/smoke $(SMOKE_VARS) $(SMOKE_PAPER_VARS)
+# `brazilian` at the smoke's size: half-size discs of SMOKE_BRAZILIAN_SAMPLES and the pure cement.
+SMOKE_BRAZILIAN_VARS ?= DISC_SIZE=0.025:0.0125 BRAZILIAN_SAMPLES="clogs/0.165"
+smoke-brazilian:
+	$(MAKE) brazilian OUT=$(OUT)/smoke $(SMOKE_VARS) $(SMOKE_BRAZILIAN_VARS)
 
 particles: $(OUT)/particles/particles.h5
 packing: $(OUT)/packings/seed1/packing.h5

@@ -8,7 +8,7 @@
 # sweep goes through sbatch job arrays into a second folder and must give the same row of
 # summary.csv; where pdsolve has MPI, its task there runs it on 2 MPI ranks (RANKS=2), which
 # must not change a digit (one sample: the path is what is tested here; cli.mpi runs every
-# kind of sample on 1-3 ranks).
+# kind of sample on 1-3 ranks); then the smoke's Brazilian discs (smoke-brazilian) the same way.
 # shellcheck source=pipeline_common.bash
 source "$(dirname "${BASH_SOURCE[0]}")/pipeline_common.bash"
 # Every cemented sample at least 0.5 MPa (the smoke's give 5–16 MPa): a platen that does not
@@ -100,6 +100,17 @@ if [ -n "${SLURM_CONF:-}" ] && command -v sbatch > /dev/null; then
        <(cut -d, -f1-13 "$slurm_csv") ||
     fail "the Slurm sweep's summary.csv differs from the local one"
   grep -q "samples" "$work/slurm.log" || fail "no job arrays were submitted: $(tail -3 "$work/slurm.log")"
+  # The Brazilian disc through the same path (issue 23 item 3): the clogs disc cut from the
+  # same packing and the pure-cement disc, each a positive, finite σ_t in the report.
+  SLURM_WAIT=1 SLURM_CPUS=1 make -C "$root/pipelines" smoke-brazilian SCHEDULER=slurm RANKS="$ranks" OUT="$work/slurm" \
+    BIN="$bindir" > "$work/slurm-brazilian.log" 2>&1 ||
+    fail "make smoke-brazilian SCHEDULER=slurm RANKS=$ranks exited $?: $(tail -5 "$work/slurm-brazilian.log")"
+  disc_csv="$work/slurm/smoke/brazilian/report/summary.csv"
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+    { s = $col["tensile_strength_pa"]; n++; printf "Brazilian %s: sigma_t %s Pa\n", $1, s
+      if (!(s + 0 > 0) || s ~ /nan|inf/) bad = 1 }
+    END { exit bad || n != 2 }' "$disc_csv" 2> /dev/null ||
+    fail "the Slurm Brazilian report ($disc_csv) lacks two discs with a positive sigma_t: $(cat "$disc_csv" 2>&1 | cut -c1-200)"
 fi
 [ "$failures" -eq 0 ] && echo "pipeline smoke: all checks passed"
 exit "$failures"
