@@ -391,7 +391,10 @@ void draw_damage_sheet(const std::vector<std::string>& results, const std::vecto
     end.push_back(frame_pictures(results[i], d.model, ke, h));
     const State shown = frame_state(fr, kp), last = frame_state(fr, ke);
     peak_caption.push_back(caption(shown) + (fr.frame_times[kp] == at_peak.t ? "" : "\n(frame nearest the peak)"));
-    end_caption.push_back(format("ε %.3g %%", 100 * last.strain) + ", σ/σ_c " + format("%.2g", last.stress / at_peak.stress));
+    // A disc's peak stress is its σ_t (2P/(π D t)), a cylinder's its σ_c.
+    const bool disc = d.model.sample && d.model.sample->test == "brazilian";
+    end_caption.push_back(format("ε %.3g %%", 100 * last.strain) + (disc ? ", σ/σ_t " : ", σ/σ_c ") +
+                          format("%.2g", last.stress / at_peak.stress));
   }
   sheet.title = damage_sheet_title(what, plane, h_first, one_h);
   const std::size_t cols = chosen.size();
