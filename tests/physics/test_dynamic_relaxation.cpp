@@ -102,26 +102,55 @@ TEST(DynamicRelaxation, ElasticModulusMatchesExplicit) {
 // 2026-12-12: explicit UCS 85.86 MPa, E 21.62 GPa; ADR UCS 84.92 MPa (−1.1 %), E 21.60 GPa
 // (−0.1 %), within the issue's 2 %. The agreement of UCS is not robust: on the same cylinder
 // made by mesh2points (3.3 mm, bond filter) ADR gave +6 % (docs/solver.md §5).
+// The explicit run is a committed reference (data/reference/dr-cement-cylinder-h3.3mm.csv, half
+// of this test's ≈ 2 min of one core: 7,927 steps, each with the energy pass of its /history
+// row; DynamicRelaxationReference.CementCylinderExplicit redoes it).
+constexpr double kCementH = 0.1 / 30, kCementDelta = 0.01, kCementSc = 1.2325e-3;
+
 TEST(DynamicRelaxationValidation, CementCylinderAgainstExplicit) {
   test::ScopedThreads threads(1);
   // 30 layers in H (the fixture's platens sit at z = 0 and H; 3.3 mm would leave a 1 mm gap).
-  const double h = 0.1 / 30, delta = 0.01, s_c = 1.2325e-3;
+  const test::Reference explicit_run("dr-cement-cylinder-h3.3mm");
+  const double ucs = explicit_run.at("ucs_pa"), E = explicit_run.at("youngs_modulus_pa");
   pd::RelaxationOptions adr;
   adr.strain_increment = 1e-4;
   adr.break_in_iterations = true;
-  const Curve e = compress(h, delta, s_c, true, 8e-3, 1.0);
-  const Curve a = compress(h, delta, s_c, true, 8e-3, 0.0, adr);
-  std::printf("explicit: %zu rows (%s), ADR: %zu rows (%s)\n", e.stress.size(), pd::to_string(e.reason),
-              a.stress.size(), pd::to_string(a.reason));
-  const pd::CurveAnalysis ce = pd::analyse_curve(e.strain, e.stress);
+  const Curve a = compress(kCementH, kCementDelta, kCementSc, true, 8e-3, 0.0, adr);
   const pd::CurveAnalysis ca = pd::analyse_curve(a.strain, a.stress);
-  std::printf("cement cylinder: explicit 1/s UCS %.2f MPa E %.4g GPa (%llu steps); ADR (break in iterations) "
-              "UCS %.2f MPa E %.4g GPa (%llu iterations)\n",
-              ce.ucs / 1e6, ce.youngs_modulus / 1e9, static_cast<unsigned long long>(e.steps), ca.ucs / 1e6,
-              ca.youngs_modulus / 1e9, static_cast<unsigned long long>(a.steps));
+  std::printf("cement cylinder: explicit 1/s (committed) UCS %.2f MPa E %.4g GPa; ADR (break in iterations) "
+              "UCS %.2f MPa E %.4g GPa (%llu iterations, %zu rows, %s)\n",
+              ucs / 1e6, E / 1e9, ca.ucs / 1e6, ca.youngs_modulus / 1e9, static_cast<unsigned long long>(a.steps),
+              a.stress.size(), pd::to_string(a.reason));
   EXPECT_EQ(a.reason, pd::StopReason::post_peak);
-  EXPECT_NEAR(ca.youngs_modulus / ce.youngs_modulus, 1.0, 0.02);
-  EXPECT_NEAR(ca.ucs / ce.ucs, 1.0, 0.02);
+  EXPECT_NEAR(ca.youngs_modulus / E, 1.0, 0.02);
+  EXPECT_NEAR(ca.ucs / ucs, 1.0, 0.02);
+}
+
+// The explicit run above, remade: it must stop past its peak and give the committed UCS and E
+// within 0.5 % (as SlowExplicitCylinder below; bit-for-bit on the machine that made the
+// file). PDCGM_WRITE_REFERENCE=1 rewrites the file instead.
+TEST(DynamicRelaxationReference, CementCylinderExplicit) {
+  test::ScopedThreads threads(1);
+  const Curve e = compress(kCementH, kCementDelta, kCementSc, true, 8e-3, 1.0);
+  const pd::CurveAnalysis ce = pd::analyse_curve(e.strain, e.stress);
+  std::printf("cement cylinder: explicit 1/s UCS %.2f MPa E %.4g GPa (%llu steps, %s)\n", ce.ucs / 1e6,
+              ce.youngs_modulus / 1e9, static_cast<unsigned long long>(e.steps), pd::to_string(e.reason));
+  ASSERT_EQ(e.reason, pd::StopReason::post_peak);
+  if (test::write_reference_requested()) {
+    test::write_reference("dr-cement-cylinder-h3.3mm",
+                          "pure-cement cylinder D 50 x H 100 mm, lattice h = H/30, delta 10 mm, s_c 1.2325e-3, rigid "
+                          "platens mu 0.5, plain LPS, explicit 1/s to its post-peak stop, a /history row every step "
+                          "(tests/physics/test_dynamic_relaxation.cpp)",
+                          "PDCGM_WRITE_REFERENCE=1 ctest --test-dir build -R DynamicRelaxationReference.CementCylinderExplicit",
+                          {{"ucs_pa", ce.ucs},
+                           {"youngs_modulus_pa", ce.youngs_modulus},
+                           {"steps", static_cast<double>(e.steps)}});
+    return;
+  }
+  const test::Reference ref("dr-cement-cylinder-h3.3mm");
+  EXPECT_NEAR(ce.ucs / ref.at("ucs_pa"), 1.0, 0.005);
+  EXPECT_NEAR(ce.youngs_modulus / ref.at("youngs_modulus_pa"), 1.0, 0.005);
+  EXPECT_EQ(static_cast<double>(e.steps), ref.at("steps"));
 }
 
 // Issue 9's criterion on a case small enough for the paper's slow rate: the fixture's cylinder
