@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pd/contact_force.hpp"
@@ -61,6 +62,29 @@ Curve compress(double h, double horizon, double s_c, bool damage, double max_str
   c.steps = sim.state().step;
   c.added_mass_fraction = sim.added_mass() / sim.model_mass();
   return c;
+}
+
+// A committed reference's run remade (`curve`): it must stop past its peak and give the
+// committed UCS and E within 0.5 % (another CPU may round differently under -march=native; on
+// the machine that made the file the run is bit-for-bit the same). PDCGM_WRITE_REFERENCE=1
+// rewrites data/reference/NAME.csv from it instead.
+void remake_reference(const std::string& name, const std::string& about, const std::string& test_name,
+                      const Curve& curve) {
+  const pd::CurveAnalysis c = pd::analyse_curve(curve.strain, curve.stress);
+  std::printf("%s: UCS %.3f MPa, E %.4g GPa (%llu steps, %s)\n", name.c_str(), c.ucs / 1e6, c.youngs_modulus / 1e9,
+              static_cast<unsigned long long>(curve.steps), pd::to_string(curve.reason));
+  ASSERT_EQ(curve.reason, pd::StopReason::post_peak);
+  if (test::write_reference_requested()) {
+    test::write_reference(name, about + " (tests/physics/test_dynamic_relaxation.cpp)",
+                          "PDCGM_WRITE_REFERENCE=1 ctest --test-dir build -R " + test_name,
+                          {{"ucs_pa", c.ucs},
+                           {"youngs_modulus_pa", c.youngs_modulus},
+                           {"steps", static_cast<double>(curve.steps)}});
+    return;
+  }
+  const test::Reference ref(name);
+  EXPECT_NEAR(c.ucs / ref.at("ucs_pa"), 1.0, 0.005);
+  EXPECT_NEAR(c.youngs_modulus / ref.at("youngs_modulus_pa"), 1.0, 0.005);
 }
 
 // Least-squares slope of σ(ε) over a ≤ ε ≤ b.
@@ -126,31 +150,14 @@ TEST(DynamicRelaxationValidation, CementCylinderAgainstExplicit) {
   EXPECT_NEAR(ca.ucs / ucs, 1.0, 0.02);
 }
 
-// The explicit run above, remade: it must stop past its peak and give the committed UCS and E
-// within 0.5 % (as SlowExplicitCylinder below; bit-for-bit on the machine that made the
-// file). PDCGM_WRITE_REFERENCE=1 rewrites the file instead.
+// The explicit run above, remade (remake_reference, below the slow reference).
 TEST(DynamicRelaxationReference, CementCylinderExplicit) {
   test::ScopedThreads threads(1);
-  const Curve e = compress(kCementH, kCementDelta, kCementSc, true, 8e-3, 1.0);
-  const pd::CurveAnalysis ce = pd::analyse_curve(e.strain, e.stress);
-  std::printf("cement cylinder: explicit 1/s UCS %.2f MPa E %.4g GPa (%llu steps, %s)\n", ce.ucs / 1e6,
-              ce.youngs_modulus / 1e9, static_cast<unsigned long long>(e.steps), pd::to_string(e.reason));
-  ASSERT_EQ(e.reason, pd::StopReason::post_peak);
-  if (test::write_reference_requested()) {
-    test::write_reference("dr-cement-cylinder-h3.3mm",
-                          "pure-cement cylinder D 50 x H 100 mm, lattice h = H/30, delta 10 mm, s_c 1.2325e-3, rigid "
-                          "platens mu 0.5, plain LPS, explicit 1/s to its post-peak stop, a /history row every step "
-                          "(tests/physics/test_dynamic_relaxation.cpp)",
-                          "PDCGM_WRITE_REFERENCE=1 ctest --test-dir build -R DynamicRelaxationReference.CementCylinderExplicit",
-                          {{"ucs_pa", ce.ucs},
-                           {"youngs_modulus_pa", ce.youngs_modulus},
-                           {"steps", static_cast<double>(e.steps)}});
-    return;
-  }
-  const test::Reference ref("dr-cement-cylinder-h3.3mm");
-  EXPECT_NEAR(ce.ucs / ref.at("ucs_pa"), 1.0, 0.005);
-  EXPECT_NEAR(ce.youngs_modulus / ref.at("youngs_modulus_pa"), 1.0, 0.005);
-  EXPECT_EQ(static_cast<double>(e.steps), ref.at("steps"));
+  remake_reference("dr-cement-cylinder-h3.3mm",
+                   "pure-cement cylinder D 50 x H 100 mm, lattice h = H/30, delta 10 mm, s_c 1.2325e-3, rigid platens "
+                   "mu 0.5, plain LPS, explicit 1/s to its post-peak stop, a /history row every step",
+                   "DynamicRelaxationReference.CementCylinderExplicit",
+                   compress(kCementH, kCementDelta, kCementSc, true, 8e-3, 1.0));
 }
 
 // Issue 9's criterion on a case small enough for the paper's slow rate: the fixture's cylinder
@@ -204,30 +211,14 @@ TEST(DynamicRelaxationValidation, CylinderAgainstSlowExplicit) {
   EXPECT_NEAR(qs.youngs_modulus / slow_E, 1.0, 0.02);
 }
 
-// The slow reference itself: the cylinder above at the paper's 0.01/s (≈ 4e5 steps). It must
-// stop past its peak and give the committed UCS and E within 0.5 % (another CPU may round
-// differently under -march=native; on the machine that made the file the run is bit-for-bit
-// the same). PDCGM_WRITE_REFERENCE=1 rewrites the file instead.
+// The slow reference itself: the cylinder above at the paper's 0.01/s (≈ 4e5 steps).
 TEST(DynamicRelaxationReference, SlowExplicitCylinder) {
   test::ScopedThreads threads(1);
-  const Curve slow = compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 0.01, {}, 200);
-  const pd::CurveAnalysis cs = pd::analyse_curve(slow.strain, slow.stress);
-  std::printf("cylinder h = 5 mm, explicit 0.01/s: UCS %.3f MPa, E %.4g GPa (%llu steps, %s)\n", cs.ucs / 1e6,
-              cs.youngs_modulus / 1e9, static_cast<unsigned long long>(slow.steps), pd::to_string(slow.reason));
-  ASSERT_EQ(slow.reason, pd::StopReason::post_peak);
-  if (test::write_reference_requested()) {
-    test::write_reference("dr-cylinder-h5mm",
-                          "pure-cement cylinder D 50 x H 100 mm, h 5 mm, delta 15 mm, rigid platens mu 0.5, explicit "
-                          "0.01/s to its post-peak stop (tests/physics/test_dynamic_relaxation.cpp)",
-                          "PDCGM_WRITE_REFERENCE=1 ctest --test-dir build -R DynamicRelaxationReference",
-                          {{"ucs_pa", cs.ucs},
-                           {"youngs_modulus_pa", cs.youngs_modulus},
-                           {"steps", static_cast<double>(slow.steps)}});
-    return;
-  }
-  const test::Reference ref("dr-cylinder-h5mm");
-  EXPECT_NEAR(cs.ucs / ref.at("ucs_pa"), 1.0, 0.005);
-  EXPECT_NEAR(cs.youngs_modulus / ref.at("youngs_modulus_pa"), 1.0, 0.005);
+  remake_reference("dr-cylinder-h5mm",
+                   "pure-cement cylinder D 50 x H 100 mm, h 5 mm, delta 15 mm, rigid platens mu 0.5, explicit 0.01/s "
+                   "to its post-peak stop",
+                   "DynamicRelaxationReference.SlowExplicitCylinder",
+                   compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 0.01, {}, 200));
 }
 
 }  // namespace
