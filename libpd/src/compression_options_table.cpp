@@ -84,6 +84,15 @@ void add_loading(Table& t) {
   t.flag("use_contact", "--no-contact", [](O& o) -> bool& { return o.use_contact; },
          "no contact between bodies nor repulsion across broken bonds (rigid platens only)")
       .unset_by_flag();
+  t.real("confining_pressure", "--confining-pressure", [](O& o) -> double& { return o.confining_pressure; }, "Pa",
+         "triaxial: confining pressure p [Pa] on the lateral surface (a follower membrane), ramped up and held "
+         "with the platens servo-held at sigma1 = p before the axial loading (0 = uniaxial; docs/pdsolve.md)")
+      .in(OptionRange::at_least(0, "0 = uniaxial, e.g. 2e6 for 2 MPa"))
+      .added_later("0");
+  t.real("confining_ramp_time", "--confining-ramp-time", [](O& o) -> double& { return o.confining_ramp_time; }, "s",
+         "triaxial: length of the confining pressure's smooth ramp, then held as long [s] (< 0: 20 wave transit "
+         "times)")
+      .added_later("-1");
 }
 
 bool with_contact(const O& o) { return o.use_contact; }

@@ -16,6 +16,7 @@
 #include "pd/contact_force.hpp"
 #include "pd/extensometer.hpp"
 #include "pd/frame_schedule.hpp"
+#include "pd/membrane.hpp"
 #include "pd/platens.hpp"
 #include "pd/read_model.hpp"
 #include "pd/result_file.hpp"
@@ -56,6 +57,8 @@ struct Run {
   std::unique_ptr<Simulation> sim;
   std::shared_ptr<LoadingBoundary> platens;
   std::unique_ptr<UniaxialTest> test;
+  /// The confining membrane of a triaxial run; null for a uniaxial one.
+  std::shared_ptr<Membrane> membrane;
   /// Under MPI: the decomposition and this rank's subdomain; null for a single process.
   std::unique_ptr<detail::DistributedRun> dist;
   double setup_time = 0;
@@ -67,6 +70,17 @@ struct Run {
   FrameSchedule frames;
   bool root() const { return !dist || dist->root(); }
 };
+
+// What a triaxial run needs: the membrane and the servo run with rigid platens, explicit
+// dynamics and one process.
+void check_triaxial(const Run& r) {
+  const std::string what = "--confining-pressure " + option_number(r.opt.confining_pressure);
+  if (r.model.sample->platen_mode != "rigid")
+    throw InputError(what + " needs rigid platens: re-run cement with --platens rigid");
+  if (r.opt.integrator != Integrator::verlet)
+    throw InputError(what + " needs --integrator verlet (the isotropic stage's servo is dynamic)");
+  if (r.dist) throw InputError(what + " runs on one process only: run pdsolve without mpirun");
+}
 
 void build(Run& r) {
   const auto t0 = Clock::now();
@@ -99,6 +113,7 @@ void build(Run& r) {
     contact = std::make_shared<ContactForce>(*r.sim, co);
   }
   std::shared_ptr<LoadingBoundary> platens;
+  if (r.opt.confining_pressure != 0) check_triaxial(r);
   if (s.platen_mode == "body") {
     BodyPlatenOptions bo = body_platen_options(s);
     bo.strain_rate = r.opt.strain_rate;
@@ -110,7 +125,18 @@ void build(Run& r) {
     po.strain_rate = r.opt.strain_rate;
     po.friction = r.opt.friction;
     if (r.opt.ramp_time >= 0) po.ramp_time = r.opt.ramp_time;
-    platens = std::make_shared<RigidPlatens>(*r.sim, po);
+    po.isotropic.pressure = r.opt.confining_pressure;
+    po.isotropic.ramp_time = r.opt.confining_ramp_time;
+    auto rigid = std::make_shared<RigidPlatens>(*r.sim, po);
+    if (r.opt.confining_pressure != 0) {
+      MembraneOptions mo;
+      mo.axis = s.axis;
+      mo.pressure = r.opt.confining_pressure;
+      mo.ramp_time = rigid->confining_ramp_time();
+      r.membrane = std::make_shared<Membrane>(*r.sim, mo);
+      r.sim->add_external_force(r.membrane);
+    }
+    platens = rigid;
   }
   r.platens = platens;
   UniaxialOptions uo;
@@ -141,18 +167,31 @@ void build(Run& r) {
   r.setup_time = seconds_since(t0);
 }
 
-void append_row(History& h, const Measurement& m) {
-  h.append({{"step", static_cast<double>(m.step)},
-            {"t", m.time},
-            {"strain", m.strain},
-            {"strain_extensometer", m.strain_extensometer},
-            {"stress", m.stress},
-            {"force_top", m.top_force},
-            {"force_bottom", m.bottom_force},
-            {"kinetic_energy", m.kinetic_energy},
-            {"elastic_energy", m.elastic_energy},
-            {"broken_bonds", static_cast<double>(m.broken_bonds)},
-            {"contacting_points", static_cast<double>(m.contacts)}});
+// A row of /history; a triaxial run's has σ₃, q = σ₁ − σ₃, the lateral strain and the
+// volumetric strain ε_v = 1 − (1 − ε_a)(1 − ε_r)², the volume change of a cylinder shortened by
+// ε_a whose radius shrank by ε_r (compression > 0).
+void append_row(History& h, const Run& r, const Measurement& m) {
+  std::vector<std::pair<std::string, double>> row = {
+      {"step", static_cast<double>(m.step)},
+      {"t", m.time},
+      {"strain", m.strain},
+      {"strain_extensometer", m.strain_extensometer},
+      {"stress", m.stress},
+      {"force_top", m.top_force},
+      {"force_bottom", m.bottom_force},
+      {"kinetic_energy", m.kinetic_energy},
+      {"elastic_energy", m.elastic_energy},
+      {"broken_bonds", static_cast<double>(m.broken_bonds)},
+      {"contacting_points", static_cast<double>(m.contacts)}};
+  if (r.membrane) {
+    const double p = r.platens->confining_pressure(m.time);
+    const double lateral = r.membrane->lateral_strain(*r.sim);
+    row.insert(row.end(), {{"confining_pressure", p},
+                           {"deviatoric_stress", m.stress - p},
+                           {"strain_lateral", lateral},
+                           {"strain_volumetric", 1.0 - (1.0 - m.strain) * (1.0 - lateral) * (1.0 - lateral)}});
+  }
+  h.append(row);
 }
 
 // The frame at the current state; under MPI gathered on rank 0 (the other ranks get the
@@ -402,7 +441,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     if (writer) writer->write_frame(f);
   };
   if (last_frame < 0) {
-    append_row(history, r.test->measure(true));
+    append_row(history, r, r.test->measure(true));
     write_scheduled_frame(r, writer, 0);
     last_frame = 0;
   }
@@ -430,7 +469,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   auto observer = [&](const Measurement& m) {
     updates += (directed - 2.0 * static_cast<double>(m.broken_bonds)) * static_cast<double>(m.step - last_step);
     last_step = m.step;
-    append_row(history, m);
+    append_row(history, r, m);
     // A frame at the history row of the peak stress (the report's peak), whatever the frame
     // interval: kept until the run ends, since only then is the peak known. Every rank takes
     // part (make_frame gathers under MPI).

@@ -73,8 +73,11 @@ bool UniaxialTest::stop_now(StopReason& reason, bool after_ramp) {
     reason = StopReason::max_steps;
     return true;
   }
+  // The post-peak rule on the deviatoric stress q = σ₁ − σ₃ (σ₃ = 0 uniaxial): a confined
+  // sample's σ₁ may never fall to a fraction of its peak, its q does.
+  const double p = boundary_->confining_pressure(s.time);
   if (options_.stop_after_peak > 0 && sim_.options().damage && after_ramp &&
-      stress < options_.stop_after_peak * state_.peak_stress && sim_.broken_bonds() > 0) {
+      stress - p < options_.stop_after_peak * (state_.peak_stress - p) && sim_.broken_bonds() > 0) {
     reason = StopReason::post_peak;
     return true;
   }

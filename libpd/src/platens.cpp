@@ -9,6 +9,7 @@
 #include "parallel.hpp"
 #include "pd/simulation.hpp"
 #include "format_number.hpp"
+#include "pd/membrane.hpp"
 
 namespace pd {
 
@@ -69,7 +70,7 @@ RigidPlatens::RigidPlatens(const Simulation& sim, const RigidPlatenOptions& opt)
   candidate_.assign(N, 0);
   tangential_.assign(3 * N, 0.0);
   normal_.assign(N, 0.0);
-  double c_max = 0;
+  double c_max = 0, e_max = 0;
   for (std::size_t i = 0; i < N; ++i) {
     if (sim.body_kind()[P.body[i]] == BodyKind::platen) continue;
     // The column's length is the point radius, but not less than half the spacing: tet points
@@ -78,6 +79,7 @@ RigidPlatens::RigidPlatens(const Simulation& sim, const RigidPlatenOptions& opt)
     const double column = std::max(P.radius[i], 0.5 * P.spacing[i]);
     k_[i] = opt.penalty_factor * P.youngs_modulus[i] * P.spacing[i] * P.spacing[i] / column;
     c_max = std::max(c_max, std::sqrt(P.youngs_modulus[i] / P.density[i]));
+    e_max = std::max(e_max, P.youngs_modulus[i]);
     double s = 0;
     for (int c = 0; c < 3; ++c) s += n_[c] * P.x[3 * i + c];
     const double gap = std::min(s - opt.bottom, opt.top - s) - P.radius[i];
@@ -86,6 +88,28 @@ RigidPlatens::RigidPlatens(const Simulation& sim, const RigidPlatenOptions& opt)
   // The stiffest material of the whole model, not only of this rank's points.
   if (Subdomain* sub = sim.subdomain()) c_max = sub->max(c_max);
   ramp_ = opt.ramp_time >= 0 ? opt.ramp_time : (c_max > 0 ? 10.0 * height_ / c_max : 0.0);
+  if (opt.isotropic.pressure != 0 && sim.subdomain())
+    throw geom::InputError("platens: a confining pressure runs on one process only (run pdsolve without mpirun)");
+  if (opt.isotropic.pressure != 0) setup_stage(c_max > 0 ? height_ / c_max : 0.0, e_max);
+}
+
+void RigidPlatens::setup_stage(double transit, double modulus) {
+  const IsotropicStage& st = opt_.isotropic;
+  if (!(st.pressure > 0) || !std::isfinite(st.pressure))
+    throw geom::InputError("platens: confining pressure " + num(st.pressure) + " Pa must be ≥ 0 and finite");
+  if (!std::isfinite(st.ramp_time) || !std::isfinite(st.hold_time) || !std::isfinite(st.servo_time))
+    throw geom::InputError("platens: the isotropic stage's times must be finite (< 0 = automatic)");
+  confining_ramp_ = st.ramp_time >= 0 ? st.ramp_time : 20.0 * transit;
+  stage_end_ = confining_ramp_ + (st.hold_time >= 0 ? st.hold_time : confining_ramp_);
+  servo_tau_ = st.servo_time > 0 ? st.servo_time : 2.0 * transit;
+  servo_modulus_ = modulus;
+  if (!(servo_tau_ > 0) || !(servo_modulus_ > 0))
+    throw geom::InputError("platens: the isotropic stage needs a sample of positive stiffness");
+  tangential_.push_back(0.0);  // the servo's offset
+}
+
+double RigidPlatens::confining_pressure(double t) const {
+  return confining_pressure_at(t, opt_.isotropic.pressure, confining_ramp_);
 }
 
 PlatenReading RigidPlatens::distributed_reading(Subdomain& sub) const {
@@ -125,12 +149,18 @@ double RigidPlatens::area() const {
 }
 
 double RigidPlatens::speed(double t) const {
+  t -= stage_end_;
   if (t <= 0) return 0;
   if (t >= ramp_) return v0_;
   return 0.5 * v0_ * (1.0 - std::cos(std::numbers::pi * t / ramp_));
 }
 
 double RigidPlatens::approach(double t) const {
+  if (stage_end_ == 0) return loading_approach(t);
+  return tangential_.back() + loading_approach(t - stage_end_);
+}
+
+double RigidPlatens::loading_approach(double t) const {
   if (t <= 0) return 0;
   if (t >= ramp_) return v0_ * (t - 0.5 * ramp_);
   // ∫ speed: v₀ (t/2 − t_r/(2π) sin(π t/t_r)).
@@ -213,6 +243,12 @@ void RigidPlatens::add_forces(const Simulation& sim, const ForceEvaluation& ev, 
     if (!candidate_[i]) ++r.unexpected_contacts;
   }
   reading_ = r;
+  // The isotropic stage: the servo moves the top platen to hold σ₁ at p(t), by the top
+  // platen's own reaction (the bottom's lags by a wave transit). Frozen afterwards.
+  if (stage_end_ > 0 && ev.dt > 0 && ev.time < stage_end_) {
+    const double error = confining_pressure(ev.time) - r.top_force / area();
+    tangential_.back() += servo_increment(error, height_, servo_modulus_, servo_tau_, ev.dt);
+  }
 }
 
 }  // namespace pd

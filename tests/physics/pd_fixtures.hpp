@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include "pd/model.hpp"
+#include "pd/platens.hpp"
 
 namespace test {
 
@@ -97,6 +98,18 @@ inline pd::Model cylinder_sample(double D, double H, double h, const pd::Materia
   s.platen_diameter = D;
   m.sample = s;
   return m;
+}
+
+/// The quasi-static frictionless platens of the elastic cylinder tests: ε̇ = 2/s, the speed
+/// ramp 5 longitudinal transit times of the cement (the first longitudinal period 2H/c ≈ 68 µs
+/// of the 100 mm cylinder is well below the ramp and the loading time, ≈ 0.3 ms, so inertia
+/// adds < 1 % to the platen forces).
+inline pd::RigidPlatenOptions elastic_platen_options(const pd::SampleInfo& sample) {
+  pd::RigidPlatenOptions po = pd::rigid_platen_options(sample);
+  po.friction = 0;
+  po.strain_rate = 2.0;
+  po.ramp_time = 5 * sample.height / std::sqrt(20e9 / 2300.0);
+  return po;
 }
 
 /// Cell centres of a lattice of spacing h in a Brazilian disc of diameter D and thickness t on

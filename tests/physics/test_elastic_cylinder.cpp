@@ -30,13 +30,7 @@ CylinderResult compress_cylinder(double h, pd::SurfaceCorrection correction) {
   opt.damage = false;
   opt.surface_correction = correction;
   pd::Simulation sim(model, opt);
-  pd::RigidPlatenOptions po = pd::rigid_platen_options(*model.sample);
-  po.friction = 0;
-  // Quasi-static enough: the sample's first longitudinal period (2H/c ≈ 68 µs) is well below
-  // the ramp and the loading time (≈ 0.3 ms), so inertia adds < 1 % to the platen forces.
-  po.strain_rate = 2.0;
-  po.ramp_time = 5 * H / std::sqrt(20e9 / 2300.0);
-  auto platens = std::make_shared<pd::RigidPlatens>(sim, po);
+  auto platens = std::make_shared<pd::RigidPlatens>(sim, test::elastic_platen_options(*model.sample));
   pd::UniaxialOptions uo;
   uo.max_strain = 6e-4;
   uo.stop_after_peak = 0;

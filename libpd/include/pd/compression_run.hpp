@@ -45,6 +45,11 @@ struct CompressionOptions {
   /// at the peak row and the last step's
   std::uint64_t output_every = 0;
   bool bond_filter = true;       ///< no bond through void (Embree segment query, DESIGN §3.3)
+  /// Triaxial confining pressure p [Pa] on the lateral surface (pd/membrane.hpp), reached in an
+  /// isotropic stage before the axial loading (pd::IsotropicStage); 0: uniaxial
+  double confining_pressure = 0;
+  /// t_p of the pressure's ramp [s], the stage then holds p as long; < 0: 20 transit times
+  double confining_ramp_time = -1;
   std::string checkpoint;        ///< checkpoint file; "" = "<output>.ckpt.h5"
   std::uint64_t checkpoint_every = 0;  ///< steps (adr: load steps) between checkpoints; 0: by time only
   double checkpoint_minutes = 10;      ///< wall minutes between checkpoints; 0: by steps only

@@ -30,7 +30,34 @@ class LoadingBoundary : public ExternalForce {
   virtual double initial_height() const = 0;         ///< H₀ [m]
   virtual double area() const = 0;                   ///< loaded cross-section π D²/4 [m²]
   virtual double ramp_time() const = 0;              ///< end of the speed ramp [s]
+  /// The lateral stress σ₃ at t [Pa] (a triaxial run's confining pressure); 0: uniaxial.
+  virtual double confining_pressure(double time) const { return 0; }
 };
+
+/// The isotropic stage of a triaxial test (pd/membrane.hpp): while the membrane's pressure
+/// ramps up to p and is held, the top platen is servo-controlled to keep σ₁ = p; then it
+/// moves at the strain rate.
+struct IsotropicStage {
+  double pressure = 0;   ///< p [Pa]; 0: no stage (uniaxial)
+  /// t_p of confining_pressure_at [s]; < 0: 20 longitudinal transit times 20 H₀ sqrt(ρ/E)
+  double ramp_time = -1;
+  /// Hold at p after the ramp [s]; < 0: t_p (10 servo time constants: σ₁ within e⁻¹⁰ of p)
+  double hold_time = -1;
+  /// τ of the servo [s]; < 0: 2 transit times (above the round trip of a wave, so the loop,
+  /// an integral control with that delay, does not ring)
+  double servo_time = -1;
+};
+
+/// The servo's platen motion over dt [m] (DESIGN §3.5): d(offset)/dt = (p − σ_top) H₀/(E τ),
+/// which closes the stress error of a sample of modulus E in τ.
+/// @param[in] error   p − σ_top [Pa]
+/// @param[in] height  H₀ [m]
+/// @param[in] modulus E of the stiffest sample material [Pa]
+/// @param[in] tau     τ [s]
+/// @param[in] dt      Δt [s]
+inline double servo_increment(double error, double height, double modulus, double tau, double dt) {
+  return dt * error * height / (modulus * tau);
+}
 
 struct RigidPlatenOptions {
   std::array<double, 3> axis{0, 0, 1};  ///< loading axis (normalised internally)
@@ -55,6 +82,7 @@ struct RigidPlatenOptions {
   /// 2r/H₀). The penalty enters the stable step of the contact candidates (lattice: about
   /// 1/1.2 of the step without it).
   double penalty_factor = 1.0;
+  IsotropicStage isotropic;  ///< a triaxial run's first stage; none by default
 };
 
 /// Options for the platens of a sample (DESIGN §2 /sample: axis, platen heights, diameter).
@@ -82,7 +110,12 @@ class RigidPlatens final : public LoadingBoundary {
   double approach(double time) const override;
   double initial_height() const override { return height_; }
   double area() const override;
-  double ramp_time() const override { return ramp_; }
+  double ramp_time() const override { return stage_end_ + ramp_; }
+  double confining_pressure(double time) const override;
+  /// End of the isotropic stage [s]: the axial loading starts then (0 without a stage).
+  double stage_end() const { return stage_end_; }
+  /// t_p of the confining pressure's ramp [s] (0 without a stage).
+  double confining_ramp_time() const { return confining_ramp_; }
   /// Speed of the top platen towards the bottom at t [m/s].
   double speed(double time) const;
   const RigidPlatenOptions& options() const { return opt_; }
@@ -90,6 +123,10 @@ class RigidPlatens final : public LoadingBoundary {
  private:
   // The reading of a distributed run: owned contacts summed on rank 0 in global order.
   PlatenReading distributed_reading(Subdomain& sub) const;
+  // The uniaxial approach of the strain-rate loading t after it starts.
+  double loading_approach(double t) const;
+  // Resolves the stage's defaults from the transit time H₀/c.
+  void setup_stage(double transit, double modulus);
 
   RigidPlatenOptions opt_;
   std::array<double, 3> n_{};   // unit axis
@@ -98,7 +135,10 @@ class RigidPlatens final : public LoadingBoundary {
   double ramp_ = 0;             // t_r
   std::vector<double> k_;       // #N penalty stiffness [N/m]; 0 for platen bodies
   std::vector<std::uint8_t> candidate_;  // #N counted in the stable step
-  std::vector<double> tangential_;       // #N×3 stick-spring force [N], the history
+  // #N×3 stick-spring force [N], the history; with an isotropic stage one more value: the
+  // servo's platen offset [m]
+  std::vector<double> tangential_;
+  double stage_end_ = 0, confining_ramp_ = 0, servo_tau_ = 0, servo_modulus_ = 0;
   std::vector<double> normal_;           // #N signed axial contact force [N] (+: bottom)
   PlatenReading reading_;
 };

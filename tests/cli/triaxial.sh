@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Triaxial compression from the command line (issue #23 item 2, docs/pdsolve.md "Triaxial"):
+# a bad confining pressure → exit status 1 naming --confining-pressure, no output left; the
+# cement cylinder of tests/cli/pdsolve.sh at p = 2 MPa: σ₁ servo-held at p at the end of the
+# isotropic stage, the /history columns of a triaxial run (none in a uniaxial one), the same
+# result on 1 and 2 threads and after a restart from a checkpoint inside the isotropic stage.
+set -u
+bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
+bin="$bindir/pdsolve"
+source "${PDCGM_SOURCE_DIR:?PDCGM_SOURCE_DIR must point at the source tree}/tests/support/cli_common.sh"
+run() { "$@" >>log.txt 2>&1 || fail "$* exited $? ($(tail -3 log.txt))"; }
+if ! command -v h5diff >/dev/null; then
+  echo "SKIP: h5diff (hdf5-tools) not installed"
+  exit 0
+fi
+col() { h5dump -d "/history/$2" -y -w 0 "$1" | sed -n '/DATA {/,/}/p' | tr -s ', ' '\n' | grep -E '^[-+]?[0-9]'; }
+
+cylinder_sample
+# Bad pressures: negative, NaN, infinite; the message names the option and what to give.
+for p in -1 nan inf; do
+  expect 1 "--confining-pressure = $p must be ≥ 0 (0 = uniaxial, e.g. 2e6" -- sample.h5 --confining-pressure "$p" -q
+done
+expect 1 "--confining-pressure 2000000 needs --integrator verlet" -- sample.h5 --confining-pressure 2e6 \
+  --integrator adr -q
+
+# p = 2 MPa; the isotropic stage (20 + 20 transit times) ends near step 1550, the run at
+# ε_a = 0.6 % near step 3400 (2-3 s).
+solve=("$bin" sample.h5 --confining-pressure 2e6 --strain-rate 20 --max-strain 0.006 --history-every 20
+       --output-every 300 -q)
+run "${solve[@]}" -o t1.h5 --threads 1
+for c in confining_pressure deviatoric_stress strain_lateral strain_volumetric; do
+  h5ls t1.h5/history | grep -q "^$c " || fail "/history has no $c"
+done
+# The row at step 1500, in the hold: σ₃ = p, σ₁ = p and q = σ₁ − σ₃ = 0 within 0.1 % of p, ε_v > 0.
+row="$(paste <(col t1.h5 step) <(col t1.h5 stress) <(col t1.h5 confining_pressure) <(col t1.h5 deviatoric_stress) \
+  <(col t1.h5 strain_volumetric) | awk '$1 == 1500')"
+echo "$row" | awk '{ exit !($3 == 2e6 && ($2 - 2e6)^2 < (2e3)^2 && $4^2 < (2e3)^2 && $5 > 0) }' ||
+  fail "the hold's row (step, σ₁, σ₃, q, ε_v) is '$row', not σ₁ = σ₃ = 2e6 within 0.1 %"
+# The axial loading raises q far above p.
+peak_q="$(col t1.h5 deviatoric_stress | sort -g | tail -1)"
+awk -v q="$peak_q" 'BEGIN { exit !(q > 2e7) }' || fail "peak q $peak_q Pa: the axial loading did not load the sample"
+
+# Threads and a restart from a checkpoint inside the isotropic stage (step 700): bit for bit.
+run "${solve[@]}" -o t2.h5 --threads 2
+same t1.h5 t2.h5 "1 and 2 threads"
+run "${solve[@]}" -o part.h5 --threads 2 --steps 1000 --checkpoint-every 700 --keep-checkpoint --checkpoint ck.h5
+[ "$(h5dump -d /state/u8/step ck.h5 | awk '/\(0\)/{print $2}')" = 700 ] || fail "no checkpoint at step 700"
+run "$bin" --restart ck.h5 -o cont.h5 --steps 0 --threads 1 -q
+same t1.h5 cont.h5 "restarted from the isotropic stage's checkpoint at step 700"
+
+# A uniaxial run has none of the triaxial columns.
+run "$bin" sample.h5 --strain-rate 20 --max-strain 0.002 --history-every 20 -o u.h5 -q
+h5ls u.h5/history | grep -q confining_pressure && fail "a uniaxial run has /history/confining_pressure"
+
+[ "$failures" -eq 0 ] && echo "cli.triaxial: all checks passed"
+exit $((failures > 0))
