@@ -16,6 +16,7 @@
 #include "pd/damage_raster.hpp"
 #include "pd/report_csv.hpp"
 #include "pd/report_names.hpp"
+#include "pd/triaxial_report.hpp"
 #include "pd/result_file.hpp"
 #include "pd/xdmf.hpp"
 
@@ -475,6 +476,34 @@ void plot_brazilian(const std::vector<std::string>& results, const std::vector<S
   rep.files.push_back("damage_brazilian.png");
 }
 
+// The triaxial results (a /history/confining_pressure column) and, beside them, the uniaxial
+// ones as σ₃ = 0 (q = σ₁): their peaks, grouped by scheme and cement fraction for the
+// envelope, and their q–ε curves. Nothing without a triaxial result.
+void report_triaxial(const std::vector<Frames>& frames, const std::vector<CurveAnalysis>& analyses,
+                     const fs::path& out, const ReportOptions& opt, Report& rep) {
+  auto triaxial = [&](std::size_t i) {
+    const auto& c = frames[i].history.columns;
+    return std::find(c.begin(), c.end(), "confining_pressure") != c.end();
+  };
+  bool any = false;
+  for (std::size_t i = 0; i < frames.size(); ++i) any = any || triaxial(i);
+  if (!any) return;
+  std::vector<TriaxialPeak> peaks;
+  std::vector<CurveSeries> curves;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (rep.rows[i].test != "uniaxial") continue;
+    const History& h = frames[i].history;
+    const std::size_t k = analyses[i].peak_index;
+    const ResultRow& row = rep.rows[i];
+    const double p = triaxial(i) ? h.at("confining_pressure")[k] : 0.0;
+    peaks.push_back({rep.names[i], row.scheme + ", " + format("%.4g", row.cement_fraction), p, h.at("stress")[k],
+                     h.at("strain")[k]});
+    curves.push_back({rep.names[i], h.at("strain"), triaxial(i) ? h.at("deviatoric_stress") : h.at("stress"),
+                      peaks.back().group});
+  }
+  write_triaxial_report(peaks, curves, out.string(), opt.plots, opt.plot, rep.files, rep.warnings);
+}
+
 }  // namespace
 
 Report make_report(const std::vector<std::string>& results, const std::string& dir,
@@ -542,6 +571,7 @@ Report make_report(const std::vector<std::string>& results, const std::string& d
     plot_damage_sheets(results, samples, frames, analyses, out, opt.plot, rep);
     plot_brazilian(results, samples, frames, analyses, out, opt.plot, rep);
   }
+  report_triaxial(frames, analyses, out, opt, rep);
   if (opt.paper_check) {
     rep.claims = paper_check(rep.campaign);
     write_paper_check((out / "paper_check.txt").string(), rep.claims);

@@ -282,18 +282,6 @@ std::string scheme_label(const std::string& scheme) {
   return scheme.empty() ? "(no scheme)" : scheme;
 }
 
-namespace {
-
-/// What a curve plot shows: its name, the axes' labels and the scale of each column.
-struct CurveAxes {
-  const char* name;     ///< "stress–strain curves"
-  const char* heading;  ///< the plot's name in the preamble
-  const char* columns;  ///< the .dat's column names
-  const char* xlabel;
-  const char* ylabel;
-  double x_scale, y_scale;  ///< drawn = value × scale
-};
-
 void plot_curves(const std::string& png_path, const std::vector<CurveSeries>& curves, const PlotOptions& opt,
                  const std::string& title, const CurveAxes& axes) {
   if (curves.empty())
@@ -356,8 +344,6 @@ void plot_curves(const std::string& png_path, const std::vector<CurveSeries>& cu
   }
   draw(png_path, dat.str(), gp.str(), look);
 }
-
-}  // namespace
 
 void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeries>& curves,
                         const PlotOptions& opt, const std::string& title) {

@@ -3,7 +3,8 @@
 # a bad confining pressure → exit status 1 naming --confining-pressure, no output left; the
 # cement cylinder of tests/cli/pdsolve.sh at p = 2 MPa: σ₁ servo-held at p at the end of the
 # isotropic stage, the /history columns of a triaxial run (none in a uniaxial one), the same
-# result on 1 and 2 threads and after a restart from a checkpoint inside the isotropic stage.
+# result on 1 and 2 threads and after a restart from a checkpoint inside the isotropic stage;
+# postproc's Mohr–Coulomb envelope through the peaks of a uniaxial and a triaxial run.
 set -u
 bindir="$(cd "${PDCGM_BIN:?PDCGM_BIN must point at the built tools}" && pwd)"
 bin="$bindir/pdsolve"
@@ -23,9 +24,9 @@ done
 expect 1 "--confining-pressure 2000000 needs --integrator verlet" -- sample.h5 --confining-pressure 2e6 \
   --integrator adr -q
 
-# p = 2 MPa; the isotropic stage (20 + 20 transit times) ends near step 1550, the run at
-# ε_a = 0.6 % near step 3400 (2-3 s).
-solve=("$bin" sample.h5 --confining-pressure 2e6 --strain-rate 20 --max-strain 0.006 --history-every 20
+# p = 2 MPa; the isotropic stage (20 + 20 transit times) ends near step 1550, the run stops
+# after its peak (ε_a 0.8 %) near step 4000 (about 5 s).
+solve=("$bin" sample.h5 --confining-pressure 2e6 --strain-rate 20 --max-strain 0.02 --history-every 20
        --output-every 300 -q)
 run "${solve[@]}" -o t1.h5 --threads 1
 for c in confining_pressure deviatoric_stress strain_lateral strain_volumetric; do
@@ -49,8 +50,24 @@ run "$bin" --restart ck.h5 -o cont.h5 --steps 0 --threads 1 -q
 same t1.h5 cont.h5 "restarted from the isotropic stage's checkpoint at step 700"
 
 # A uniaxial run has none of the triaxial columns.
-run "$bin" sample.h5 --strain-rate 20 --max-strain 0.002 --history-every 20 -o u.h5 -q
+run "$bin" sample.h5 --strain-rate 20 --max-strain 0.02 --history-every 20 -o u.h5 -q
 h5ls u.h5/history | grep -q confining_pressure && fail "a uniaxial run has /history/confining_pressure"
+
+# postproc: the uniaxial run as σ₃ = 0 beside the triaxial one; the envelope through the two
+# peaks, so σ_c' is the uniaxial peak and k = (σ₁(p) − σ_c')/p exactly.
+run "$bindir/postproc" u.h5 t1.h5 -o report -q
+[ "$(wc -l < report/triaxial.csv)" -eq 3 ] || fail "triaxial.csv: $(cat report/triaxial.csv)"
+# (The group, "none, 1", holds a comma: the numbers are counted from the end of the line.)
+read -r s0 s2 < <(awk -F, 'NR > 1 { s[$(NF - 3) + 0] = $(NF - 2) } END { print s[0], s[2000000] }' report/triaxial.csv)
+fit="$(tail -1 report/mohr_coulomb.csv)"
+echo "$fit" | awk -F, -v s0="$s0" -v s2="$s2" '{ k = (s2 - s0) / 2e6; sin_phi = (k - 1) / (k + 1)
+  sc = $(NF - 4); kk = $(NF - 3); phi = $(NF - 2)
+  exit !(s0 > 0 && (sc - s0)^2 < (1e-6 * s0)^2 && (kk - k)^2 < (1e-6 * k)^2 &&
+         (phi - atan2(sin_phi, sqrt(1 - sin_phi^2)) * 45 / atan2(1, 1))^2 < 1e-8) }' ||
+  fail "mohr_coulomb.csv '$fit' is not the line through the peaks '$s0', '$s2'"
+for f in q_strain.png mohr_coulomb.png; do
+  [ -s "report/$f" ] || fail "postproc wrote no $f"
+done
 
 [ "$failures" -eq 0 ] && echo "cli.triaxial: all checks passed"
 exit $((failures > 0))

@@ -64,6 +64,22 @@ std::string scheme_label(const std::string& scheme);
 void plot_stress_strain(const std::string& png_path, const std::vector<CurveSeries>& curves,
                         const PlotOptions& opt = {}, const std::string& title = "");
 
+/// What a curve plot shows: its name, the axes' labels and the scale of each column.
+struct CurveAxes {
+  const char* name;     ///< "stress–strain curves"
+  const char* heading;  ///< the plot's name in the preamble
+  const char* columns;  ///< the .dat's column names
+  const char* xlabel;
+  const char* ylabel;
+  double x_scale, y_scale;  ///< drawn = value × scale
+};
+
+/// Curves in one plot, as plot_stress_strain with the quantities and labels of `axes`
+/// (CurveSeries::strain on x, CurveSeries::stress on y, each times its scale).
+/// @throws geom::InputError as plot_stress_strain
+void plot_curves(const std::string& png_path, const std::vector<CurveSeries>& curves, const PlotOptions& opt,
+                 const std::string& title, const CurveAxes& axes);
+
 /// Load–displacement curves (a Brazilian disc's, ASTM D3967 §9): as plot_stress_strain, with
 /// CurveSeries::strain the platens' approach [m] (drawn in mm) and CurveSeries::stress the
 /// load P [N] (drawn in kN).
