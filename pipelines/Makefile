@@ -425,3 +425,39 @@ $(OUT)/brazilian/pure-cement.h5: $(OUT)/brazilian/pure-cement-sample.h5
 
 $(OUT)/brazilian/report/summary.csv: $(BRAZILIAN_RESULTS)
 	$(call report,$^)
+
+# --- triaxial compression (issue #23 item 2; docs/pdsolve.md "Triaxial compression") -------
+# One CGM sample (TRIAXIAL_SAMPLE, the quickstart's clogs sample by default, cut with rigid
+# platens: the membrane's servo needs them) and the pure-cement cylinder, each at every
+# confining pressure of PRESSURES [Pa] → $(OUT)/triaxial/report/ (mohr_coulomb.csv: the
+# envelope σ₁ = σ_c' + k σ₃ fitted per sample, φ and c; triaxial.csv, q_strain.png,
+# mohr_coulomb.png). Always one process: a triaxial run refuses MPI (RANKS is ignored).
+PRESSURES       ?= 0 1e6 2e6 4e6
+TRIAXIAL_SAMPLE ?= clogs/0.265/seed1
+TRIAXIAL_SOLVE = $(BIN)/pdsolve --surface-correction $(SURFACE_CORRECTION) --continue --strain-rate $(STRAIN_RATE) \
+  --max-strain $(MAX_STRAIN) $(T) -q
+TRIAXIAL_RESULTS = $(foreach p,$(PRESSURES),$(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/p$(p).h5 \
+                     $(OUT)/triaxial/pure-cement/p$(p).h5)
+.PHONY: triaxial
+triaxial: $(OUT)/triaxial/report/summary.csv
+	@column -s, -t < $(<D)/mohr_coulomb.csv
+
+$(OUT)/triaxial/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
+	@mkdir -p $(@D)
+	$(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
+	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(DIAMETER) --height $(HEIGHT) \
+	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
+	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
+	  --interface-factor $(INTERFACE_FACTOR) --platens rigid --min-point-distance $(MIN_POINT_DISTANCE) \
+	  $(call scheme_flags,$*) \
+	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
+
+$(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/p%.h5: $(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/sample.h5
+	$(TRIAXIAL_SOLVE) $< -o $@ --confining-pressure $* $(SOLVE_FLAGS)
+
+$(OUT)/triaxial/pure-cement/p%.h5: $(OUT)/cylinder/sample.h5
+	@mkdir -p $(@D)
+	$(TRIAXIAL_SOLVE) $< -o $@ --confining-pressure $*
+
+$(OUT)/triaxial/report/summary.csv: $(TRIAXIAL_RESULTS)
+	$(call report,$^)
