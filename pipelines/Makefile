@@ -432,8 +432,12 @@ $(OUT)/brazilian/report/summary.csv: $(BRAZILIAN_RESULTS)
 # confining pressure of PRESSURES [Pa] → $(OUT)/triaxial/report/ (mohr_coulomb.csv: the
 # envelope σ₁ = σ_c' + k σ₃ fitted per sample, φ and c; triaxial.csv, q_strain.png,
 # mohr_coulomb.png). Always one process: a triaxial run refuses MPI (RANKS is ignored).
+# The CGM sample's --confining-ramp-time [s]: its servo closes σ₁'s error in 2 transit times of
+# the rock times E_rock/E_sample, about 10-20 of them, so the 20-transit default (0.45 ms at
+# H 0.1 m) is too short; 5 ms is an estimate, not measured at this size (docs/pdsolve.md).
 PRESSURES       ?= 0 1e6 2e6 4e6
 TRIAXIAL_SAMPLE ?= clogs/0.265/seed1
+TRIAXIAL_RAMP   ?= 0.005
 TRIAXIAL_SOLVE = $(BIN)/pdsolve --surface-correction $(SURFACE_CORRECTION) --continue --strain-rate $(STRAIN_RATE) \
   --max-strain $(MAX_STRAIN) $(T) -q
 TRIAXIAL_RESULTS = $(foreach p,$(PRESSURES),$(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/p$(p).h5 \
@@ -453,7 +457,7 @@ $(OUT)/triaxial/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING
 	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
 
 $(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/p%.h5: $(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/sample.h5
-	$(TRIAXIAL_SOLVE) $< -o $@ --confining-pressure $* $(SOLVE_FLAGS)
+	$(TRIAXIAL_SOLVE) $< -o $@ --confining-pressure $* --confining-ramp-time $(TRIAXIAL_RAMP) $(SOLVE_FLAGS)
 
 $(OUT)/triaxial/pure-cement/p%.h5: $(OUT)/cylinder/sample.h5
 	@mkdir -p $(@D)

@@ -243,10 +243,12 @@ void RigidPlatens::add_forces(const Simulation& sim, const ForceEvaluation& ev, 
     if (!candidate_[i]) ++r.unexpected_contacts;
   }
   reading_ = r;
-  // The isotropic stage: the servo moves the top platen to hold σ₁ at p(t), by the top
-  // platen's own reaction (the bottom's lags by a wave transit). Frozen afterwards.
+  // The isotropic stage: the servo moves the top platen to hold σ₁ at p(t), σ₁ the mean of
+  // the two reactions as /history/stress has it (on a rough lateral surface the membrane's
+  // forces have a net axial part, so the top's own reaction differs from it). Frozen
+  // afterwards.
   if (stage_end_ > 0 && ev.dt > 0 && ev.time < stage_end_) {
-    const double error = confining_pressure(ev.time) - r.top_force / area();
+    const double error = confining_pressure(ev.time) - 0.5 * (r.top_force + r.bottom_force) / area();
     tangential_.back() += servo_increment(error, height_, servo_modulus_, servo_tau_, ev.dt);
   }
 }

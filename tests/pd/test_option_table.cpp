@@ -103,13 +103,15 @@ TEST(OptionTable, EntriesCarryWhatTheCommandLineNeeds) {
 }
 
 // The recorded text of a default run, as pdsolve wrote it before the table (1356634): result
-// files and checkpoints hold it, so it must not change.
+// files and checkpoints hold it, so it must not change, but for the keys added later at the
+// end of their group (confining_pressure, confining_ramp_time: 2026-12-24).
 TEST(CompressionOptionTable, EncodesADefaultRunAsBefore) {
   const std::string before =
       "horizon=0\ninfluence=0\npartial_volumes=1\nsurface_correction=1\ndamage=1\ninterface_critical_stretch=-1\n"
       "safety_factor=0.69999999999999996\ntime_step=0\nlps_step_limit=0\nprecision=0\nreorder_points=1\n"
       "vectorize=1\nstrain_rate=0.01\nfriction=0.5\nramp_time=-1\nmax_strain=0.01\nmax_steps=0\n"
       "stop_after_peak=0.69999999999999996\nhistory_every=0\noutput_every=0\nbond_filter=1\nuse_contact=1\n"
+      "confining_pressure=0\nconfining_ramp_time=-1\n"
       "contact_stiffness=550000000\ncontact_friction=0.5\ncontact_damping=0.050000000000000003\n"
       "contact_radius=0\ncontact_radius_factor=1.5\ncontact_skin=0\ncontact_repulsion=1\n"
       "contact_touch_free_reference=1\ncontact_direction=0\ncontact_stiffness_cap=0\ncontact_step_bound=0\n"
@@ -121,8 +123,8 @@ TEST(CompressionOptionTable, EncodesADefaultRunAsBefore) {
 }
 
 // A checkpoint from before the later keys: it ran without the LPS limit, with its initial
-// overlaps, the surface-normal direction, no cap, the estimated step bound, no mass scaling
-// and explicit dynamics.
+// overlaps, the surface-normal direction, no cap, the estimated step bound, no mass scaling,
+// explicit dynamics and no confining pressure.
 TEST(CompressionOptionTable, AnOldCheckpointDecodesWithTheFallbacks) {
   const auto& t = pd::compression_option_table();
   pd::CompressionOptions o;
@@ -131,17 +133,21 @@ TEST(CompressionOptionTable, AnOldCheckpointDecodesWithTheFallbacks) {
   o.contact.stiffness_cap = 2;
   o.solver.mass_scaling.enabled = true;
   o.integrator = pd::Integrator::adr;
+  o.confining_pressure = 2e6;
+  o.confining_ramp_time = 1e-3;
   std::string text, line;
   for (std::istringstream in(t.encode(o)); std::getline(in, line);) {
     const std::string key = line.substr(0, line.find('='));
     if (key == "lps_step_limit" || key.rfind("contact_touch", 0) == 0 || key == "contact_direction" ||
         key == "contact_stiffness_cap" || key == "contact_step_bound" || key.rfind("mass_scaling", 0) == 0 ||
-        key == "integrator" || key.rfind("adr_", 0) == 0)
+        key == "integrator" || key.rfind("adr_", 0) == 0 || key.rfind("confining_", 0) == 0)
       continue;
     text += line + "\n";
   }
   const pd::CompressionOptions d = t.decode(text, "old.ckpt.h5");
   EXPECT_FALSE(d.solver.lps_step_limit);
+  EXPECT_EQ(d.confining_pressure, 0);  // uniaxial
+  EXPECT_EQ(d.confining_ramp_time, -1);
   EXPECT_FALSE(d.contact.touch_free_reference);
   EXPECT_EQ(d.contact.direction, pd::ContactDirection::surface_normal);
   EXPECT_EQ(d.contact.stiffness_cap, 0);

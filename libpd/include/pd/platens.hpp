@@ -48,9 +48,9 @@ struct IsotropicStage {
   double servo_time = -1;
 };
 
-/// The servo's platen motion over dt [m] (DESIGN §3.5): d(offset)/dt = (p − σ_top) H₀/(E τ),
-/// which closes the stress error of a sample of modulus E in τ.
-/// @param[in] error   p − σ_top [Pa]
+/// The servo's platen motion over dt [m] (DESIGN §3.5): d(offset)/dt = (p − σ₁) H₀/(E τ),
+/// which closes the stress error of a sample of modulus E in τ (a softer sample: in τ E/E_s).
+/// @param[in] error   p − σ₁ [Pa], σ₁ the mean platen stress
 /// @param[in] height  H₀ [m]
 /// @param[in] modulus E of the stiffest sample material [Pa]
 /// @param[in] tau     τ [s]
