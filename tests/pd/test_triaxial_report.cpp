@@ -11,7 +11,7 @@
 
 namespace {
 
-// φ = 30°, c = 5 MPa: k = (1 + ½)/(1 − ½) = 3, σ_c' = 2c cos φ/(1 − sin φ) = 20 sqrt(3) MPa.
+// φ = 30°, c = 5 MPa: k = (1 + ½)/(1 − ½) = 3, σ_c' = 2c cos φ/(1 − sin φ) = 10 sqrt(3) MPa.
 TEST(MohrCoulombFit, RecoversFrictionAngleAndCohesionFromExactPeaks) {
   const double phi = std::numbers::pi / 6, c = 5e6;
   const double k = (1 + std::sin(phi)) / (1 - std::sin(phi)), sc = 2 * c * std::cos(phi) / (1 - std::sin(phi));
@@ -20,7 +20,7 @@ TEST(MohrCoulombFit, RecoversFrictionAngleAndCohesionFromExactPeaks) {
   const pd::MohrCoulombFit f = pd::fit_mohr_coulomb(s3, s1);
   EXPECT_EQ(f.n, 4u);
   EXPECT_NEAR(f.k, 3.0, 1e-12);
-  EXPECT_NEAR(f.sigma_c, 20e6 * std::sqrt(3.0), 1e-3);
+  EXPECT_NEAR(f.sigma_c, 10e6 * std::sqrt(3.0), 1e-3);
   EXPECT_NEAR(f.friction_angle, phi, 1e-12);
   EXPECT_NEAR(f.cohesion, c, 1e-4);
   EXPECT_NEAR(f.rms_residual, 0, 1e-4);
