@@ -29,7 +29,7 @@
 #               → $(OUT)/convergence/convergence.{csv,png}
 #   clean       remove $(OUT)
 #
-# SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke, brazilian) to Slurm as job arrays
+# SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke, brazilian, triaxial) to Slurm as job arrays
 # (pipelines/slurm_sweep.sh); otherwise they run here under make -j. RANKS=N runs each pdsolve
 # on N MPI ranks (docs/pipelines.md).
 
@@ -225,7 +225,7 @@ cylinder: $(OUT)/cylinder/report/summary.csv
 
 ifeq ($(strip $(SCHEDULER)),slurm)
 # One array task per sample; the report waits for all of them (pipelines/slurm_sweep.sh).
-quickstart scheme1 scheme2 scheme3 paper brazilian:
+quickstart scheme1 scheme2 scheme3 paper brazilian triaxial:
 	MAKEFILE=$(abspath $(firstword $(MAKEFILE_LIST))) $(ROOT)/pipelines/slurm_sweep.sh $@ $(OUT) $(MAKEOVERRIDES)
 else
 quickstart: $(OUT)/quickstart/report/summary.csv $(OUT)/cylinder/report/summary.csv
@@ -440,24 +440,29 @@ $(OUT)/brazilian/report/summary.csv: $(BRAZILIAN_RESULTS)
 	$(call report,$^)
 
 # --- triaxial compression (issue #23 item 2; docs/pdsolve.md "Triaxial compression") -------
-# One CGM sample (TRIAXIAL_SAMPLE, the quickstart's clogs sample by default, cut with rigid
-# platens: the membrane's servo needs them) and the pure-cement cylinder, each at every
-# confining pressure of PRESSURES [Pa] → $(OUT)/triaxial/report/ (mohr_coulomb.csv: the
-# envelope σ₁ = σ_c' + k σ₃ fitted per sample, φ and c; triaxial.csv, q_strain.png,
-# mohr_coulomb.png). Always one process: a triaxial run refuses MPI (RANKS is ignored).
+# The CGM samples TRIAXIAL_SAMPLES (SCHEME/FRACTION/seedK, the quickstart's clogs sample by
+# default; any of every scheme's, cut with rigid platens: the membrane's servo needs them) and
+# the pure-cement cylinder, each at every confining pressure of PRESSURES [Pa] →
+# $(OUT)/triaxial/report/ (mohr_coulomb.csv: the envelope σ₁ = σ_c' + k σ₃ fitted per sample,
+# φ and c; triaxial.csv, q_strain.png, mohr_coulomb.png). Always one process: a triaxial run
+# refuses MPI (RANKS is ignored). SCHEDULER=slurm submits it as the sweeps (one array task per
+# sample and pressure).
 # The CGM sample's --confining-ramp-time [s]: its servo closes σ₁'s error in 2 transit times of
 # the rock times E_rock/E_sample, about 10-20 of them, so the 20-transit default (0.45 ms at
 # H 0.1 m) is too short; 5 ms is an estimate, not measured at this size (docs/pdsolve.md).
-PRESSURES       ?= 0 1e6 2e6 4e6
-TRIAXIAL_SAMPLE ?= clogs/0.265/seed1
-TRIAXIAL_RAMP   ?= 0.005
+PRESSURES        ?= 0 1e6 2e6 4e6
+TRIAXIAL_SAMPLES ?= clogs/0.265/seed1
+TRIAXIAL_RAMP    ?= 0.005
 TRIAXIAL_SOLVE = $(BIN)/pdsolve --surface-correction $(SURFACE_CORRECTION) --continue --strain-rate $(STRAIN_RATE) \
   --max-strain $(MAX_STRAIN) $(T) -q
-TRIAXIAL_RESULTS = $(foreach p,$(PRESSURES),$(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/p$(p).h5 \
+TRIAXIAL_RESULTS = $(foreach p,$(PRESSURES),$(foreach s,$(TRIAXIAL_SAMPLES),$(OUT)/triaxial/$(s)/p$(p).h5) \
                      $(OUT)/triaxial/pure-cement/p$(p).h5)
+triaxial_RESULT_FILES = $(TRIAXIAL_RESULTS)
 .PHONY: triaxial
+ifneq ($(strip $(SCHEDULER)),slurm)
 triaxial: $(OUT)/triaxial/report/summary.csv
 	@column -s, -t < $(<D)/mohr_coulomb.csv
+endif
 
 $(OUT)/triaxial/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
 	@mkdir -p $(@D)
@@ -469,8 +474,12 @@ $(OUT)/triaxial/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING
 	  $(call scheme_flags,$*) \
 	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
 
-$(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/p%.h5: $(OUT)/triaxial/$(TRIAXIAL_SAMPLE)/sample.h5
-	$(TRIAXIAL_SOLVE) $< -o $@ --confining-pressure $* --confining-ramp-time $(TRIAXIAL_RAMP) $(SOLVE_FLAGS)
+# One pattern rule per sample (the pressure is the stem).
+define triaxial_sample_rule
+$(OUT)/triaxial/$(1)/p%.h5: $(OUT)/triaxial/$(1)/sample.h5
+	$$(TRIAXIAL_SOLVE) $$< -o $$@ --confining-pressure $$* --confining-ramp-time $$(TRIAXIAL_RAMP) $$(SOLVE_FLAGS)
+endef
+$(foreach s,$(TRIAXIAL_SAMPLES),$(eval $(call triaxial_sample_rule,$(s))))
 
 $(OUT)/triaxial/pure-cement/p%.h5: $(OUT)/cylinder/sample.h5
 	@mkdir -p $(@D)

@@ -10,7 +10,7 @@
 # does nothing, and a failed sweep is resumed by submitting it again.
 #
 # usage: slurm_sweep.sh TARGET OUT [VAR=VALUE...]
-#   TARGET   quickstart, scheme1, scheme2, scheme3, paper or brazilian
+#   TARGET   quickstart, scheme1, scheme2, scheme3, paper, brazilian or triaxial
 #   VAR=...  the make variables of the sweep (the Makefile passes its command-line ones)
 # environment:
 #   MAKEFILE      the pipelines Makefile (required)

@@ -60,7 +60,11 @@ bool UniaxialTest::stop_now(StopReason& reason, bool after_ramp) {
   const PlatenReading r = boundary_->reading();
   const double stress = 0.5 * (r.top_force + r.bottom_force) / boundary_->area();
   const double strain = boundary_->approach(s.time) / boundary_->initial_height();
-  if (stress > state_.peak_stress) {
+  const double p = boundary_->confining_pressure(s.time);
+  // A confined run's peak counts from the axial loading on: in the isotropic stage the servo
+  // can carry σ₁ above p (a CGM sample at 2 MPa reached σ₁ 5.2 MPa), and that peak would stop
+  // the run as post-peak as soon as the axial loading starts from q ≈ 0.
+  if (stress > state_.peak_stress && (p == 0 || after_ramp)) {
     state_.peak_stress = stress;
     state_.peak_strain = strain;
     state_.peak_step = s.step;
@@ -75,7 +79,6 @@ bool UniaxialTest::stop_now(StopReason& reason, bool after_ramp) {
   }
   // The post-peak rule on the deviatoric stress q = σ₁ − σ₃ (σ₃ = 0 uniaxial): a confined
   // sample's σ₁ may never fall to a fraction of its peak, its q does.
-  const double p = boundary_->confining_pressure(s.time);
   if (options_.stop_after_peak > 0 && sim_.options().damage && after_ramp &&
       stress - p < options_.stop_after_peak * (state_.peak_stress - p) && sim_.broken_bonds() > 0) {
     reason = StopReason::post_peak;
