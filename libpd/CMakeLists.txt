@@ -1,7 +1,17 @@
 # libpd: points and bonds, HDF5 schema, neighbours, materials, damage, contact, integrator.
-file(GLOB _pd_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# Sources are in one folder per subsystem (README.md); a private header is included by its
+# bare name from any folder, so each folder is a private include directory.
+set(_pd_folders common core contact parallel pack sample io run report)
+set(_pd_src)
+set(_pd_private_include)
+foreach(_folder ${_pd_folders})
+  file(GLOB _folder_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${_folder}/*.cpp)
+  list(APPEND _pd_src ${_folder_src})
+  list(APPEND _pd_private_include ${CMAKE_CURRENT_SOURCE_DIR}/src/${_folder})
+endforeach()
 add_library(pdcore STATIC ${_pd_src})
-target_include_directories(pdcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pdcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${_pd_private_include})
 target_link_libraries(pdcore
   PUBLIC pdgeom OpenMP::OpenMP_CXX
   PRIVATE HDF5::HDF5 Eigen3::Eigen)
