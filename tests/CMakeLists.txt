@@ -5,14 +5,14 @@ include(GoogleTest)
 # passive wait policy (scripts/test.sh also exports it, which covers the validation tests).
 set(PDCGM_TEST_ENV "OMP_WAIT_POLICY=passive")
 
-# One GoogleTest binary per folder: geom (libgeom), pd (libpd), physics (validation against
-# closed forms). Tests in physics/ and any test whose name contains "Validation" get the
-# `validation` label; tests whose name contains "Reference" redo a slow committed reference
-# (data/reference/README.md) and get the `reference` label, which scripts/test.sh (CI) leaves
-# out unless asked (`scripts/test.sh -L reference`).
+# One GoogleTest binary per folder: geom (libgeom), pd (libpd, a subfolder per libpd/src folder),
+# physics (validation against closed forms). Tests in physics/ and any test whose name contains
+# "Validation" get the `validation` label; tests whose name contains "Reference" redo a slow
+# committed reference (data/reference/README.md) and get the `reference` label, which
+# scripts/test.sh (CI) leaves out unless asked (`scripts/test.sh -L reference`).
 set(PDCGM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 foreach(_suite geom pd physics tools)
-  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_suite}/*.cpp)
+  file(GLOB_RECURSE _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_suite}/*.cpp)
   if(_src)
     add_executable(test_${_suite} ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(test_${_suite} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
