@@ -1,7 +1,7 @@
 # libpd: points and bonds, HDF5 schema, neighbours, materials, damage, contact, integrator.
 # Sources are in one folder per subsystem (README.md); a private header is included by its
 # bare name from any folder, so each folder is a private include directory.
-set(_pd_folders common core contact parallel pack sample io run report)
+set(_pd_folders common core contact parallel pack sample io run)
 set(_pd_src)
 set(_pd_private_include)
 foreach(_folder ${_pd_folders})
@@ -22,3 +22,11 @@ if(MPI_CXX_FOUND)
   target_link_libraries(pdcore PRIVATE MPI::MPI_CXX)
   target_compile_definitions(pdcore PRIVATE PDCGM_HAVE_MPI=1)
 endif()
+
+# pdreport: the campaign report (postproc) from result files alone. It uses io/ (the result
+# file, XDMF, atomic writes) and the model types, never the solver, contact or packing.
+file(GLOB _report_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
+add_library(pdreport STATIC ${_report_src})
+target_include_directories(pdreport PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/common ${CMAKE_CURRENT_SOURCE_DIR}/src/report)
+target_link_libraries(pdreport PUBLIC pdcore)

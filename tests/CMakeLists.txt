@@ -17,7 +17,8 @@ foreach(_suite geom pd physics tools)
     add_executable(test_${_suite} ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(test_${_suite} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_precompile_headers(test_${_suite} PRIVATE <gtest/gtest.h> <vector> <string> <cmath> <algorithm> <map> <functional> <filesystem>)
-    target_link_libraries(test_${_suite} PRIVATE pdcore GTest::gtest_main HDF5::HDF5 Eigen3::Eigen)
+    target_link_libraries(test_${_suite} PRIVATE pdcore pdreport GTest::gtest_main HDF5::HDF5
+      Eigen3::Eigen)
     target_compile_definitions(test_${_suite} PRIVATE
       PDCGM_NIST_DIR="${PDCGM_NIST_DIR}"
       PDCGM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

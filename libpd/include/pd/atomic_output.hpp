@@ -28,4 +28,9 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+/// Writes `content` to `path` + ".tmp" and renames it onto `path` (DESIGN §6: output is
+/// written to a temporary file and renamed), so readers never see a half-written file.
+/// @throws geom::InputError naming the file and the system's reason
+void write_file_atomic(const std::string& path, const std::string& content);
+
 }  // namespace pd

@@ -1,6 +1,10 @@
 #include "pd/atomic_output.hpp"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 #include "geom/error.hpp"
@@ -30,6 +34,27 @@ void AtomicOutput::commit() {
   fs::rename(temp_, path_, ec);
   if (ec) throw geom::InputError(path_ + ": cannot rename the finished file into place: " + ec.message());
   committed_ = true;
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw geom::InputError("cannot write " + tmp + " (" + std::strerror(errno) +
+                             "); check that its folder exists and is writable");
+    out << content;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw geom::InputError("cannot write " + tmp + " (disk full?); free space and rerun");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw geom::InputError("cannot rename " + tmp + " to " + path + " (" + why + ")");
+  }
 }
 
 }  // namespace pd

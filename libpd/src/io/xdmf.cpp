@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "geom/error.hpp"
-#include "report_detail.hpp"
+#include "pd/atomic_output.hpp"
 
 namespace pd {
 namespace {
@@ -181,7 +181,7 @@ void write_xdmf(const std::string& xmf_path, const XdmfDescription& d) {
   }
   x << "  </Domain>\n"
     << "</Xdmf>\n";
-  detail::write_file_atomic(xmf_path, x.str());
+  write_file_atomic(xmf_path, x.str());
 }
 
 }  // namespace pd

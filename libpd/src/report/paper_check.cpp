@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "pd/atomic_output.hpp"
 #include "report_detail.hpp"
 
 namespace pd {
@@ -380,7 +381,7 @@ void write_paper_check(const std::string& path, const std::vector<ClaimCheck>& c
       "# HOLDS: every comparison resolved in the claim's favour; DOES NOT HOLD: one resolved\n"
       "# against it; CANNOT TELL: neither.\n";
   for (const ClaimCheck& c : checks) out += c.line() + "\n";
-  detail::write_file_atomic(path, out);
+  write_file_atomic(path, out);
 }
 
 }  // namespace pd

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "geom/error.hpp"
+#include "pd/atomic_output.hpp"
 #include "report_detail.hpp"
 
 namespace pd {
@@ -112,8 +113,8 @@ void draw(const std::string& png_path, const std::string& data, const std::strin
   const fs::path dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
   const std::string stem = png.stem().string();
   const fs::path dat = dir / (stem + data_ext), gp = dir / (stem + ".gp");
-  detail::write_file_atomic(dat.string(), data);
-  detail::write_file_atomic(gp.string(), script);
+  write_file_atomic(dat.string(), data);
+  write_file_atomic(gp.string(), script);
 
   const std::string exe = find_executable(opt.gnuplot);
   if (exe.empty())

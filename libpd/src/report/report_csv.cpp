@@ -6,6 +6,7 @@
 #include <set>
 
 #include "geom/error.hpp"
+#include "pd/atomic_output.hpp"
 #include "report_detail.hpp"
 
 namespace pd {
@@ -155,7 +156,7 @@ void write_summary_csv(const std::string& path, const std::vector<ResultRow>& ro
     if (tests) cells.push_back(r.test);
     out += join(cells);
   }
-  detail::write_file_atomic(path, out);
+  write_file_atomic(path, out);
 }
 
 std::vector<ResultRow> read_summary_csv(const std::string& path) {
@@ -221,7 +222,7 @@ void write_groups_csv(const std::string& path, const std::vector<std::string>& k
     }
     out += join(cells);
   }
-  detail::write_file_atomic(path, out);
+  write_file_atomic(path, out);
 }
 
 void write_campaign_csv(const std::string& path, const std::vector<CampaignRow>& campaign) {
@@ -248,7 +249,7 @@ void write_campaign_csv(const std::string& path, const std::vector<CampaignRow>&
     }
     out += join(cells);
   }
-  detail::write_file_atomic(path, out);
+  write_file_atomic(path, out);
 }
 
 std::vector<MeasuredPoint> read_measured_csv(const std::string& path) {

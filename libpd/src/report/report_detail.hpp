@@ -1,7 +1,7 @@
 #pragma once
 /// @file report_detail.hpp
-/// Private helpers shared by report*.cpp, plot.cpp and xdmf.cpp: number formatting, CSV
-/// quoting and parsing, atomic file writes. Not part of the public API.
+/// Private helpers shared by report*.cpp, plot.cpp and paper_check.cpp: number formatting, CSV
+/// quoting and parsing. Not part of the public API.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -34,11 +34,6 @@ std::string read_file(const std::string& path, const std::string& what);
 /// Parses a number (surrounding blanks allowed, the whole field must be used).
 /// @return false for an empty or malformed field
 bool parse_double(const std::string& s, double& out);
-
-/// Writes `content` to `path` + ".tmp" and renames it onto `path` (DESIGN §6: output is
-/// written to a temporary file and renamed), so readers never see a half-written file.
-/// @throws geom::InputError naming the file and the system's reason
-void write_file_atomic(const std::string& path, const std::string& content);
 
 /// Trims blanks (space, tab, CR, LF) at both ends.
 std::string trim(const std::string& s);
