@@ -2,12 +2,12 @@
 /// @file simulation_records.hpp (private)
 /// What the Simulation's source files share: the per-point records the bond loops read
 /// (lps_kernel.hpp) in the precision and model of the run, and the phase timer of its
-/// profile (PhaseTimes).
-#include <chrono>
+/// profile (PhaseTimes, wall_timer.hpp).
 #include <vector>
 
 #include "lps_kernel.hpp"
 #include "pd/simulation.hpp"
+#include "wall_timer.hpp"
 
 namespace pd {
 
@@ -32,20 +32,4 @@ struct Simulation::Records {
   }
 };
 
-namespace detail {
-
-/// Adds the wall time since its construction to a phase timer [s] when it goes out of scope.
-class PhaseTimer {
- public:
-  explicit PhaseTimer(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
-  ~PhaseTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
-  PhaseTimer(const PhaseTimer&) = delete;
-  PhaseTimer& operator=(const PhaseTimer&) = delete;
-
- private:
-  double& total_;
-  std::chrono::steady_clock::time_point t0_;
-};
-
-}  // namespace detail
 }  // namespace pd

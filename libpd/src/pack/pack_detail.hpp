@@ -2,7 +2,6 @@
 /// @file pack_detail.hpp (private)
 /// The two condensation models of `pack` behind one interface: both start from the placed
 /// particles and return their final positions and rigid motions.
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -11,6 +10,7 @@
 #include "pd/model.hpp"
 #include "pd/mould.hpp"
 #include "pd/pack.hpp"
+#include "wall_timer.hpp"
 
 namespace pd::detail {
 
@@ -59,7 +59,7 @@ struct RestCheck {
 /// @param[in,out] end    the run's record
 template <class Step, class Check>
 void run_to_rest(double dt, const PackOptions& opt, double e_ref, Step step, Check check, PackEnd& end) {
-  const auto t_start = std::chrono::steady_clock::now();
+  const WallTimer timer;
   PackReport& rep = end.report;
   rep.time_step = dt;
   RestCheck last = check();
@@ -79,7 +79,7 @@ void run_to_rest(double dt, const PackOptions& opt, double e_ref, Step step, Che
       break;
     }
   }
-  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  rep.wall_seconds = timer.seconds();
   rep.steps = n;
   rep.time = static_cast<double>(n) * dt;
   rep.kinetic_ratio = last.kinetic_ratio;

@@ -4,7 +4,6 @@
 // single-rank session and no distributed run.
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +16,7 @@
 #include "pd/morton_order.hpp"
 #include "pd/mpi_session.hpp"
 #include "simulation_detail.hpp"
+#include "wall_timer.hpp"
 
 #ifdef PDCGM_HAVE_MPI
 #include <mpi.h>
@@ -70,20 +70,8 @@ int mpi_world_rank() {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// Adds the wall time of a scope to a counter.
-class CommTimer {
- public:
-  explicit CommTimer(double& total) : total_(total), t0_(Clock::now()) {}
-  ~CommTimer() { total_ += std::chrono::duration<double>(Clock::now() - t0_).count(); }
-  CommTimer(const CommTimer&) = delete;
-  CommTimer& operator=(const CommTimer&) = delete;
-
- private:
-  double& total_;
-  Clock::time_point t0_;
-};
+// An exchange's wall time, added to the rank's communication time.
+using CommTimer = detail::PhaseTimer;
 
 // The layout of an MPI_Gatherv to rank 0: every rank's count, the displacements and their
 // total (both zero on the other ranks).

@@ -3,7 +3,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -20,17 +19,14 @@
 #include "pd/read_model.hpp"
 #include "pd/result_file.hpp"
 #include "pd/solid_bond_filter.hpp"
+#include "wall_timer.hpp"
 
 namespace pd {
 
 namespace {
 
 using geom::InputError;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using detail::WallTimer;
 
 double peak_memory_bytes() {
   rusage u{};
@@ -69,7 +65,7 @@ struct Run {
 };
 
 void build(Run& r) {
-  const auto t0 = Clock::now();
+  const WallTimer timer;
   if (!r.model.sample)
     throw InputError("the file holds no /sample: run cement first (cement --scheme none wraps any body)");
   const SampleInfo& s = *r.model.sample;
@@ -138,7 +134,7 @@ void build(Run& r) {
   r.frames = FrameSchedule(r.opt.output_every, r.opt.history_every);
   uo.history_every = r.opt.history_every;
   r.test->set_options(uo);
-  r.setup_time = seconds_since(t0);
+  r.setup_time = timer.seconds();
 }
 
 void append_row(History& h, const Measurement& m) {
@@ -408,10 +404,10 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   }
   if (dist) dist->mark_loop_start();
   const std::uint64_t first_step = sim.state().step;
-  auto last_checkpoint = Clock::now();
+  WallTimer since_checkpoint;
   const PhaseTimes times_before = sim.phase_times();
   double output_time = 0;
-  const auto t0 = Clock::now();
+  const WallTimer loop_timer;
   // Bond updates done: intact directed bonds × steps, sampled at each history row.
   double updates = 0;
   std::uint64_t last_step = sim.state().step;
@@ -421,9 +417,9 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   auto write_checkpoint = [&] {
     Summary s;
     s.texts["run_options"] = encode(o);
-    const CheckpointState state = to_state(r, loop_time_before + seconds_since(t0));
+    const CheckpointState state = to_state(r, loop_time_before + loop_timer.seconds());
     if (writer) writer->write_checkpoint(checkpoint, history, s, state);
-    last_checkpoint = Clock::now();
+    since_checkpoint.restart();
   };
   // Wall-clock checkpoints are decided at the history rows, where the ranks meet anyway.
   bool checkpoint_by_time = false;
@@ -439,7 +435,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
       r.peak_frame = make_frame(sim, dist);
     }
     checkpoint_by_time =
-        o.checkpoint_minutes > 0 && seconds_since(last_checkpoint) >= 60.0 * o.checkpoint_minutes;
+        o.checkpoint_minutes > 0 && since_checkpoint.seconds() >= 60.0 * o.checkpoint_minutes;
     // Rank 0's clock decides for all, so that every rank joins the checkpoint's gathers.
     if (dist) checkpoint_by_time = dist->decide(checkpoint_by_time);
     if (progress) {
@@ -455,7 +451,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   // Frames and checkpoints count steps (adr: load steps) on their own, not only at history
   // rows: an interval that is not a multiple of the history's would otherwise never fire.
   auto after_step = [&](std::uint64_t clock) {
-    const auto t_out = Clock::now();
+    const WallTimer output_timer;
     if (r.frames.due(clock)) {
       write_scheduled_frame(r, writer, clock);
       last_frame = static_cast<std::int64_t>(sim.state().step);
@@ -467,7 +463,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     const bool by_steps = o.checkpoint_every > 0 && clock % o.checkpoint_every == 0;
     if (by_steps || checkpoint_by_time || stop) write_checkpoint();
     checkpoint_by_time = false;
-    output_time += seconds_since(t_out);
+    output_time += output_timer.seconds();
     interrupted = stop;
     return !stop;
   };
@@ -476,7 +472,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
                    : r.test->run(observer, after_step);
   out.interrupted = interrupted;
   out.relaxation = r.test->relaxation_totals();
-  const double loop = seconds_since(t0);
+  const double loop = loop_timer.seconds();
   out.loop_times = loop_times(r, times_before, loop, output_time);
   if (!interrupted && last_frame != static_cast<std::int64_t>(sim.state().step)) write_frame();
   if (!interrupted && writer && r.peak_frame) writer->insert_frame(*r.peak_frame);

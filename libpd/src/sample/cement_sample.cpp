@@ -3,13 +3,13 @@
 // sample model with its platens.
 #include "pd/cement_sample.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
 #include "cement_steps.hpp"
 #include "geom/error.hpp"
 #include "pd/wrap_sample.hpp"
+#include "wall_timer.hpp"
 
 namespace pd {
 
@@ -17,10 +17,6 @@ namespace {
 
 using geom::InputError;
 using namespace cement_detail;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// The input with its rock bodies' materials at `horizon` [m], before anything (the platens'
 /// horizon among them) is derived from the materials.
@@ -58,7 +54,7 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   }
   check_cement_input(in, opt);
   const std::size_t B = in.bodies.size();
-  auto t0 = std::chrono::steady_clock::now();
+  detail::WallTimer timer;
   // A disc is cut, cemented and pointed in a frame where its axis is z (cement_steps.hpp).
   const bool disc = opt.test == "brazilian";
   const geom::SampleCylinder cyl = disc ? disc_cylinder(in, opt, sum) : sample_cylinder(in, opt, sum);
@@ -73,8 +69,8 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   const double grid_top = lattice_top(opt, cyl);
   discretise_rocks(cut, B, opt, po, grid_top, sum);
   const std::vector<RockBody>& rocks = cut.rocks;
-  sum.seconds_truncate = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  sum.seconds_truncate = timer.seconds();
+  timer.restart();
 
   // The cement's geometry.
   geom::CementInput ci;
@@ -88,15 +84,15 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
       " rock bodies");
   sum.geometry = geom::cement_geometry(ci, co);
   const geom::CementGeometry& g = sum.geometry;
-  sum.seconds_cement = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  sum.seconds_cement = timer.seconds();
+  timer.restart();
 
   // The cement's points (same rules as the rocks), then the model: rocks, then cement, then
   // (wrap_sample) the platens.
   log("discretising " + std::to_string(g.solids.size()) + " cement bodies (" + opt.cement_method + ")");
   const std::vector<geom::PointSample> cp = cement_points(work, rocks, ci, g, opt, po, grid_top, sum);
   Model m = sample_model(work, rocks, g, cp, co, cyl, opt, grid_top, sum);
-  sum.seconds_points = seconds_since(t0);
+  sum.seconds_points = timer.seconds();
   if (summary) *summary = std::move(sum);
   return m;
 }
