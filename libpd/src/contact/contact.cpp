@@ -1,3 +1,4 @@
+// Over 500 lines: one class's steps sharing its state and inline pair helpers; split pending a bit-identity check.
 #include "pd/contact.hpp"
 
 #include <algorithm>

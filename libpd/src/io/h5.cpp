@@ -1,3 +1,4 @@
+// Over 500 lines: the whole HDF5 wrapper (files, datasets, attributes, strings) behind one private header.
 #include "h5.hpp"
 
 #include <algorithm>

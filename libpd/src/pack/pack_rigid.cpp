@@ -1,3 +1,4 @@
+// Over 500 lines: run_rigid is one 445-line function (issue #20 item 5 splits it into named steps).
 // The rigid-body packing model (docs/pack.md §2): every particle a rigid body whose surface
 // points feel the touch-aware contact (contact.hpp) of the other particles and the mould's
 // penalty contact (mould.hpp); velocity Verlet on the centroids and quaternions.

@@ -1,3 +1,4 @@
+// Over 500 lines: MpiSubdomain and MpiRun share the gather layouts and grid of this file; split pending.
 // MPI side of pdsolve (docs/mpi.md): the session, the decomposition (recursive coordinate
 // bisection weighted by points × bonds), the ghost exchange and the gathers that make a run
 // on R ranks reproduce the serial run bit for bit. Compiled without MPI, it provides a

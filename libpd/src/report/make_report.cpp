@@ -1,3 +1,4 @@
+// Over 500 lines: the campaign report's row, frame and picture steps share this file's helpers.
 #include "pd/make_report.hpp"
 
 #include <algorithm>

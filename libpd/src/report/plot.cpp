@@ -1,3 +1,4 @@
+// Over 500 lines: every gnuplot figure shares the preamble, quoting and axes helpers of this file.
 #include "pd/plot.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// Over 500 lines: the run's build, checkpoint and drive steps share the private Run record; split pending.
 #include "pd/compression_run.hpp"
 
 #include <sys/resource.h>
