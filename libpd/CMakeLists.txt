@@ -9,6 +9,12 @@ foreach(_folder ${_pd_folders})
   list(APPEND _pd_src ${_folder_src})
   list(APPEND _pd_private_include ${CMAKE_CURRENT_SOURCE_DIR}/src/${_folder})
 endforeach()
+# A source left directly in src/ (say, from a branch older than the folders) would not be
+# built: stop with where it belongs instead of failing at link time.
+file(GLOB _pd_unfiled ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp)
+if(_pd_unfiled)
+  message(FATAL_ERROR "libpd: move ${_pd_unfiled} into its subsystem folder (libpd/README.md)")
+endif()
 add_library(pdcore STATIC ${_pd_src})
 target_include_directories(pdcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${_pd_private_include})

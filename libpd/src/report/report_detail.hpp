@@ -6,7 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "pd/atomic_output.hpp"
+
 namespace pd::detail {
+
+/// write_file_atomic moved to io/ (atomic_output.hpp), which writes with it too; also named
+/// here so that report code written against its former name detail:: still builds.
+using pd::write_file_atomic;
 
 /// `%.10g` (DESIGN §6: full precision in the tables); NaN as an empty cell.
 std::string format_g10(double v);
