@@ -1,3 +1,4 @@
+// Over 500 lines: every gnuplot figure shares the preamble, quoting and axes helpers of this file.
 #include "pd/plot.hpp"
 
 #include <fcntl.h>
@@ -16,6 +17,7 @@
 #include <sstream>
 
 #include "geom/error.hpp"
+#include "pd/atomic_output.hpp"
 #include "report_detail.hpp"
 
 namespace pd {
@@ -112,8 +114,8 @@ void draw(const std::string& png_path, const std::string& data, const std::strin
   const fs::path dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
   const std::string stem = png.stem().string();
   const fs::path dat = dir / (stem + data_ext), gp = dir / (stem + ".gp");
-  detail::write_file_atomic(dat.string(), data);
-  detail::write_file_atomic(gp.string(), script);
+  write_file_atomic(dat.string(), data);
+  write_file_atomic(gp.string(), script);
 
   const std::string exe = find_executable(opt.gnuplot);
   if (exe.empty())
