@@ -1,11 +1,11 @@
 // cement: time to build a paper-sized sample (D 50 × H 100 mm from a 70-rock packing, ≈ 40
 // rock bodies) at the default spacing (3 mm), scheme 3 at 26.5 % (the benchmark)
 // and scheme 1 at 10 %, with the stages' times and the point counts as counters. The
-// packing (tests/pd/test_cement_packing.hpp) is made once, outside the timing, and cached in
+// packing (tests/pd/sample/test_cement_packing.hpp) is made once, outside the timing, and cached in
 // ./bench_cement_packing/ (delete it to remake it).
 #include <benchmark/benchmark.h>
 
-#include "../tests/pd/test_cement_packing.hpp"
+#include "../tests/pd/sample/test_cement_packing.hpp"
 #include "pd/cement_sample.hpp"
 
 namespace {

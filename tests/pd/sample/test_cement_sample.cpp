@@ -1,4 +1,4 @@
-// cement_sample on a paper-sized test packing (tests/pd/test_cement_packing.hpp: 70 rockgen
+// cement_sample on a paper-sized test packing (tests/pd/sample/test_cement_packing.hpp: 70 rockgen
 // rocks of 14–20 mm deposited in a 50 mm mould; honest about what it is there). One sample
 // per scheme at one of the paper's fractions (the fast path); the largest fraction of each
 // scheme's list in CementValidation, every fraction in CementReference (on demand).
@@ -732,7 +732,7 @@ TEST(CementReference, EveryPaperFraction) {
     }
   if (test::write_reference_requested()) {
     test::write_reference("cement-paper-fractions",
-                          "cement geometry of every paper fraction on the test packing (tests/pd/test_cement_packing.hpp), "
+                          "cement geometry of every paper fraction on the test packing (tests/pd/sample/test_cement_packing.hpp), "
                           "achieved cement fraction; -1: out of reach (tests/pd/test_cement_sample.cpp)",
                           "PDCGM_WRITE_REFERENCE=1 ctest --test-dir build -R CementReference", rows);
     return;
