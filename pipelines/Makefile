@@ -273,15 +273,21 @@ $(OUT)/packings/seed%/packing.h5: $(OUT)/particles/particles.h5
 	  --friction $(PACK_FRICTION) --model $(PACK_MODEL) --body-force $(PACK_BODY_FORCE) --ball-spacing $(PACK_BALL_SPACING) --seed $* $(T) -q
 
 # A sample SCHEME/FRACTION/seedK is cut from packing K with cement seed K.
-$(OUT)/samples/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
+# The packing a sample SCHEME/FRACTION/seedK ($*) is cut from (a prerequisite, expanded again
+# by .SECONDEXPANSION) and cement's command that cuts it from $<: $(1) the specimen's shape and
+# platens (a cylinder, a Brazilian disc), the rest the same for every test.
+sample_packing = $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5
+cement_sample = $(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
+  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) $(1) \
+  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
+  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
+  --interface-factor $(INTERFACE_FACTOR) --min-point-distance $(MIN_POINT_DISTANCE) \
+  $(call scheme_flags,$*) \
+  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
+
+$(OUT)/samples/%/sample.h5: $(sample_packing) $(CALIBRATIONS)
 	@mkdir -p $(@D)
-	$(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
-	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(DIAMETER) --height $(HEIGHT) \
-	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
-	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
-	  --interface-factor $(INTERFACE_FACTOR) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
-	  $(call scheme_flags,$*) \
-	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
+	$(call cement_sample,--diameter $(DIAMETER) --height $(HEIGHT) --platens $(PLATENS))
 
 $(OUT)/samples/%/result.h5: $(OUT)/samples/%/sample.h5
 	$(PDSOLVE) $< -o $@ --continue --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
@@ -408,15 +414,9 @@ brazilian: $(OUT)/brazilian/report/summary.csv
 	@column -s, -t < $< | cut -c1-200
 endif
 
-$(OUT)/brazilian/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
+$(OUT)/brazilian/%/sample.h5: $(sample_packing) $(CALIBRATIONS)
 	@mkdir -p $(@D)
-	$(BIN)/cement $< -o $@ --test brazilian --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
-	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(call disc_size,1) --thickness $(call disc_size,2) \
-	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
-	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
-	  --interface-factor $(INTERFACE_FACTOR) --platens $(PLATENS) --min-point-distance $(MIN_POINT_DISTANCE) \
-	  $(call scheme_flags,$*) \
-	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
+	$(call cement_sample,--test brazilian --diameter $(call disc_size,1) --thickness $(call disc_size,2) --platens $(PLATENS))
 
 $(OUT)/brazilian/%/result.h5: $(OUT)/brazilian/%/sample.h5
 	$(PDSOLVE) $< -o $@ --continue --strain-rate $(STRAIN_RATE) --max-strain $(MAX_STRAIN) $(SOLVE_FLAGS) $(T) -q
@@ -464,15 +464,9 @@ triaxial: $(OUT)/triaxial/report/summary.csv
 	@column -s, -t < $(<D)/mohr_coulomb.csv
 endif
 
-$(OUT)/triaxial/%/sample.h5: $(PACKINGS_DIR)/$$(if $(PACKING_SEED),seed$(PACKING_SEED),$$(call stem_word,$$*,3))/packing.h5 $(CALIBRATIONS)
+$(OUT)/triaxial/%/sample.h5: $(sample_packing) $(CALIBRATIONS)
 	@mkdir -p $(@D)
-	$(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-fraction $(call stem_word,$*,2) \
-	  --seed $(patsubst seed%,%,$(call stem_word,$*,3)) --diameter $(DIAMETER) --height $(HEIGHT) \
-	  --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
-	  --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
-	  --interface-factor $(INTERFACE_FACTOR) --platens rigid --min-point-distance $(MIN_POINT_DISTANCE) \
-	  $(call scheme_flags,$*) \
-	  $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
+	$(call cement_sample,--diameter $(DIAMETER) --height $(HEIGHT) --platens rigid)
 
 # One pattern rule per sample (the pressure is the stem).
 define triaxial_sample_rule
