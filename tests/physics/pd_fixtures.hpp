@@ -115,24 +115,29 @@ inline pd::RigidPlatenOptions elastic_platen_options(const pd::SampleInfo& sampl
 /// Cell centres of a lattice of spacing h in a Brazilian disc of diameter D and thickness t on
 /// its edge, as `rockgen --disc D:t` and `mesh2points --method lattice` make it: axis x over
 /// [0, t], centre (y, z) = (0, D/2), the cells' corners on multiples of h from the origin (so
-/// the centre lies on a cell corner only when D/2 is a multiple of h).
-inline std::vector<double> lattice_disc(double D, double t, double h) {
-  const double R = 0.5 * D;
-  const int n = static_cast<int>(std::ceil(D / h)), nx = static_cast<int>(std::ceil(t / h));
+/// the centre lies on a cell corner only when D/2 is a multiple of h). With `centred`, the
+/// lattice is shifted by h/2 in y and z so that the disc's centre is a point and, for D/2 a
+/// multiple of h, its highest and lowest rows hold one point each through the thickness: a
+/// flat platen then touches a line, the load of the closed form σ = 2P/(π D t).
+inline std::vector<double> lattice_disc(double D, double t, double h, bool centred = false) {
+  const double R = 0.5 * D, shift = centred ? 0.5 * h : 0.0;
+  const int n = static_cast<int>(std::ceil(D / h)) + 1, nx = static_cast<int>(std::ceil(t / h));
   std::vector<double> x;
   for (int k = 0; k < n; ++k)
     for (int j = -n; j < n; ++j)
       for (int i = 0; i < nx; ++i) {
-        const double px = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
-        if (px < t && y * y + (z - R) * (z - R) < R * R) x.insert(x.end(), {px, y, z});
+        const double px = (i + 0.5) * h, y = (j + 0.5) * h - shift, z = (k + 0.5) * h - shift;
+        // Centred, the rim's own points (r = R to rounding) count in: h²/1000 is far below any
+        // spacing; cell centres never lie on the rim for the discs of the tests.
+        if (px < t && y * y + (z - R) * (z - R) < R * R + (centred ? 1e-3 * h * h : 0.0)) x.insert(x.end(), {px, y, z});
       }
   return x;
 }
 
 /// The disc as a Brazilian sample (/sample@test brazilian) between rigid platens touching its
 /// lowest and highest points (their faces at z ∓ h/2 of those points).
-inline pd::Model disc_sample(double D, double t, double h, const pd::Material& material) {
-  pd::Model m = one_body_model(lattice_disc(D, t, h), h, material);
+inline pd::Model disc_sample(double D, double t, double h, const pd::Material& material, bool centred = false) {
+  pd::Model m = one_body_model(lattice_disc(D, t, h, centred), h, material);
   double zlo = INFINITY, zhi = -INFINITY;
   for (std::size_t i = 0; i < m.points.size(); ++i)
     zlo = std::min(zlo, m.points.x[3 * i + 2] - 0.5 * h), zhi = std::max(zhi, m.points.x[3 * i + 2] + 0.5 * h);

@@ -42,9 +42,9 @@ struct DiscReading {
 
 // The disc of cement (E 20 GPa, ν 0.2), δ = 3h, no damage, between frictionless rigid platens
 // touching its lowest and highest points, loaded at ε̇ = 2/s (of D) to max_strain.
-DiscReading load_disc(double h, double max_strain) {
+DiscReading load_disc(double h, double max_strain, bool centred = false) {
   const double delta = 3 * h;
-  pd::Model model = test::disc_sample(kD, kT, h, test::cement(delta));
+  pd::Model model = test::disc_sample(kD, kT, h, test::cement(delta), centred);
   const pd::SampleInfo& s = *model.sample;
   pd::SolverOptions opt;
   opt.damage = false;
@@ -129,6 +129,27 @@ TEST(BrazilianElastic, CentreStressIsHondrosForTheContactStrip) {
   ASSERT_GT(r.load, 0);
   EXPECT_NEAR(r.centre_stress, f[0] * line, 0.05 * f[0] * line);
   EXPECT_NEAR(r.centre_vertical, f[1] * line, 0.05 * std::abs(f[1] * line));
+}
+
+// Tolerance of the issue: 5 %, against the line load's closed form σ_yy = 2P/(π D t) and
+// σ_zz = −6P/(π D t) (Hertz; Frocht), on the same disc with its lattice shifted by h/2 so that
+// its centre is a point and each platen touches the single row of points on the loaded
+// diameter (b = h/2, 2α = 5.7°, where Hondros' factor is 1 − 0.3 %): a line load. Measured at
+// h = 2.5 mm: −1.8 % and −2.0 %. The other errors are those of the strip test above.
+TEST(BrazilianElastic, CentreStressIsTheLineLoadsForALineContact) {
+  test::ScopedThreads threads(1);
+  const double h = 2.5e-3;
+  const DiscReading r = load_disc(h, 4e-4, true);
+  const double line = 2 * r.load / (std::numbers::pi * kD * kT);
+  std::printf("Brazilian elastic disc, line contact (h %.3g mm, %zu points, %zu at the centre, %llu steps, %zu in contact, strip b %.4g mm): P = "
+              "%.4g N; PD σ_yy = %.4g Pa: %+.2f %% from the line load's 2P/(πDt) = %.4g Pa; PD σ_zz = %.4g Pa: "
+              "%+.2f %% from −6P/(πDt)\n",
+              1e3 * h, r.points, r.centre_points, static_cast<unsigned long long>(r.steps), r.contacts,
+              1e3 * r.contact_half_width, r.load, r.centre_stress, 100 * (r.centre_stress / line - 1), line,
+              r.centre_vertical, 100 * (r.centre_vertical / (-3 * line) - 1));
+  ASSERT_GT(r.load, 0);
+  EXPECT_NEAR(r.centre_stress, line, 0.05 * line);
+  EXPECT_NEAR(r.centre_vertical, -3 * line, 0.05 * 3 * line);
 }
 
 }  // namespace

@@ -17,28 +17,9 @@ namespace {
 
 constexpr double kD = 0.05, kH = 0.1, kSpacing = 2.5e-3;
 
-// The lattice cylinder of test_elastic_cylinder.cpp with its lateral surface flagged: a point
-// whose lattice neighbour at ±h in x or y lies outside the cylinder, normal radial (what
-// /points/surface and /points/normal hold for a cement sample).
-pd::Model triaxial_cylinder() {
-  pd::Model model = test::cylinder_sample(kD, kH, kSpacing, test::cement(3 * kSpacing));
-  const auto& x = model.points.x;
-  const double R2 = 0.25 * kD * kD;
-  for (std::size_t i = 0; i < model.points.size(); ++i) {
-    const double px = x[3 * i], py = x[3 * i + 1];
-    bool edge = false;
-    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-      const double qx = px + dx * kSpacing, qy = py + dy * kSpacing;
-      edge = edge || qx * qx + qy * qy >= R2;
-    }
-    if (!edge) continue;
-    const double r = std::hypot(px, py);
-    model.points.surface[i] = 1;
-    model.points.normal[3 * i] = px / r;
-    model.points.normal[3 * i + 1] = py / r;
-  }
-  return model;
-}
+// The lattice cylinder of test_elastic_cylinder.cpp; the membrane loads its rim, the points
+// within a spacing of r = D/2.
+pd::Model triaxial_cylinder() { return test::cylinder_sample(kD, kH, kSpacing, test::cement(3 * kSpacing)); }
 
 struct TriaxialResult {
   double axial = 0;      // platen strain, compression > 0
@@ -62,6 +43,8 @@ TriaxialResult run_triaxial(double p, double max_strain) {
   pd::MembraneOptions mo;
   mo.pressure = p;
   mo.ramp_time = platens->confining_ramp_time();
+  mo.radius = 0.5 * kD;  // as pdsolve: /sample@diameter and @center
+  mo.centre = model.sample->center;
   auto membrane = std::make_shared<pd::Membrane>(sim, mo);
   sim.add_external_force(membrane);
   pd::UniaxialOptions uo;
@@ -84,6 +67,7 @@ TriaxialResult run_triaxial(double p, double max_strain) {
 // Tolerance 3 % (the issue's): the affine-corrected lattice reads E within 0.3 %
 // (test_elastic_cylinder.cpp); the rest is the membrane's and platens' load at the outermost
 // points and the lattice's staircase, which the area calibration makes exact only on average.
+// Measured −0.04 %.
 TEST(TriaxialElastic, HydrostaticVolumetricStrainIsPOverK) {
   test::ScopedThreads threads(1);
   const double p = 2e6, K = 20e9 / (3 * (1 - 2 * 0.2));
@@ -98,22 +82,27 @@ TEST(TriaxialElastic, HydrostaticVolumetricStrainIsPOverK) {
 
 // p, then axial loading: Hooke's law with σ₂ = σ₃ = p and σ₁ the platens' stress, all
 // compression > 0 and strains contraction > 0: ε_lat = ((1 − ν) p − ν σ₁)/E (a tension-positive
-// ε₃ = (σ₃ − ν(σ₁ + σ₂))/E with σ → −σ, ε → −ε). At p 2 MPa, ε_a 1e-3 (σ₁ ≈ 22 MPa) it is
-// −1.3e-4, an expansion. Tolerance 6 %, not the 3 %: the closed form is a difference
-// of two terms, which amplifies an error in ν by (p + σ₁)/|ε_lat E| ≈ 9; this lattice's own
-// ν is 0.197 (test_elastic_cylinder.cpp's mid-height reading), 1.6 % low, which alone puts
-// ε_lat 3 % below the material's closed form. Measured: −5.2 % (−2.2 % against the closed
-// form with the lattice's own E and ν, docs/validation.md §9).
+// ε₃ = (σ₃ − ν(σ₁ + σ₂))/E with σ → −σ, ε → −ε). At p 2 MPa, ε_a 1e-3 (σ₁ ≈ 21 MPa) it is
+// −1.2e-4, an expansion. The closed form is a difference of two terms, which amplifies an
+// error in ν by (p + σ₁)/|ε_lat E| ≈ 9, so it is taken with the E and ν of this lattice
+// cylinder, read from the same loading at p = 0 (E = σ₁/ε_a, ν = −ε_lat E/σ₁: 20.05 GPa and
+// 0.195, 2.5 % below the material's 0.2): what is left is the membrane's and the servo's
+// error. Tolerance 3 % (the issue's); measured +0.08 %. Against the material's E and ν the
+// gap is −4.5 % (docs/validation.md §9), the 2.5 % in ν amplified: that check holds 6 %.
 TEST(TriaxialElastic, LateralStrainUnderAxialLoadIsHookes) {
   test::ScopedThreads threads(1);
   const double p = 2e6, E = 20e9, nu = 0.2;
+  const TriaxialResult free = run_triaxial(0, 1e-3);
+  const double E_lattice = free.stress / free.axial, nu_lattice = -free.lateral * E_lattice / free.stress;
   const TriaxialResult r = run_triaxial(p, 1e-3);
-  const double expected = ((1 - nu) * p - nu * r.stress) / E;
-  std::printf("triaxial p %.3g Pa, eps_a %.4g: sigma1 %.5g Pa, eps_lat %.5g against %.5g (%+.2f %%), "
-              "%llu steps\n",
-              p, r.axial, r.stress, r.lateral, expected, 100 * (r.lateral / expected - 1),
-              static_cast<unsigned long long>(r.steps));
-  EXPECT_NEAR(r.lateral, expected, 0.06 * std::abs(expected));
+  const double expected = ((1 - nu_lattice) * p - nu_lattice * r.stress) / E_lattice;
+  const double material = ((1 - nu) * p - nu * r.stress) / E;
+  std::printf("triaxial p %.3g Pa, eps_a %.4g: sigma1 %.5g Pa, eps_lat %.5g against %.5g with the lattice's "
+              "E %.5g Pa, nu %.4g (%+.2f %%), against %.5g with the material's (%+.2f %%); %llu steps\n",
+              p, r.axial, r.stress, r.lateral, expected, E_lattice, nu_lattice, 100 * (r.lateral / expected - 1),
+              material, 100 * (r.lateral / material - 1), static_cast<unsigned long long>(r.steps));
+  EXPECT_NEAR(r.lateral, expected, 0.03 * std::abs(expected));
+  EXPECT_NEAR(r.lateral, material, 0.06 * std::abs(material));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 /// pressure on the lateral surface of the sample.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -32,22 +33,32 @@ struct MembraneOptions {
   std::array<double, 3> axis{0, 0, 1};  ///< the sample's axis (normalised internally)
   double pressure = 0;                  ///< p [Pa], ≥ 0
   double ramp_time = 0;                 ///< t_p of confining_pressure_at [s], ≥ 0
-  /// A surface point is on the lateral surface when its reference normal N has |N·axis| below
-  /// this: the end faces (|N·axis| ≈ 1) and the rims (≈ 0.7) touch the platens, which load them.
-  double max_axis_cosine = 0.5;
+  /// The sample's radius R [m]: the membrane lies on the cylinder r⊥ = R about the axis
+  /// through `centre` and loads the points within a spacing of it, r⊥_i ≥ R − h_i. 0: the
+  /// outermost point's r⊥ + h/2 (a lattice cylinder's R).
+  double radius = 0;
+  /// A point of the axis [m]; NaN: the sample points' volume centroid.
+  std::array<double, 3> centre{std::numeric_limits<double>::quiet_NaN(), 0, 0};
 };
 
-/// A membrane on the lateral surface: every sample point (not a platen body) flagged surface
-/// whose reference normal is within acos(max_axis_cosine) of radial carries −p(t) A_i n_i,
-/// with n_i its current normal (Nanson's formula on its bonded family, the contact's
-/// NormalMethod::deformed_reference, so the pressure follows the deforming surface) and A_i
-/// its share of the surface. A_i = c h_i² (h = V^(1/3), the lattice cell's face) with one
-/// factor c for the sample, chosen so that Σ A_i N_i·r⊥_i = 2 V (r⊥ the point's distance
-/// vector from the axis, V the sample's volume): the divergence theorem for the lateral
-/// surface of a body whose ends are normal to the axis (∮ N·r⊥ dA = ∫ ∇·r⊥ dV = 2V, the ends
-/// adding nothing). The membrane's forces then give the sample a mean lateral stress of
-/// exactly p (their virial), whatever the staircase of the lattice or the roughness of the
-/// grains. The reference area is kept: its change, O(strain), is neglected.
+/// A membrane on the lateral surface of a cylindrical sample: every sample point (not a
+/// platen body) within a spacing of the cylinder r⊥ = R carries −p(t) A_i n_i, with n_i its
+/// current normal: Nanson's formula on its intact bonded family (the contact's
+/// NormalMethod::deformed_reference) carrying the cylinder's outward radial normal N_i, so the
+/// pressure follows the deforming surface. Not /points/surface: in a CGM sample that flags
+/// every grain's surface, inside the sample too, which the membrane loaded as an internal
+/// pressure (docs/validation.md §9). A_i = c V_i (so the force density p c is the same on
+/// every loaded point: the pressure accelerates the surface layer as one and strains no family
+/// by itself) with one factor c [1/m] for the
+/// sample, chosen so that Σ A_i N_i·r⊥_i = 2 V (r⊥ the point's distance vector from the axis, V
+/// the sample's volume): the divergence theorem for the lateral surface of a body whose ends
+/// are normal to the axis (∮ N·r⊥ dA = ∫ ∇·r⊥ dV = 2V, the ends adding nothing). The
+/// membrane's forces then give the sample a mean lateral stress of exactly p (their virial),
+/// whatever the staircase of the lattice, the pores at the rim or the roughness of the grains.
+/// The reference area is kept: its change, O(strain), is neglected.
+/// Only points whose intact bonded family fixes a deformation gradient are loaded: a grain's
+/// sliver of one or two points (cut by the sample's cylinder) or a point whose bonds have
+/// broken is debris that a pressure would drive through the sample.
 /// Single process only (the constructor refuses a subdomain).
 class Membrane final : public ExternalForce {
  public:
@@ -84,6 +95,12 @@ class Membrane final : public ExternalForce {
   std::vector<double> radial_;      // #sample×3 reference r⊥
   double radial_moment_ = 0;        // Σ V |r⊥|² over the sample
   std::vector<double> normals_;     // #M×3 current normals, the last evaluation's
+  std::vector<double> radial_normal_;  // #N×3 reference normals: r̂ on points_, 0 elsewhere
+
+  // Nanson's normals of points_ at positions y into normals (#M×3); 1 where the intact family
+  // fixes a gradient (surface_normals.hpp's from_gradient).
+  std::vector<std::uint8_t> gradient_normals(const Simulation& sim, std::span<const double> y,
+                                             std::vector<double>& normals) const;
 };
 
 }  // namespace pd

@@ -35,8 +35,12 @@ enum class NormalMethod {
 ///                      non-coplanar neighbours)
 /// @param[out] normals  #P×3 unit normals; a zero row where none is defined (no neighbours,
 ///                      or a centroid on the point itself)
+/// @param[out] from_gradient  #P flags, or empty (not written): 1 where the normal is
+///                      Nanson's (deformed_reference with a family that fixes F), 0 where it
+///                      fell back to the centroid or is undefined
 void current_normals(std::span<const double> x, std::span<const double> y, std::span<const double> volume,
                      std::span<const double> reference_normal, NormalMethod method, const NormalRequest& request,
-                     std::span<double> normals);
+                     std::span<double> normals,
+                     std::span<std::uint8_t> from_gradient = {});
 
 }  // namespace pd

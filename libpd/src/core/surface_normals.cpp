@@ -19,7 +19,7 @@ double normalise(const double* v, double* out) {
 
 void current_normals(std::span<const double> x, std::span<const double> y, std::span<const double> volume,
                      std::span<const double> reference_normal, NormalMethod method, const NormalRequest& request,
-                     std::span<double> normals) {
+                     std::span<double> normals, std::span<std::uint8_t> from_gradient) {
   const std::size_t P = request.points.size();
 #pragma omp parallel for schedule(static) if (P >= detail::kParallelMinPoints)
   for (std::size_t p = 0; p < P; ++p) {
@@ -60,9 +60,13 @@ void current_normals(std::span<const double> x, std::span<const double> y, std::
       if (det > 1e-9 * scale * scale * scale) {
         double m[3];
         for (int r = 0; r < 3; ++r) m[r] = cof[3 * r] * Kn[0] + cof[3 * r + 1] * Kn[1] + cof[3 * r + 2] * Kn[2];
-        if (normalise(m, out) > 0) continue;
+        if (normalise(m, out) > 0) {
+          if (!from_gradient.empty()) from_gradient[p] = 1;
+          continue;
+        }
       }
     }
+    if (!from_gradient.empty()) from_gradient[p] = 0;
     // Centroid: from c = y_i + Σ V η / Σ V to y_i.
     double d[3];
     for (int q = 0; q < 3; ++q) d[q] = vol > 0 ? -eta_sum[q] / vol : 0.0;

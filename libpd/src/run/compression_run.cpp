@@ -130,6 +130,8 @@ void build(Run& r) {
       mo.axis = s.axis;
       mo.pressure = r.opt.confining_pressure;
       mo.ramp_time = rigid->confining_ramp_time();
+      mo.radius = 0.5 * s.diameter;
+      mo.centre = s.center;
       r.membrane = std::make_shared<Membrane>(*r.sim, mo);
       r.sim->add_external_force(r.membrane);
     }
