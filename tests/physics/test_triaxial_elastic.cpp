@@ -67,7 +67,7 @@ TriaxialResult run_triaxial(double p, double max_strain) {
 // Tolerance 3 % (the issue's): the affine-corrected lattice reads E within 0.3 %
 // (test_elastic_cylinder.cpp); the rest is the membrane's and platens' load at the outermost
 // points and the lattice's staircase, which the area calibration makes exact only on average.
-// Measured −0.04 %.
+// Measured +1.47 %.
 TEST(TriaxialElastic, HydrostaticVolumetricStrainIsPOverK) {
   test::ScopedThreads threads(1);
   const double p = 2e6, K = 20e9 / (3 * (1 - 2 * 0.2));
@@ -87,8 +87,8 @@ TEST(TriaxialElastic, HydrostaticVolumetricStrainIsPOverK) {
 // error in ν by (p + σ₁)/|ε_lat E| ≈ 9, so it is taken with the E and ν of this lattice
 // cylinder, read from the same loading at p = 0 (E = σ₁/ε_a, ν = −ε_lat E/σ₁: 20.05 GPa and
 // 0.195, 2.5 % below the material's 0.2): what is left is the membrane's and the servo's
-// error. Tolerance 3 % (the issue's); measured +0.08 %. Against the material's E and ν the
-// gap is −4.5 % (docs/validation.md §9), the 2.5 % in ν amplified: that check holds 6 %.
+// error. Tolerance 3 % (the issue's); measured −0.75 %. Against the material's E and ν the
+// gap is −5.3 % (docs/validation.md §9), the 2.5 % in ν amplified: that check holds 6 %.
 TEST(TriaxialElastic, LateralStrainUnderAxialLoadIsHookes) {
   test::ScopedThreads threads(1);
   const double p = 2e6, E = 20e9, nu = 0.2;

@@ -47,10 +47,19 @@ std::vector<std::string> result_names(const std::vector<std::string>& files,
                            std::to_string(samples.size()) + " sample descriptions");
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(fs::path(f).stem().string());
+  const std::vector<std::string> stems = names;
   // 1. The sample's own description where file names repeat.
   for (const auto& group : repeated(names))
     for (std::size_t i : group)
       if (samples[i].scheme != "none") names[i] = sample_name(samples[i]);
+  //    Where that repeats too, for files of different names (one sample's runs, such as
+  //    `make triaxial`'s p0.h5, p1e6.h5, …), the file's name after it.
+  for (const auto& group : repeated(names)) {
+    std::set<std::string> distinct;
+    for (std::size_t i : group) distinct.insert(stems[i]);
+    if (distinct.size() == group.size())
+      for (std::size_t i : group) names[i] += "-" + stems[i];
+  }
   // 2. The first folder in which the paths of a still repeated name differ.
   for (const auto& group : repeated(names)) {
     std::vector<std::vector<std::string>> dirs;

@@ -35,6 +35,15 @@ TEST(ResultNames, RepeatedStemsOfSamplesAreNamedFromTheSample) {
             (Names{"bonds-0.15-seed1", "bonds-0.15-seed2", "clogs-0.2-seed1", "pure-cement"}));
 }
 
+// `make triaxial`: one sample at several pressures beside the pure cement's runs.
+TEST(ResultNames, OneSamplesRunsOfDifferentStemsAreNamedFromTheSampleAndTheStem) {
+  EXPECT_EQ(pd::result_names({"t/clogs/0.2/seed1/p0.h5", "t/pure-cement/p0.h5", "t/clogs/0.2/seed1/p1e6.h5",
+                              "t/pure-cement/p1e6.h5"},
+                             {sample("clogs", 0.2, 1), sample("none", 0, 0), sample("clogs", 0.2, 1),
+                              sample("none", 0, 0)}),
+            (Names{"clogs-0.2-seed1-p0", "p0", "clogs-0.2-seed1-p1e6", "p1e6"}));
+}
+
 // One sample run twice (e.g. at two strain rates): the folder where the paths part.
 TEST(ResultNames, NamesThatStillRepeatGetTheFolderWhereThePathsDiffer) {
   EXPECT_EQ(pd::result_names({"/x/rate1/result.h5", "/x/rate2/result.h5"},
