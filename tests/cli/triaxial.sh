@@ -23,6 +23,11 @@ for p in -1 nan inf; do
 done
 expect 1 "--confining-pressure 2000000 needs --integrator verlet" -- sample.h5 --confining-pressure 2e6 \
   --integrator adr -q
+# A Brazilian disc is no cylinder about its loading axis.
+run "$bindir/rockgen" --disc 0.01:0.005 -o disc.stl
+run "$bindir/mesh2points" disc.stl --method lattice --spacing 0.00125 --material cement --horizon 0.00375 -o disc.h5 -q
+run "$bindir/cement" disc.h5 --scheme none --test brazilian --platens rigid -o disc-sample.h5 -q
+expect 1 "this sample is a Brazilian disc" -- disc-sample.h5 --confining-pressure 2e6 -q
 
 # p = 2 MPa; the isotropic stage (20 + 20 transit times) ends near step 1550, the run stops
 # after its peak (ε_a 0.8 %) near step 4000 (about 5 s).

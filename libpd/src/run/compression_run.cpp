@@ -77,6 +77,10 @@ void check_triaxial(const Run& r) {
   if (r.opt.integrator != Integrator::verlet)
     throw InputError(what + " needs --integrator verlet (the isotropic stage's servo is dynamic)");
   if (r.dist) throw InputError(what + " runs on one process only: run pdsolve without mpirun");
+  // The membrane lies on the cylinder about the loading axis; a disc's rim is not one.
+  if (r.model.sample->test == "brazilian")
+    throw InputError(what + " confines a cylinder loaded along its axis; this sample is a Brazilian disc "
+                     "(/sample@test): re-run cement without --test brazilian");
 }
 
 void build(Run& r) {
