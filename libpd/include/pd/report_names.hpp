@@ -16,8 +16,9 @@ namespace pd {
 /// result has that stem. Where stems repeat (the pipelines' `samples/<scheme>/<fraction>/
 /// seed<k>/result.h5`), a cemented sample is named by its /sample metadata instead,
 /// `<scheme>-<target fraction %g>-seed<seed>` ("bonds-0.15-seed1"); an uncemented body
-/// (scheme "none") keeps its stem. Where a sample's name repeats for files of different stems
-/// (one sample's runs, `make triaxial`'s p0.h5, p1e6.h5, …), the stem follows it
+/// (scheme "none") keeps its stem, or beside such samples takes its folder before it
+/// ("pure-cement-p0"). Where a sample's name repeats for files of different stems (one
+/// sample's runs, `make triaxial`'s p0.h5, p1e6.h5, …), the stem follows it
 /// ("clogs-0.265-seed1-p1e6"). Names that still repeat get the first folder in which
 /// their files' paths differ as a prefix ("run2-bonds-0.15-seed1"), and any that repeat
 /// after that (the same file given twice) a suffix "-2", "-3", … in the order given.

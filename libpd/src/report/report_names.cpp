@@ -49,9 +49,18 @@ std::vector<std::string> result_names(const std::vector<std::string>& files,
   for (const auto& f : files) names.push_back(fs::path(f).stem().string());
   const std::vector<std::string> stems = names;
   // 1. The sample's own description where file names repeat.
-  for (const auto& group : repeated(names))
-    for (std::size_t i : group)
-      if (samples[i].scheme != "none") names[i] = sample_name(samples[i]);
+  //    An uncemented body beside them gets its folder before its stem ("pure-cement-p1e6").
+  for (const auto& group : repeated(names)) {
+    bool cemented = false;
+    for (std::size_t i : group) cemented = cemented || samples[i].scheme != "none";
+    for (std::size_t i : group) {
+      const std::vector<std::string> dirs = folders_of(files[i]);
+      if (samples[i].scheme != "none")
+        names[i] = sample_name(samples[i]);
+      else if (cemented && !dirs.empty())
+        names[i] = dirs.back() + "-" + names[i];
+    }
+  }
   //    Where that repeats too, for files of different names (one sample's runs, such as
   //    `make triaxial`'s p0.h5, p1e6.h5, …), the file's name after it.
   for (const auto& group : repeated(names)) {

@@ -41,7 +41,7 @@ TEST(ResultNames, OneSamplesRunsOfDifferentStemsAreNamedFromTheSampleAndTheStem)
                               "t/pure-cement/p1e6.h5"},
                              {sample("clogs", 0.2, 1), sample("none", 0, 0), sample("clogs", 0.2, 1),
                               sample("none", 0, 0)}),
-            (Names{"clogs-0.2-seed1-p0", "p0", "clogs-0.2-seed1-p1e6", "p1e6"}));
+            (Names{"clogs-0.2-seed1-p0", "pure-cement-p0", "clogs-0.2-seed1-p1e6", "pure-cement-p1e6"}));
 }
 
 // One sample run twice (e.g. at two strain rates): the folder where the paths part.
