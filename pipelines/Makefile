@@ -202,7 +202,11 @@ GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
         rate-study convergence quick-sweep smoke-paper smoke-brazilian clean
 .DELETE_ON_ERROR:
-.SECONDARY:
+# Keep what the chains make (packings, samples, calibrations) when make would delete them as
+# intermediate. Not `.SECONDARY:` with no prerequisites: that makes every target intermediate,
+# and make then skips a missing result whose report is newer than the results it has, so that
+# a larger REPLICATES or a new seed in TRIAXIAL_SAMPLES after a run silently kept the old report.
+.PRECIOUS: %.h5 %.stl %.mk %.csv
 .SECONDEXPANSION:
 
 smoke:

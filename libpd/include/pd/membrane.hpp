@@ -58,7 +58,9 @@ struct MembraneOptions {
 /// The reference area is kept: its change, O(strain), is neglected.
 /// Only points whose intact bonded family fixes a deformation gradient are loaded: a grain's
 /// sliver of one or two points (cut by the sample's cylinder) or a point whose bonds have
-/// broken is debris that a pressure would drive through the sample.
+/// broken is debris that a pressure would drive through the sample. And a point that has
+/// moved inward by more than h/4 (a fragment pressed into the pore behind it) has left the
+/// sleeve, which spans pores: unloaded while it is there.
 /// Single process only (the constructor refuses a subdomain).
 class Membrane final : public ExternalForce {
  public:
@@ -97,6 +99,9 @@ class Membrane final : public ExternalForce {
   std::vector<double> normals_;     // #M×3 current normals, the last evaluation's
   std::vector<double> radial_normal_;  // #N×3 reference normals: r̂ on points_, 0 elsewhere
 
+  // The deepest a loaded point may move inward, along its reference radial normal, as a
+  // share of its spacing (the sleeve's sag into a pore).
+  static constexpr double kMaxSag = 0.25;
   // Nanson's normals of points_ at positions y into normals (#M×3); 1 where the intact family
   // fixes a gradient (surface_normals.hpp's from_gradient).
   std::vector<std::uint8_t> gradient_normals(const Simulation& sim, std::span<const double> y,

@@ -143,6 +143,14 @@ void Membrane::add_forces(const Simulation& sim, const ForceEvaluation& ev, std:
     // debris above (its share of the pressure is lost, a fraction of a per cent per point).
     if (!fixed[k]) continue;
     const std::uint32_t i = points_[k];
+    // The sleeve spans the pores: it follows a point inward only as far as it can sag into a
+    // pore of one spacing, h/4. A point pressed farther (a grain's fragment on a thin cement
+    // neck, swung into the pore behind it) has left the membrane and is unloaded; loaded
+    // all the way, such fragments crossed their pores in the stage's milliseconds and were
+    // thrown off at 15–28 m/s (docs/validation.md §9).
+    const double* N = &radial_normal_[3 * i];
+    const double* ui = &u[3 * i];
+    if (-(ui[0] * N[0] + ui[1] * N[1] + ui[2] * N[2]) > kMaxSag * P.spacing[i]) continue;
     const std::array<double, 3> F = membrane_force(p, area_[k], &normals_[3 * k]);
     for (int c = 0; c < 3; ++c) f[3 * i + c] += F[c] / P.volume[i];
   }

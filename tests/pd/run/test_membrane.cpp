@@ -3,7 +3,9 @@
 // ∝ V with the virial Σ A N·r⊥ = 2V.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "../physics/pd_fixtures.hpp"
@@ -75,6 +77,37 @@ TEST(Membrane, LoadsTheRimOnlyAndNotDebris) {
   // The virial with the centre on the lattice's axis; the sliver's own volume counts in V.
   volume += 0.25 * kSpacing * kSpacing * kSpacing;
   EXPECT_NEAR(virial, 2 * volume, 1e-12 * 2 * volume);
+}
+
+// The sleeve spans pores: a rim point moved inward by more than h/4 carries no load, one moved
+// by less does (exact: a comparison of u·N with h/4).
+TEST(Membrane, UnloadsAPointPressedIntoAPore) {
+  pd::Model m = flagged_cylinder();
+  pd::SolverOptions opt;
+  opt.damage = false;
+  opt.reorder_points = false;  // internal order = input order, for set_displacement
+  pd::Simulation sim(m, opt);
+  pd::Membrane membrane(sim, rim_options(m));
+  const pd::SolverPoints& P = sim.points();
+  const std::uint32_t deep = membrane.points()[0], shallow = membrane.points()[1];
+  const auto force_on = [&](double depth_deep, double depth_shallow) {
+    std::vector<double> u(3 * P.size(), 0.0);
+    for (const auto& [i, depth] : {std::pair{deep, depth_deep}, {shallow, depth_shallow}}) {
+      const double r = std::hypot(P.x[3 * i], P.x[3 * i + 1]);
+      u[3 * i] = -depth * kSpacing * P.x[3 * i] / r;
+      u[3 * i + 1] = -depth * kSpacing * P.x[3 * i + 1] / r;
+    }
+    sim.set_displacement(u);
+    std::vector<double> f(3 * P.size(), 0.0);
+    membrane.add_forces(sim, pd::ForceEvaluation{1.0, 0.0}, f);
+    return std::array<double, 2>{std::hypot(f[3 * deep], f[3 * deep + 1], f[3 * deep + 2]),
+                                 std::hypot(f[3 * shallow], f[3 * shallow + 1], f[3 * shallow + 2])};
+  };
+  const auto a = force_on(0.3, 0.2);
+  EXPECT_EQ(a[0], 0.0) << "a point 0.3 h inside is still pressed";
+  EXPECT_GT(a[1], 0.0) << "a point 0.2 h inside is not pressed";
+  const auto b = force_on(0.0, 0.0);
+  EXPECT_GT(b[0], 0.0);
 }
 
 TEST(Membrane, RefusesACylinderWithoutPoints) {
