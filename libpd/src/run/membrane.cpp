@@ -65,12 +65,14 @@ Membrane::Membrane(const Simulation& sim, const MembraneOptions& opt) : opt_(opt
   // The rim: the points within a spacing of the cylinder, the cylinder's outward normal r̂ their
   // reference normal.
   radial_normal_.assign(3 * P.size(), 0.0);
+  std::vector<double> rim_radius;  // |r⊥| of points_
   for (std::size_t k = 0; k < sample_.size(); ++k) {
     const std::uint32_t i = sample_[k];
     const double* r = &radial_[3 * k];
     const double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     if (!(len >= R - P.spacing[i]) || !(len > 0)) continue;
     points_.push_back(i);
+    rim_radius.push_back(len);
     for (int c = 0; c < 3; ++c) radial_normal_[3 * i + c] = r[c] / len;
   }
   // Of those, the points whose bonded family fixes a deformation gradient (Nanson's normal
@@ -93,13 +95,7 @@ Membrane::Membrane(const Simulation& sim, const MembraneOptions& opt) : opt_(opt
     // h_i³/V_i times its neighbours' and a finer-spaced cement fleck (h 0.5 mm in a 2 mm
     // sample, a family too small for the horizon) 4 times.
     area_.push_back(P.volume[i]);
-    double r[3], along = 0;
-    for (int c = 0; c < 3; ++c) {
-      r[c] = P.x[3 * i + c] - centre_[c];
-      along += r[c] * n_[c];
-    }
-    for (int c = 0; c < 3; ++c) r[c] -= along * n_[c];
-    virial += area_.back() * std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);  // N_i = r̂_i
+    virial += area_.back() * rim_radius[k];  // N_i·r⊥_i = |r⊥_i|: N_i = r̂_i
   }
   if (points_.empty() || !(virial > 0))
     throw geom::InputError("membrane: no bonded sample point lies within a spacing of the cylinder of radius " +
