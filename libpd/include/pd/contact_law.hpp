@@ -3,7 +3,7 @@
 /// The contact law: DESIGN.md §3.4 (paper eqs. 11–15) and the micromodulus of §3.4 and §3.5.
 ///
 /// These small functions are the whole law of one contact, as lps.hpp is the whole material.
-/// The touch-aware contact (contact.cpp), the mould's walls (mould.cpp) and the stable time
+/// The touch-aware contact (contact_pairs.cpp), the mould's walls (mould.cpp) and the stable time
 /// step (stable_time_step.cpp) call them; the searches, the sums over a contact's terms and
 /// the friction springs' storage stay with the callers. The order of the operations is part
 /// of each function: results are compared bit for bit across thread counts, ranks and

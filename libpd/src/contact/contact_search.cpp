@@ -1,0 +1,290 @@
+// The touch-aware contact's candidate search (docs/contact.md): the cell grid, the points near
+// other bodies, and the lists that hold until the points have moved more than the skin.
+#include "pd/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "geom/error.hpp"
+#include "contact_detail.hpp"
+#include "format_number.hpp"
+#include "parallel.hpp"
+
+namespace pd {
+
+namespace {
+
+using geom::InputError;
+
+using detail::dist2;
+using detail::intact_bond;
+using detail::num;
+
+/// Points binned into cubic cells (sorted by cell key, then index): fixed-radius queries whose
+/// results come out ascending, whatever the thread count.
+class CellGrid {
+ public:
+  /// @param[in] y       #N×3 positions [m]
+  /// @param[in] subset  the points to bin (ascending), or null: all of them
+  /// @param[in] cell    cell edge [m]
+  CellGrid(std::span<const double> y, const std::vector<std::uint32_t>* subset, double cell) : cell_(cell) {
+    const std::size_t n = subset ? subset->size() : y.size() / 3;
+    auto point = [&](std::size_t u) { return subset ? (*subset)[u] : static_cast<std::uint32_t>(u); };
+    for (int c = 0; c < 3; ++c) {
+      lo_[c] = std::numeric_limits<double>::infinity();
+      double hi = -lo_[c];
+      for (std::size_t u = 0; u < n; ++u) {
+        lo_[c] = std::min(lo_[c], y[3 * point(u) + c]);
+        hi = std::max(hi, y[3 * point(u) + c]);
+      }
+      dim_[c] = n ? static_cast<std::int64_t>(std::floor((hi - lo_[c]) / cell_)) + 1 : 1;
+    }
+    entries_.resize(n);
+    for (std::size_t u = 0; u < n; ++u) entries_[u] = {key(&y[3 * point(u)]), point(u)};
+    std::sort(entries_.begin(), entries_.end());
+    // A table of where each cell starts, when the box holds not many more cells than points
+    // (a sparse box keeps the binary search).
+    const double cells = static_cast<double>(dim_[0]) * static_cast<double>(dim_[1]) * static_cast<double>(dim_[2]);
+    if (cells <= 8.0 * static_cast<double>(n) + 4096) {
+      start_.assign(static_cast<std::size_t>(cells) + 1, 0);
+      std::size_t e = 0;
+      for (std::size_t k = 0; k < start_.size(); ++k) {
+        while (e < n && entries_[e].key < k) ++e;
+        start_[k] = static_cast<std::uint32_t>(e);
+      }
+    }
+  }
+
+  /// Calls visit(j) for every point in the 27 cells around q (a superset of the points within
+  /// one cell edge of q).
+  template <class F>
+  void around(const double* q, F&& visit) const {
+    std::int64_t c[3];
+    for (int d = 0; d < 3; ++d) c[d] = static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) / cell_));
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const std::int64_t x = c[0] + dx, yy = c[1] + dy, z = c[2] + dz;
+          if (x < 0 || yy < 0 || z < 0 || x >= dim_[0] || yy >= dim_[1] || z >= dim_[2]) continue;
+          const std::uint64_t k = static_cast<std::uint64_t>(x + dim_[0] * (yy + dim_[1] * z));
+          if (!start_.empty()) {
+            for (std::uint32_t e = start_[k]; e < start_[k + 1]; ++e) visit(entries_[e].point);
+            continue;
+          }
+          auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{k, 0});
+          for (; it != entries_.end() && it->key == k; ++it) visit(it->point);
+        }
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    std::uint32_t point;
+    bool operator<(const Entry& o) const { return key < o.key || (key == o.key && point < o.point); }
+  };
+  std::uint64_t key(const double* q) const {
+    std::int64_t c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) / cell_)), 0, dim_[d] - 1);
+    return static_cast<std::uint64_t>(c[0] + dim_[0] * (c[1] + dim_[1] * c[2]));
+  }
+  double cell_;
+  double lo_[3];
+  std::int64_t dim_[3];
+  std::vector<Entry> entries_;
+  std::vector<std::uint32_t> start_;  // #cells+1 first entry of each cell, or empty
+};
+
+// The points that may have a point of another body within `reach`: those within reach of the
+// bounding sphere of some other body's points (centre: the mean of the body's points, radius:
+// the farthest of them), of a body whose sphere comes within reach of their own body's. The
+// others' candidate lists are empty: leaving them out of the search changes no list. Ascending.
+std::vector<std::uint32_t> near_other_bodies(const ContactPoints& p, std::size_t B, double reach) {
+  const std::size_t N = p.size();
+  std::vector<double> centre(3 * B, 0.0), rho(B, 0.0);
+  std::vector<std::size_t> count(B, 0);
+  for (std::size_t i = 0; i < N; ++i) {
+    const int b = p.body[i];
+    ++count[b];
+    for (int q = 0; q < 3; ++q) centre[3 * b + q] += p.y[3 * i + q];
+  }
+  for (std::size_t b = 0; b < B; ++b)
+    for (int q = 0; q < 3; ++q) centre[3 * b + q] /= count[b] ? static_cast<double>(count[b]) : 1.0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const int b = p.body[i];
+    rho[b] = std::max(rho[b], dist2(&p.y[3 * i], &centre[3 * b]));
+  }
+  for (double& r : rho) r = std::sqrt(r);
+  // Neighbouring bodies: bounding spheres within reach of each other.
+  std::vector<std::vector<std::uint32_t>> nbr(B);
+  for (std::size_t a = 0; a < B; ++a)
+    for (std::size_t b = a + 1; b < B; ++b) {
+      if (!count[a] || !count[b]) continue;
+      const double r = rho[a] + rho[b] + reach;
+      if (!(dist2(&centre[3 * a], &centre[3 * b]) < r * r)) continue;
+      nbr[a].push_back(static_cast<std::uint32_t>(b));
+      nbr[b].push_back(static_cast<std::uint32_t>(a));
+    }
+  std::vector<std::uint8_t> keep(N, 0);
+#pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::uint32_t b : nbr[p.body[i]]) {
+      const double r = rho[b] + reach;
+      if (dist2(&p.y[3 * i], &centre[3 * b]) < r * r) {
+        keep[i] = 1;
+        break;
+      }
+    }
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < N; ++i)
+    if (keep[i]) out.push_back(static_cast<std::uint32_t>(i));
+  return out;
+}
+
+// CSR of per-query lists built in parallel, flattened in query order.
+template <class Query>
+void build_csr(std::size_t nq, Query&& query, std::vector<std::uint64_t>& offset,
+               std::vector<std::uint32_t>& entries) {
+  std::vector<std::vector<std::uint32_t>> lists(nq);
+#pragma omp parallel for schedule(dynamic, 256) if (nq >= detail::kParallelMinPoints)
+  for (std::size_t q = 0; q < nq; ++q) {
+    query(q, lists[q]);
+    std::sort(lists[q].begin(), lists[q].end());
+  }
+  offset.assign(nq + 1, 0);
+  for (std::size_t q = 0; q < nq; ++q) offset[q + 1] = offset[q] + lists[q].size();
+  entries.resize(offset[nq]);
+  for (std::size_t q = 0; q < nq; ++q) std::copy(lists[q].begin(), lists[q].end(), entries.begin() + offset[q]);
+}
+
+}  // namespace
+
+bool TouchAwareContact::needs_search(const ContactPoints& p, const ContactFamilies&) const {
+  if (y_search_.size() != p.y.size()) return true;
+  const double skin2 = skin_ * skin_;
+  const std::size_t N = p.size();
+  bool moved = false;
+  // The flag is an OR: order independent.
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (N >= detail::kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i) moved = moved || dist2(&p.y[3 * i], &y_search_[3 * i]) > skin2;
+  return moved;
+}
+
+void TouchAwareContact::set_skin(double skin) {
+  if (!(skin > 0) || !std::isfinite(skin)) throw InputError("contact: skin " + num(skin) + " m must be positive");
+  next_skin_ = skin;
+}
+
+void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f) {
+  const std::size_t N = p.size();
+  // A new skin takes effect here: the lists of the last search were built for the old one.
+  if (next_skin_ > 0) skin_ = next_skin_, next_skin_ = 0;
+  const double touch_pad = r_max_ + 2 * skin_;
+  const double near_r = rc_ + 2 * skin_;
+  // Every query below reaches at most `reach`; only the points within reach of another body's
+  // bounding sphere can find anything (rigid particles falling apart: a small part of them).
+  const double reach = std::max(near_r, r_max_ + touch_pad);
+  if (exchange_) exchange_->before_search(reach);
+  // (The sphere test is padded by 1e-9 relative: rounding must not drop a pair at the edge.)
+  const std::vector<std::uint32_t> near_points = near_other_bodies(p, kind_.size(), reach * (1 + 1e-9));
+  std::vector<std::uint8_t> searched(N, 0);
+  // Distributed: the other processes search for their own points.
+  for (std::uint32_t i : near_points) searched[i] = exchange_ ? exchange_->owned()[i] : 1;
+  const CellGrid grid(p.y, &near_points, reach);
+  // Touch candidates of every point: points of other bodies within r_i + r_max + 2 skin. Every
+  // point near another body is searched (not only the surface points of now) so that a point
+  // exposed later by a broken bond is covered without a new search, and the lists are a
+  // superset of what any
+  // later configuration within the skin needs: the forces do not depend on when the last
+  // search ran (exact restarts).
+  build_csr(N, [&](std::size_t i, std::vector<std::uint32_t>& out) {
+    if (!searched[i]) return;
+    const double r2 = (p.radius[i] + touch_pad) * (p.radius[i] + touch_pad);
+    grid.around(&p.y[3 * i], [&](std::uint32_t j) {
+      if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < r2) out.push_back(j);
+    });
+  }, touch_offset_, touch_);
+  touch_bonded_.resize(touch_.size());
+  active_.clear();
+  for (std::size_t i = 0; i < N; ++i)
+    if (touch_offset_[i + 1] > touch_offset_[i]) active_.push_back(static_cast<std::uint32_t>(i));
+  intact_search_.resize(active_.size());
+#pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
+  for (std::size_t a = 0; a < active_.size(); ++a) {
+    const std::uint32_t i = active_[a];
+    intact_search_[a] = f.intact_count[i];
+    for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e)
+      touch_bonded_[e] = intact_bond(f, i, touch_[e]) ? 1 : 0;
+  }
+  // Candidates of the contact neighbourhood L_i (any point of another body within r_c) of
+  // the points that may touch.
+  const double near2 = near_r * near_r;
+  build_csr(active_.size(), [&](std::size_t a, std::vector<std::uint32_t>& out) {
+    const std::uint32_t i = active_[a];
+    grid.around(&p.y[3 * i], [&](std::uint32_t j) {
+      if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < near2) out.push_back(j);
+    });
+  }, near_offset_, near_);
+  // The family of each touching point within 2 r_c + 2 skin: no point beyond it can come
+  // within 2 r_c (the reach of a term) before the next search. Same body, intact, ascending.
+  const double fam_r = 2 * rc_ + 2 * skin_, fam_r2 = fam_r * fam_r;
+  build_csr(active_.size(), [&](std::size_t a, std::vector<std::uint32_t>& out) {
+    const std::uint32_t i = active_[a];
+    for (std::uint64_t e = f.offset[i]; e < f.offset[i] + f.intact_count[i]; ++e) {
+      const std::uint32_t k = f.neighbor[e];
+      if (p.body[k] == p.body[i] && dist2(&p.y[3 * i], &p.y[3 * k]) < fam_r2) out.push_back(k);
+    }
+  }, fam_offset_, fam_);
+  fam_count_.resize(active_.size());
+  for (std::size_t a = 0; a < active_.size(); ++a)
+    fam_count_[a] = static_cast<std::uint32_t>(fam_offset_[a + 1] - fam_offset_[a]);
+  y_search_.assign(p.y.begin(), p.y.end());
+  // The points the evaluations until the next search read: the points with candidates, their
+  // candidates and their families.
+  {
+    std::vector<std::uint8_t> mark(N, 0);
+    for (std::uint32_t i : active_) mark[i] = 1;
+    for (std::uint32_t j : touch_) mark[j] = 1;
+    for (std::uint32_t j : near_) mark[j] = 1;
+    for (std::uint32_t k : fam_) mark[k] = 1;
+    watched_.clear();
+    for (std::size_t i = 0; i < N; ++i)
+      if (mark[i]) watched_.push_back(static_cast<std::uint32_t>(i));
+  }
+  ++stats_.searches;
+  stats_.touch_candidates = touch_.size();
+  stats_.neighbourhood_candidates = near_.size();
+}
+
+bool TouchAwareContact::search_due(const ContactPoints& p, const ContactFamilies& f, ContactSearch when) {
+  const bool never_searched = y_search_.size() != p.y.size();
+  // The repulsion reads points beyond the watched ones: no skip there.
+  if (when == ContactSearch::skip && opt_.repulsion) when = ContactSearch::automatic;
+  bool due = never_searched || when == ContactSearch::now || (when == ContactSearch::automatic && needs_search(p, f));
+  // Every point moved as on its owner: the processes search when the single process would.
+  if (exchange_) due = exchange_->any(due);
+  return due;
+}
+
+void TouchAwareContact::refresh_bonds(const ContactFamilies& f) {
+  // Bonds only break: re-check the cached "bonded" flags of the points that lost bonds.
+#pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
+  for (std::size_t a = 0; a < active_.size(); ++a) {
+    const std::uint32_t i = active_[a];
+    if (f.intact_count[i] == intact_search_[a]) continue;
+    intact_search_[a] = f.intact_count[i];
+    for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e)
+      touch_bonded_[e] = touch_bonded_[e] && intact_bond(f, i, touch_[e]) ? 1 : 0;
+    // The family shrinks to the members still bonded (in place, order kept).
+    std::uint32_t keep = 0;
+    for (std::uint32_t q = 0; q < fam_count_[a]; ++q) {
+      const std::uint32_t k = fam_[fam_offset_[a] + q];
+      if (intact_bond(f, i, k)) fam_[fam_offset_[a] + keep++] = k;
+    }
+    fam_count_[a] = keep;
+  }
+}
+
+}  // namespace pd
