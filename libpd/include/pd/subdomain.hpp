@@ -3,7 +3,7 @@
 /// One rank's share of a distributed run (pdsolve under MPI, docs/mpi.md): which of a
 /// Simulation's points it owns, and the communication the Simulation and its external forces
 /// need to reproduce the single-process run bit for bit. No MPI types here: the MPI
-/// implementation lives in libpd's sources (mpi_run.cpp).
+/// implementation lives in libpd's sources (mpi_subdomain.cpp).
 ///
 /// The Simulation of a subdomain holds the owned points and their ghosts (every point within
 /// the bond search radius of an owned point), in ascending global internal (Morton) index, so

@@ -1,4 +1,4 @@
-// The MPI session of mpi_run.cpp (docs/mpi.md): a process that no MPI launcher started is one
+// The MPI session of mpi_session.cpp (docs/mpi.md): a process that no MPI launcher started is one
 // rank and behaves as a build without MPI. The distributed run itself is checked against the
 // serial one by tests/cli/mpi.sh (it needs mpirun).
 #include <gtest/gtest.h>
