@@ -19,9 +19,8 @@ namespace {
 // and with it any order of results, never depends on the number of threads.
 constexpr std::size_t kChunk = 512;
 
-}  // namespace
-
-NeighborList find_neighbors(std::span<const double> x, double radius, const PairFilter& keep) {
+// The number of points N of x (#N×3), after checking x and the search radius.
+std::size_t checked_size(std::span<const double> x, double radius) {
   if (x.size() % 3 != 0)
     throw geom::InputError("find_neighbors: positions have " + std::to_string(x.size()) +
                            " values, not a multiple of 3 (#N×3 expected)");
@@ -32,6 +31,41 @@ NeighborList find_neighbors(std::span<const double> x, double radius, const Pair
   if (!(radius > 0) || !std::isfinite(radius))
     throw geom::InputError("find_neighbors: search radius " + std::to_string(radius) +
                            " m must be positive and finite");
+  return N;
+}
+
+// Mirrors the upper halves (chunk_j: each chunk's j > i in (i, j) order, upper_count: #N
+// entries of each i) into the full symmetric CSR of out (offset sized #N+1, zero); frees
+// the chunks. Walking i upwards, all entries (k, i) with k < i are placed before i's own
+// upper entries, so every row comes out ascending.
+void mirror_upper(std::vector<std::vector<std::uint32_t>>& chunk_j, const std::vector<std::uint32_t>& upper_count,
+                  NeighborList& out) {
+  const std::size_t N = upper_count.size(), nchunk = chunk_j.size();
+  std::vector<std::uint64_t> degree(upper_count.begin(), upper_count.end());
+  for (const auto& js : chunk_j)
+    for (std::uint32_t j : js) ++degree[j];
+  for (std::size_t i = 0; i < N; ++i) out.offset[i + 1] = out.offset[i] + degree[i];
+  out.neighbor.resize(out.offset[N]);
+  std::vector<std::uint64_t> pos(out.offset.begin(), out.offset.end() - 1);
+  std::size_t i = 0;
+  for (std::size_t ch = 0; ch < nchunk; ++ch) {
+    const auto& js = chunk_j[ch];
+    const std::size_t i_end = std::min(N, (ch + 1) * kChunk);
+    std::size_t p = 0;
+    for (; i < i_end; ++i)
+      for (std::uint32_t q = 0; q < upper_count[i]; ++q, ++p) {
+        const std::uint32_t j = js[p];
+        out.neighbor[pos[i]++] = j;
+        out.neighbor[pos[j]++] = static_cast<std::uint32_t>(i);
+      }
+    std::vector<std::uint32_t>().swap(chunk_j[ch]);
+  }
+}
+
+}  // namespace
+
+NeighborList find_neighbors(std::span<const double> x, double radius, const PairFilter& keep) {
+  const std::size_t N = checked_size(x, radius);
   NeighborList out;
   out.offset.assign(N + 1, 0);
   if (N == 0) return out;
@@ -122,27 +156,7 @@ NeighborList find_neighbors(std::span<const double> x, double radius, const Pair
   }
   if (failure) std::rethrow_exception(failure);
 
-  // Mirror into the full symmetric CSR. Walking i upwards, all entries (k, i) with k < i are
-  // placed before i's own upper entries, so every row comes out ascending.
-  std::vector<std::uint64_t> degree(upper_count.begin(), upper_count.end());
-  for (const auto& js : chunk_j)
-    for (std::uint32_t j : js) ++degree[j];
-  for (std::size_t i = 0; i < N; ++i) out.offset[i + 1] = out.offset[i] + degree[i];
-  out.neighbor.resize(out.offset[N]);
-  std::vector<std::uint64_t> pos(out.offset.begin(), out.offset.end() - 1);
-  std::size_t i = 0;
-  for (std::size_t ch = 0; ch < nchunk; ++ch) {
-    const auto& js = chunk_j[ch];
-    const std::size_t i_end = std::min(N, (ch + 1) * kChunk);
-    std::size_t p = 0;
-    for (; i < i_end; ++i)
-      for (std::uint32_t q = 0; q < upper_count[i]; ++q, ++p) {
-        const std::uint32_t j = js[p];
-        out.neighbor[pos[i]++] = j;
-        out.neighbor[pos[j]++] = static_cast<std::uint32_t>(i);
-      }
-    std::vector<std::uint32_t>().swap(chunk_j[ch]);
-  }
+  mirror_upper(chunk_j, upper_count, out);
   return out;
 }
 
