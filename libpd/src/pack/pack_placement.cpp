@@ -69,9 +69,8 @@ class BallGrid {
   std::vector<std::array<double, 4>> balls_;
 };
 
-}  // namespace
-
-Placement initial_placement(const Model& particles, const PlacementOptions& opt) {
+// The number of source bodies, after checking that there are some and the options.
+int check_placement(const Model& particles, const PlacementOptions& opt) {
   const int S = static_cast<int>(particles.bodies.size());
   if (S == 0) throw InputError("pack: the particles file holds no particles (no bodies); make some with mesh2points");
   if (opt.count < 1) throw InputError("pack: --count " + std::to_string(opt.count) + " must be at least 1");
@@ -81,6 +80,13 @@ Placement initial_placement(const Model& particles, const PlacementOptions& opt)
     throw InputError("pack: scale range " + num(opt.scale_min) + ":" + num(opt.scale_max) +
                      " must be positive and ordered MIN:MAX");
   if (!(opt.gap >= 0) || !std::isfinite(opt.gap)) throw InputError("pack: gap " + num(opt.gap) + " m must be ≥ 0");
+  return S;
+}
+
+}  // namespace
+
+Placement initial_placement(const Model& particles, const PlacementOptions& opt) {
+  const int S = check_placement(particles, opt);
   const Points& P = particles.points;
   // Per source body: volume centroid, surface points relative to it.
   std::vector<double> vol(S, 0.0), c(3 * S, 0.0);
