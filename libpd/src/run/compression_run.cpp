@@ -1,4 +1,6 @@
-// Over 500 lines: the run's build, checkpoint and drive steps share the private Run record; split pending.
+// The compression run (pd/compression_run.hpp): the history rows, frames, summary and the drive loop;
+// its build (compression_build.cpp) and checkpoint state (compression_checkpoint.cpp) share the Run
+// record of compression_run_detail.hpp.
 #include "pd/compression_run.hpp"
 
 #include <sys/resource.h>
@@ -9,18 +11,15 @@
 #include <optional>
 #include <sstream>
 
+#include "compression_run_detail.hpp"
 #include "distributed_run.hpp"
 #include "geom/error.hpp"
-#include "pd/body_platens.hpp"
 #include "pd/compression_options_table.hpp"
-#include "pd/contact_force.hpp"
-#include "pd/extensometer.hpp"
 #include "pd/frame_schedule.hpp"
 #include "pd/membrane.hpp"
 #include "pd/platens.hpp"
 #include "pd/read_model.hpp"
 #include "pd/result_file.hpp"
-#include "pd/solid_bond_filter.hpp"
 #include "wall_timer.hpp"
 
 namespace pd {
@@ -47,132 +46,11 @@ CompressionOptions decode(const std::string& text, const std::string& file) {
 
 void check_options(const CompressionOptions& o) { compression_option_table().check(o); }
 
-/// The pieces of a run, built the same way for a new run and a restart.
-struct Run {
-  Model model;
-  CompressionOptions opt;
-  std::unique_ptr<Simulation> sim;
-  std::shared_ptr<LoadingBoundary> platens;
-  std::unique_ptr<UniaxialTest> test;
-  /// The confining membrane of a triaxial run; null for a uniaxial one.
-  std::shared_ptr<Membrane> membrane;
-  /// Under MPI: the decomposition and this rank's subdomain; null for a single process.
-  std::unique_ptr<detail::DistributedRun> dist;
-  double setup_time = 0;
-  /// The frame at the history row of the highest stress so far (the peak once the run ends),
-  /// written among the frames at the end; its stress. Under MPI the arrays are rank 0's.
-  std::optional<Frame> peak_frame;
-  double peak_row_stress = -std::numeric_limits<double>::infinity();
-  /// Which steps get a frame (--output-every; adaptive by default); the same on every rank.
-  FrameSchedule frames;
-  bool root() const { return !dist || dist->root(); }
-};
+using detail::Run;
+using detail::build;
+using detail::restore_state;
+using detail::to_state;
 
-// What a triaxial run needs: the membrane and the servo run with rigid platens, explicit
-// dynamics and one process.
-void check_triaxial(const Run& r) {
-  const std::string what = "--confining-pressure " + option_number(r.opt.confining_pressure);
-  if (r.model.sample->platen_mode != "rigid")
-    throw InputError(what + " needs rigid platens: re-run cement with --platens rigid");
-  if (r.opt.integrator != Integrator::verlet)
-    throw InputError(what + " needs --integrator verlet (the isotropic stage's servo is dynamic)");
-  if (r.dist) throw InputError(what + " runs on one process only: run pdsolve without mpirun");
-  // The membrane lies on the cylinder about the loading axis; a disc's rim is not one.
-  if (r.model.sample->test == "brazilian")
-    throw InputError(what + " confines a cylinder loaded along its axis; this sample is a Brazilian disc "
-                     "(/sample@test): re-run cement without --test brazilian");
-}
-
-void build(Run& r) {
-  const WallTimer timer;
-  if (!r.model.sample)
-    throw InputError("the file holds no /sample: run cement first (cement --scheme none wraps any body)");
-  const SampleInfo& s = *r.model.sample;
-  if (s.platen_mode != "rigid" && s.platen_mode != "body")
-    throw InputError("the sample's platen mode is '" + s.platen_mode + "': expected rigid or body");
-  if (s.platen_mode == "body" && !r.opt.use_contact)
-    throw InputError("the sample has PD platen bodies, which load it through the contact: drop "
-                     "--no-contact, or re-run cement with --platens rigid");
-  // docs/mpi.md: every option runs distributed.
-  if (detail::mpi_active())
-    r.dist = detail::DistributedRun::create(r.model, r.opt.solver, r.opt.use_contact ? &r.opt.contact : nullptr);
-  BondFilter filter;
-  if (r.opt.bond_filter) {
-    double horizon = r.opt.solver.horizon;
-    for (const auto& m : r.model.materials) horizon = std::max(horizon, m.horizon);
-    filter = solid_bond_filter(r.model, horizon);
-  }
-  if (r.dist)
-    r.sim = std::make_unique<Simulation>(r.dist->local_model(), r.opt.solver, r.dist->local_filter(filter),
-                                         r.dist->subdomain());
-  else
-    r.sim = std::make_unique<Simulation>(r.model, r.opt.solver, filter);
-  std::shared_ptr<ContactForce> contact;
-  if (r.opt.use_contact) {
-    ContactOptions co = r.opt.contact;
-    co.platen_friction = r.opt.friction;
-    contact = std::make_shared<ContactForce>(*r.sim, co);
-  }
-  std::shared_ptr<LoadingBoundary> platens;
-  if (r.opt.confining_pressure != 0) check_triaxial(r);
-  if (s.platen_mode == "body") {
-    BodyPlatenOptions bo = body_platen_options(s);
-    bo.strain_rate = r.opt.strain_rate;
-    if (r.opt.ramp_time >= 0) bo.ramp_time = r.opt.ramp_time;
-    platens = std::make_shared<BodyPlatens>(*r.sim, bo, contact);
-  } else {
-    if (contact) r.sim->add_external_force(contact);
-    RigidPlatenOptions po = rigid_platen_options(s);
-    po.strain_rate = r.opt.strain_rate;
-    po.friction = r.opt.friction;
-    if (r.opt.ramp_time >= 0) po.ramp_time = r.opt.ramp_time;
-    po.isotropic.pressure = r.opt.confining_pressure;
-    po.isotropic.ramp_time = r.opt.confining_ramp_time;
-    auto rigid = std::make_shared<RigidPlatens>(*r.sim, po);
-    if (r.opt.confining_pressure != 0) {
-      MembraneOptions mo;
-      mo.axis = s.axis;
-      mo.pressure = r.opt.confining_pressure;
-      mo.ramp_time = rigid->confining_ramp_time();
-      mo.radius = 0.5 * s.diameter;
-      mo.centre = s.center;
-      r.membrane = std::make_shared<Membrane>(*r.sim, mo);
-      r.sim->add_external_force(r.membrane);
-    }
-    platens = rigid;
-  }
-  r.platens = platens;
-  UniaxialOptions uo;
-  uo.max_strain = r.opt.max_strain;
-  uo.max_steps = r.opt.max_steps;
-  uo.stop_after_peak = r.opt.stop_after_peak;
-  r.test = std::make_unique<UniaxialTest>(*r.sim, platens, uo);
-  // The middle-half strain of the experiment's LVDTs, on every history row (issue #18).
-  r.test->set_extensometer(std::make_shared<const Extensometer>(*r.sim, extensometer_options(r.model)));
-  const double dt = r.sim->time_step();
-  // Steps to reach the maximum strain: the half-cosine ramp lags a constant speed by t_r/2
-  // (adr: load steps).
-  double steps = (0.5 * platens->ramp_time() + r.opt.max_strain / r.opt.strain_rate) / dt;
-  if (r.opt.integrator == Integrator::adr) {
-    // Every load step a row (they are few).
-    steps = r.opt.max_strain / r.opt.relaxation.strain_increment;
-    if (r.opt.history_every == 0) r.opt.history_every = 1;
-  } else if (r.opt.max_steps > 0) {
-    steps = std::min(steps, static_cast<double>(r.opt.max_steps));
-  }
-  if (r.opt.history_every == 0)
-    r.opt.history_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(steps / 2000));
-  // Adaptive frames (output_every 0, kept 0 in the options) start at the history interval:
-  // each frame then falls on a /history row, whose strain and stress the report gives it.
-  r.frames = FrameSchedule(r.opt.output_every, r.opt.history_every);
-  uo.history_every = r.opt.history_every;
-  r.test->set_options(uo);
-  r.setup_time = timer.seconds();
-}
-
-// A row of /history; a triaxial run's has σ₃, q = σ₁ − σ₃, the lateral strain and the
-// volumetric strain ε_v = 1 − (1 − ε_a)(1 − ε_r)², the volume change of a cylinder shortened by
-// ε_a whose radius shrank by ε_r (compression > 0).
 void append_row(History& h, const Run& r, const Measurement& m) {
   std::vector<std::pair<std::string, double>> row = {
       {"step", static_cast<double>(m.step)},
@@ -219,115 +97,6 @@ Frame make_frame(const Simulation& sim, detail::DistributedRun* dist) {
     for (int k = 0; k < 3; ++k) fc[3 * i + k] = fe[3 * i + k] * V[i];
   f.contact_force = to_input(fc, 3);
   return f;
-}
-
-CheckpointState to_state(const Run& r, double loop_time) {
-  // Under MPI the serial run's snapshot, on rank 0.
-  const SolverSnapshot s = r.dist ? r.dist->global_snapshot(*r.sim) : r.sim->snapshot();
-  CheckpointState st;
-  st.f8["u"] = s.state.u;
-  st.f8["v"] = s.state.v;
-  st.f8["a"] = s.state.a;
-  st.f8["time"] = {s.state.time};
-  st.f8["time_step"] = {s.time_step};
-  st.f8["time_base"] = {s.time_base};
-  st.u8["step_base"] = {s.step_base};
-  if (!s.inertia.empty()) {
-    st.f8["inertia"] = s.inertia;
-    st.f8["added_mass"] = {s.added_mass};
-  }
-  for (std::size_t k = 0; k < s.force_history.size(); ++k)
-    st.f8["force_history_" + std::to_string(k)] = s.force_history[k];
-  const UniaxialState& u = r.test->state();
-  st.f8["peak"] = {u.peak_stress, u.peak_strain};
-  st.f8["loop_wall_time"] = {loop_time};
-  st.u8["step"] = {s.state.step};
-  st.u8["topology_hash"] = {s.topology_hash};
-  st.u8["peak_step"] = {u.peak_step};
-  st.u8["force_histories"] = {s.force_history.size()};
-  st.u1["intact"] = s.intact;
-  // The cached peak frame: a restarted run writes the same one.
-  st.f8["peak_row_stress"] = {r.peak_row_stress};
-  if (r.peak_frame) {
-    const Frame& f = *r.peak_frame;
-    st.f8["peak_frame_u"] = f.u;
-    st.f8["peak_frame_v"] = f.v;
-    st.f8["peak_frame_damage"] = f.damage;
-    st.f8["peak_frame_contact_force"] = f.contact_force;
-    st.f8["peak_frame_time"] = {f.t};
-    st.u8["peak_frame_step"] = {static_cast<std::uint64_t>(f.step)};
-  }
-  // The adaptive frame schedule: its interval and the clocks of the frames the checkpoint
-  // holds, so that a restart drops and writes the frames the uninterrupted run does.
-  if (r.frames.adaptive()) {
-    st.u8["frame_interval"] = {r.frames.interval()};
-    st.u8["frame_clocks"] = r.frames.clocks();
-  }
-  return st;
-}
-
-double restore_state(Run& r, const CheckpointState& st, const std::string& file) {
-  auto f8 = [&](const std::string& k) -> const std::vector<double>& {
-    auto it = st.f8.find(k);
-    if (it == st.f8.end()) throw InputError(file + ": checkpoint lacks /state/f8/" + k);
-    return it->second;
-  };
-  auto u8 = [&](const std::string& k) {
-    auto it = st.u8.find(k);
-    if (it == st.u8.end() || it->second.empty()) throw InputError(file + ": checkpoint lacks /state/u8/" + k);
-    return it->second[0];
-  };
-  SolverSnapshot s;
-  s.state.u = f8("u");
-  s.state.v = f8("v");
-  s.state.a = f8("a");
-  s.state.time = f8("time").at(0);
-  s.state.step = u8("step");
-  s.time_step = f8("time_step").at(0);
-  // Added later: a checkpoint without them kept its first Δt.
-  if (st.f8.count("time_base")) s.time_base = f8("time_base").at(0);
-  if (st.u8.count("step_base")) s.step_base = u8("step_base");
-  if (st.f8.count("inertia")) {
-    s.inertia = f8("inertia");
-    s.added_mass = f8("added_mass").at(0);
-  }
-  s.topology_hash = u8("topology_hash");
-  const std::uint64_t nf = u8("force_histories");
-  for (std::uint64_t k = 0; k < nf; ++k) s.force_history.push_back(f8("force_history_" + std::to_string(k)));
-  auto it = st.u1.find("intact");
-  if (it == st.u1.end()) throw InputError(file + ": checkpoint lacks /state/u1/intact");
-  s.intact = it->second;
-  if (r.dist)
-    r.sim->restore(r.dist->local_snapshot(s, *r.sim));
-  else
-    r.sim->restore(s);
-  UniaxialState u;
-  u.peak_stress = f8("peak").at(0);
-  u.peak_strain = f8("peak").at(1);
-  u.peak_step = u8("peak_step");
-  r.test->restore(u);
-  // Added later: a checkpoint without them has no peak frame cached.
-  if (st.f8.count("peak_row_stress")) r.peak_row_stress = f8("peak_row_stress").at(0);
-  if (st.u8.count("peak_frame_step")) {
-    Frame f;
-    f.u = f8("peak_frame_u");
-    f.v = f8("peak_frame_v");
-    f.damage = f8("peak_frame_damage");
-    f.contact_force = f8("peak_frame_contact_force");
-    f.t = f8("peak_frame_time").at(0);
-    f.step = static_cast<std::int64_t>(u8("peak_frame_step"));
-    r.peak_frame = std::move(f);
-  }
-  // A checkpoint of an adaptive schedule; one without it (before 2026-12-24) stored its
-  // resolved interval in the run options, and continues with it fixed.
-  if (st.u8.count("frame_interval")) {
-    const auto clocks = st.u8.find("frame_clocks");
-    r.frames.restore(u8("frame_interval"), clocks == st.u8.end() ? std::vector<std::uint64_t>{} : clocks->second,
-                     file);
-  } else if (r.frames.adaptive()) {
-    throw InputError(file + ": checkpoint of adaptive frames lacks /state/u8/frame_interval");
-  }
-  return f8("loop_wall_time").at(0);
 }
 
 // The frame the schedule wants after the step of `clock`, on every rank (make_frame gathers
