@@ -202,11 +202,14 @@ GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
         rate-study convergence quick-sweep smoke-paper smoke-brazilian clean
 .DELETE_ON_ERROR:
-# Keep what the chains make (packings, samples, calibrations) when make would delete them as
-# intermediate. Not `.SECONDARY:` with no prerequisites: that makes every target intermediate,
-# and make then skips a missing result whose report is newer than the results it has, so that
-# a larger REPLICATES or a new seed in TRIAXIAL_SAMPLES after a run silently kept the old report.
-.PRECIOUS: %.h5 %.stl %.mk %.csv
+# Keep what the chains make (packings, samples, calibrations). Known limitation: with no
+# prerequisites this makes every target intermediate, and make then skips a missing result
+# whose report is newer than the results it has: after a run, a larger REPLICATES or a new seed
+# in TRIAXIAL_SAMPLES needs the old report removed first (rm OUT/<target>/report/summary.csv;
+# docs/pipelines.md). `.PRECIOUS: %.h5` does not replace it (it matches only rules whose target
+# pattern is literally %.h5, so the samples were deleted), and GNU make 4.3 has no
+# .NOTINTERMEDIATE.
+.SECONDARY:
 .SECONDEXPANSION:
 
 smoke:
