@@ -121,11 +121,38 @@ void run(benchmark::State& state, const Variant& v) {
   state.counters["broken"] = static_cast<double>(sim.broken_bonds());
 }
 
+// A step plus its strain energy, as pdsolve does on every /history row (runs of < 4000 steps
+// have a row every step). range(1) = 1: the energy is summed inside the force pass
+// (Simulation::set_energy_schedule); 0: by the separate residual pass (the cost before).
+// Compare the time per step with BM_AffineLpsStep/1's for the energy's share.
+void run_with_energy(benchmark::State& state, const Variant& v) {
+  const int threads = static_cast<int>(state.range(0));
+  const bool fused = state.range(1) == 1;
+  const int previous = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  pd::Simulation& sim = simulation(v);
+  sim.set_energy_schedule(fused ? 1 : 0);
+  double energy = 0;
+  for (auto _ : state) {
+    sim.step();
+    energy += sim.elastic_energy();
+  }
+  benchmark::DoNotOptimize(energy);
+  sim.set_energy_schedule(0);
+  omp_set_num_threads(previous);
+  const double bonds = static_cast<double>(sim.bonds().size());
+  state.counters["bond_updates"] =
+      benchmark::Counter(bonds * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_LpsStep(benchmark::State& s) { run(s, {}); }
 void BM_LpsStepNoPartialVolumes(benchmark::State& s) { run(s, {.partial_volumes = false}); }
 void BM_LpsStepDouble(benchmark::State& s) { run(s, {.precision = pd::Precision::double_precision}); }
 void BM_LpsStepScalar(benchmark::State& s) { run(s, {.vectorize = false}); }
 void BM_AffineLpsStep(benchmark::State& s) { run(s, {.correction = pd::SurfaceCorrection::affine}); }
+void BM_AffineLpsStepWithEnergy(benchmark::State& s) {
+  run_with_energy(s, {.correction = pd::SurfaceCorrection::affine});
+}
 
 }  // namespace
 
@@ -134,3 +161,9 @@ BENCHMARK(BM_LpsStepNoPartialVolumes)->Arg(1)->Arg(2)->UseRealTime()->Unit(bench
 BENCHMARK(BM_LpsStepDouble)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LpsStepScalar)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AffineLpsStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AffineLpsStepWithEnergy)
+    ->ArgNames({"threads", "fused"})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);

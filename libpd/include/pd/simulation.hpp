@@ -142,8 +142,8 @@ struct SolverSnapshot {
 struct PhaseTimes {
   /// pass 1 of the bond loop: extensions, bond breaking (DESIGN §3.2), θ and coefficients
   double bond_pass1 = 0;
-  double bond_pass2 = 0;   ///< pass 2: the internal force density (DESIGN §3.1)
-  double energy = 0;       ///< strain-energy passes (elastic_energy, strain_energy_density)
+  double bond_pass2 = 0;   ///< pass 2: the internal force density (DESIGN §3.1), with the energy residual on the energy schedule
+  double energy = 0;       ///< separate strain-energy passes (elastic_energy off the energy schedule)
   double integration = 0;  ///< kicks, drift, records' displacements, prescribed motions
   std::vector<double> external;  ///< add_forces of each external force, in the order added
 };
@@ -258,6 +258,11 @@ class Simulation {
   double elastic_energy();
   /// #N strain energy density W at the current state [J/m³] (internal order).
   std::vector<double> strain_energy_density();
+  /// The steps whose strain energy will be asked for: a step k with k % every == 0 sums the
+  /// energy residual inside its force pass (the same bits as the separate residual pass), so
+  /// elastic_energy() after it costs no bond pass. Any other state still gets its energy, by
+  /// that separate pass. @param every steps between energy readings (0 = none; default)
+  void set_energy_schedule(std::uint64_t every) { energy_every_ = every; }
   /// #N damage φ (internal order).
   std::vector<double> damage() const;
   /// Broken bonds, each pair once.
@@ -336,6 +341,11 @@ class Simulation {
   mutable bool constants_gathered_ = false;
   TimeStepControl step_control_;  // Δt, ρ' and the mass cap
   bool forces_current_ = false;
+  // The force pass's energy residual (set_energy_schedule): wanted by the coming evaluate,
+  // and valid for the state the forces are current for.
+  std::uint64_t energy_every_ = 0;
+  bool residual_wanted_ = false, residual_current_ = false;
+  std::vector<double> residual_;  // #N
   PhaseTimes times_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <type_traits>
 #include <vector>
 
 #include "pd/lps.hpp"
@@ -168,17 +169,45 @@ inline ForceBatch<B> force_batch(const BondGeometry<B>& g, typename B::V xl) {
   return {g.y2_minus_xi2 * y_len * q, y_plus * q};
 }
 
+// One bond's term of the LPS energy residual Σ ω (e − θ|ξ|/3)² V' (lps_residual_row and the
+// force row's ResidualSums share it: the same operations, so the same bits).
 template <class B>
+inline typename B::V lps_residual_term(const BondGeometry<B>& g, typename B::V xl, typename B::V w,
+                                       typename B::V theta3) {
+  const typename B::V e = lps::extension(g.y2_minus_xi2, g.y_len, xl);
+  return lps::deviatoric_energy_term(w, e, theta3 * xl);
+}
+
+// ξᵀTξ with T in the AffineCoefficients::t layout.
+template <class V>
+inline V quadratic_form(const V t[6], const V xi[3]) {
+  return t[0] * xi[0] * xi[0] + t[1] * xi[1] * xi[1] + t[2] * xi[2] * xi[2] + t[3] * xi[1] * xi[2] +
+         t[4] * xi[0] * xi[2] + t[5] * xi[0] * xi[1];
+}
+
+// One bond's term of the affine model's residual Σ ω (e − ξᵀEξ/|ξ|)² V'.
+template <class B>
+inline typename B::V affine_residual_term(const BondGeometry<B>& g, typename B::V xl, typename B::V w,
+                                          const typename B::V E[6]) {
+  const typename B::V e = lps::extension(g.y2_minus_xi2, g.y_len, xl);
+  return lps::deviatoric_energy_term(w, e, quadratic_form(E, g.xi) / xl);
+}
+
+// With kResidual also point i's energy residual (ResidualSums) from θ_i = *state.
+template <class B, bool kResidual>
 void force_row(const PointRecord<typename B::Real>* rec, const LpsCoefficients<typename B::Real>* coef,
-               std::size_t i, const Bonds& bonds, double* f) {
-  using Rec = PointRecord<typename B::Real>;
-  using Coef = LpsCoefficients<typename B::Real>;
+               std::size_t i, const Bonds& bonds, double* f, const double* state, double* residual) {
+  using Real = typename B::Real;
+  using Rec = PointRecord<Real>;
+  using Coef = LpsCoefficients<Real>;
   using V = typename B::V;
   const Rec& ri = rec[i];
   const std::uint64_t begin = bonds.offset[i];
   const std::uint64_t end = begin + bonds.intact_count[i];
   const V ai = B::set1(coef[i].a), bi = B::set1(coef[i].b);
   V f0 = B::zero(), f1 = B::zero(), f2 = B::zero();
+  V theta3 = B::zero(), res = B::zero();
+  if constexpr (kResidual) theta3 = B::set1(static_cast<Real>(*state / 3.0));
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
     const auto idx = neighbour_index<B, Rec>(bonds, k, live);
@@ -195,24 +224,21 @@ void force_row(const PointRecord<typename B::Real>* rec, const LpsCoefficients<t
     f0 = f0 + c * g.y[0];
     f1 = f1 + c * g.y[1];
     f2 = f2 + c * g.y[2];
+    if constexpr (kResidual) res = res + B::select(live, lps_residual_term<B>(g, xl, w, theta3));
   }
   f[0] = static_cast<double>(B::sum(f0));
   f[1] = static_cast<double>(B::sum(f1));
   f[2] = static_cast<double>(B::sum(f2));
+  if constexpr (kResidual) *residual = static_cast<double>(B::sum(res));
 }
 
-// ξᵀTξ with T in the AffineCoefficients::t layout.
-template <class V>
-inline V quadratic_form(const V t[6], const V xi[3]) {
-  return t[0] * xi[0] * xi[0] + t[1] * xi[1] * xi[1] + t[2] * xi[2] * xi[2] + t[3] * xi[1] * xi[2] +
-         t[4] * xi[0] * xi[2] + t[5] * xi[0] * xi[1];
-}
-
-template <class B>
+// With kResidual also point i's energy residual (ResidualSums) from its strain E = state[0..6).
+template <class B, bool kResidual>
 void force_row(const PointRecord<typename B::Real>* rec, const AffineCoefficients<typename B::Real>* coef,
-               std::size_t i, const Bonds& bonds, double* f) {
-  using Rec = PointRecord<typename B::Real>;
-  using Coef = AffineCoefficients<typename B::Real>;
+               std::size_t i, const Bonds& bonds, double* f, const double* state, double* residual) {
+  using Real = typename B::Real;
+  using Rec = PointRecord<Real>;
+  using Coef = AffineCoefficients<Real>;
   using V = typename B::V;
   const Rec& ri = rec[i];
   const std::uint64_t begin = bonds.offset[i];
@@ -221,6 +247,8 @@ void force_row(const PointRecord<typename B::Real>* rec, const AffineCoefficient
   for (int q = 0; q < 6; ++q) ti[q] = B::set1(coef[i].t[q]);
   const V bi = B::set1(coef[i].b);
   V f0 = B::zero(), f1 = B::zero(), f2 = B::zero();
+  V E[6], res = B::zero();
+  for (int q = 0; q < 6; ++q) E[q] = kResidual ? B::set1(static_cast<Real>(state[q])) : B::zero();
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
     const auto idx = neighbour_index<B, Rec>(bonds, k, live);
@@ -238,10 +266,12 @@ void force_row(const PointRecord<typename B::Real>* rec, const AffineCoefficient
     f0 = f0 + c * g.y[0];
     f1 = f1 + c * g.y[1];
     f2 = f2 + c * g.y[2];
+    if constexpr (kResidual) res = res + B::select(live, affine_residual_term<B>(g, xl, w, E));
   }
   f[0] = static_cast<double>(B::sum(f0));
   f[1] = static_cast<double>(B::sum(f1));
   f[2] = static_cast<double>(B::sum(f2));
+  if constexpr (kResidual) *residual = static_cast<double>(B::sum(res));
 }
 
 template <class B>
@@ -260,8 +290,7 @@ double lps_residual_row(const PointRecord<typename B::Real>* rec, std::size_t i,
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
     const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], idx, live);
-    const V e = lps::extension(g.y2_minus_xi2, g.y_len, xl);
-    sum = sum + B::select(live, lps::deviatoric_energy_term(w, e, theta3 * xl));
+    sum = sum + B::select(live, lps_residual_term<B>(g, xl, w, theta3));
   }
   return static_cast<double>(B::sum(sum));
 }
@@ -283,8 +312,7 @@ double affine_residual_row(const PointRecord<typename B::Real>* rec, std::size_t
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
     const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], idx, live);
-    const V e = lps::extension(g.y2_minus_xi2, g.y_len, xl);
-    sum = sum + B::select(live, lps::deviatoric_energy_term(w, e, quadratic_form(E, g.xi) / xl));
+    sum = sum + B::select(live, affine_residual_term<B>(g, xl, w, E));
   }
   return static_cast<double>(B::sum(sum));
 }
@@ -373,9 +401,20 @@ std::uint64_t moment_pass(const PointRecord<Real>* rec, Bonds& bonds, const Brea
 
 template <class Real, class Coef>
 void force_pass_impl(const PointRecord<Real>* rec, const Coef* coef, const Bonds& bonds, std::span<double> f,
-                     bool vectorize) {
+                     bool vectorize, const ResidualSums& residual) {
+  // θ (LPS, one value a point) or E (affine, six).
+  constexpr std::size_t kState = std::is_same_v<Coef, LpsCoefficients<Real>> ? 1 : 6;
   auto run = [&]<class B>() {
-    run_pass(bonds, [&](std::size_t i) { force_row<B>(rec, coef, i, bonds, f.data() + 3 * i); });
+    if (residual.out.empty()) {
+      run_pass(bonds, [&](std::size_t i) {
+        force_row<B, false>(rec, coef, i, bonds, f.data() + 3 * i, nullptr, nullptr);
+      });
+    } else {
+      run_pass(bonds, [&](std::size_t i) {
+        force_row<B, true>(rec, coef, i, bonds, f.data() + 3 * i, residual.state.data() + kState * i,
+                           residual.out.data() + i);
+      });
+    }
   };
   if (vectorize)
     run.template operator()<typename VectorBackend<Real>::type>();
@@ -385,13 +424,13 @@ void force_pass_impl(const PointRecord<Real>* rec, const Coef* coef, const Bonds
 
 template <class Real>
 void force_pass(const PointRecord<Real>* rec, const LpsCoefficients<Real>* coef, const Bonds& bonds,
-                std::span<double> f, bool vectorize) {
-  force_pass_impl(rec, coef, bonds, f, vectorize);
+                std::span<double> f, bool vectorize, const ResidualSums& residual) {
+  force_pass_impl(rec, coef, bonds, f, vectorize, residual);
 }
 template <class Real>
 void force_pass(const PointRecord<Real>* rec, const AffineCoefficients<Real>* coef, const Bonds& bonds,
-                std::span<double> f, bool vectorize) {
-  force_pass_impl(rec, coef, bonds, f, vectorize);
+                std::span<double> f, bool vectorize, const ResidualSums& residual) {
+  force_pass_impl(rec, coef, bonds, f, vectorize, residual);
 }
 
 template <class Real>
@@ -424,9 +463,9 @@ void affine_residual_pass(const PointRecord<Real>* rec, const Bonds& bonds, std:
   template std::uint64_t moment_pass<Real>(const PointRecord<Real>*, Bonds&, const BreakRule&,       \
                                            const RowFinish&, bool);                                \
   template void force_pass<Real>(const PointRecord<Real>*, const LpsCoefficients<Real>*, const Bonds&, \
-                                 std::span<double>, bool);                                         \
+                                 std::span<double>, bool, const ResidualSums&);                    \
   template void force_pass<Real>(const PointRecord<Real>*, const AffineCoefficients<Real>*,          \
-                                 const Bonds&, std::span<double>, bool);                           \
+                                 const Bonds&, std::span<double>, bool, const ResidualSums&);      \
   template void lps_residual_pass<Real>(const PointRecord<Real>*, const Bonds&,                      \
                                         std::span<const double>, std::span<double>, bool);         \
   template void affine_residual_pass<Real>(const PointRecord<Real>*, const Bonds&,                   \

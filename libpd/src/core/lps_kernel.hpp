@@ -68,14 +68,23 @@ template <class Real>
 std::uint64_t moment_pass(const PointRecord<Real>* rec, Bonds& bonds, const BreakRule& rule,
                           const RowFinish& finish, bool vectorize);
 
+/// The optional second output of force_pass: each point's energy residual, what
+/// lps_residual_pass (LPS) or affine_residual_pass (affine) would give, summed over the same
+/// bonds in the same order with the same operations, hence equal to it bit for bit. A step
+/// whose strain energy is recorded then needs no bond pass of its own (issue #22).
+struct ResidualSums {
+  std::span<const double> state;  ///< θ (#N, LPS) or the reference strain E (#N×6, affine)
+  std::span<double> out;          ///< #N output; empty: no residual wanted
+};
+
 /// Pass 2: internal force density f_i = Σ_j weight (t_i + t_j) M over intact bonds, #N×3
-/// [N/m³].
+/// [N/m³]; with a non-empty `residual.out` also the energy residuals (ResidualSums).
 template <class Real>
 void force_pass(const PointRecord<Real>* rec, const LpsCoefficients<Real>* coef, const Bonds& bonds,
-                std::span<double> f, bool vectorize);
+                std::span<double> f, bool vectorize, const ResidualSums& residual = {});
 template <class Real>
 void force_pass(const PointRecord<Real>* rec, const AffineCoefficients<Real>* coef, const Bonds& bonds,
-                std::span<double> f, bool vectorize);
+                std::span<double> f, bool vectorize, const ResidualSums& residual = {});
 
 /// LPS: Σ ω (e^d)² V', e^d = e − θ|ξ|/3, over intact bonds for every point (#N), θ given.
 template <class Real>

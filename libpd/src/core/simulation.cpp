@@ -156,8 +156,15 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
     // carry its choice between the fit and plain LPS (uses_affine_fit) as well.
     if (subdomain_) subdomain_->update_ghosts(coef.data(), sizeof(coef[0]), sizeof(coef[0]));
     PhaseTimer timer(times_.bond_pass2);
-    detail::force_pass(rec.data(), coef.data(), bonds_, f_internal_, vec);
+    detail::ResidualSums residual;
+    if (residual_wanted_) {
+      residual_.resize(P.size());
+      const bool affine = requires { coef[0].t[0]; };
+      residual = {affine ? std::span<const double>(strain_) : std::span<const double>(theta_), residual_};
+    }
+    detail::force_pass(rec.data(), coef.data(), bonds_, f_internal_, vec, residual);
   });
+  residual_current_ = residual_wanted_;
   // The contact reads this step's breaks, the ghosts' too.
   if (!ghost_rows_.empty()) ghost_rows_.sync(bonds_, *subdomain_);
 
@@ -218,15 +225,20 @@ std::vector<double> Simulation::strain_energy_density() {
   if (!forces_current_) compute_forces();
   const std::size_t N = points_.size();
   const SolverPoints& P = points_;
-  PhaseTimer timer(times_.energy);
-  std::vector<double> res(N, 0.0);
   const bool affine = options_.surface_correction == SurfaceCorrection::affine;
-  records_->visit(options_, [&](auto& rec, auto& coef) {
-    if constexpr (requires { coef[0].t[0]; })
-      detail::affine_residual_pass(rec.data(), bonds_, strain_, res, options_.vectorize);
-    else
-      detail::lps_residual_pass(rec.data(), bonds_, theta_, res, options_.vectorize);
-  });
+  std::vector<double> computed;
+  if (!residual_current_) {
+    // Only the separate pass is timed: a step on the energy schedule adds nothing here.
+    PhaseTimer timer(times_.energy);
+    computed.assign(N, 0.0);
+    records_->visit(options_, [&](auto& rec, auto& coef) {
+      if constexpr (requires { coef[0].t[0]; })
+        detail::affine_residual_pass(rec.data(), bonds_, strain_, computed, options_.vectorize);
+      else
+        detail::lps_residual_pass(rec.data(), bonds_, theta_, computed, options_.vectorize);
+    });
+  }
+  const std::vector<double>& res = residual_current_ ? residual_ : computed;
   std::vector<double> W(N);
 #pragma omp parallel for schedule(static) if (N >= detail::kParallelMinPoints)
   for (std::size_t i = 0; i < N; ++i) {

@@ -56,7 +56,9 @@ void Simulation::step() {
   state_.time = step_control_.time_base() + static_cast<double>(state_.step - step_control_.step_base()) * dt;
   if (!motions_.empty()) impose_motion(t0, state_.time, dt);
   timer.reset();
+  residual_wanted_ = energy_every_ > 0 && state_.step % energy_every_ == 0;
   evaluate(state_.time, dt, true, false);
+  residual_wanted_ = false;
   timer.emplace(times_.integration);
   const std::vector<double>& inertia = step_control_.inertia();
   if (subdomain_) {

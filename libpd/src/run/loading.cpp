@@ -35,6 +35,8 @@ void UniaxialTest::set_options(const UniaxialOptions& options) {
   if (options.history_every == 0)
     throw geom::InputError("uniaxial test: history_every must be at least 1");
   options_ = options;
+  // The observer's rows read the strain energy: their steps sum it inside the force pass.
+  sim_.set_energy_schedule(options.history_every);
 }
 
 Measurement UniaxialTest::measure(bool with_elastic_energy) const {

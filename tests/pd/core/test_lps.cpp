@@ -105,6 +105,37 @@ TEST_P(LpsForce, VectorAndScalarLoopsAgree) {
   for (std::size_t k = 0; k < f[0].size(); ++k) EXPECT_NEAR(f[0][k], f[1][k], 1e-5 * f_max);
 }
 
+// A step on the energy schedule sums the energy residual inside its force pass
+// (Simulation::set_energy_schedule); it must be the separate residual pass's, bit for bit, in
+// both precisions and both loops, or /history's elastic energy would depend on history_every.
+TEST_P(LpsForce, EnergyFromTheForcePassIsTheSeparatePasssBitForBit) {
+  for (pd::Precision precision : {pd::Precision::single_precision, pd::Precision::double_precision})
+    for (bool vec : {false, true}) {
+      opt_.precision = precision;
+      opt_.vectorize = vec;
+      double energy[2][3];
+      std::vector<double> W[2];
+      for (int fused = 0; fused < 2; ++fused) {
+        pd::Simulation sim(model_, opt_);
+        if (fused) sim.set_energy_schedule(2);
+        sim.set_velocity(u_);  // 1e-6 m/s: a few steps move every point
+        for (int k = 0; k < 6; ++k) {
+          sim.step();
+          if (k % 2 == 1) energy[fused][k / 2] = sim.elastic_energy();
+        }
+        W[fused] = sim.strain_energy_density();
+        // The fused sim never ran the separate pass (whose time is the energy phase).
+        if (fused) EXPECT_EQ(sim.phase_times().energy, 0.0);
+        else EXPECT_GT(sim.phase_times().energy, 0.0);
+      }
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_GT(energy[0][r], 0.0);
+        EXPECT_EQ(energy[0][r], energy[1][r]) << "reading " << r << " vectorize " << vec;
+      }
+      EXPECT_EQ(W[0], W[1]);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, LpsForce,
                          ::testing::Values(Model{pd::SurfaceCorrection::none, pd::Influence::unit},
                                            Model{pd::SurfaceCorrection::none, pd::Influence::inverse_length},
