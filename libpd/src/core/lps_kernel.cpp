@@ -48,15 +48,19 @@ struct BondGeometry {
   typename B::V y2_minus_xi2;
 };
 
+// @param j  the batch's neighbour indices (B::lanes of them, live lanes only read)
 template <class B, class Rec>
-inline BondGeometry<B> bond_geometry(const Rec* rec, const Rec& ri, typename B::I idx, typename B::M live) {
+inline BondGeometry<B> bond_geometry(const Rec* rec, const Rec& ri, const std::uint32_t* j, typename B::M live) {
   using V = typename B::V;
+  static_assert(sizeof(Rec) == 8 * sizeof(typename B::Real), "gather_fields reads 8-Real records");
   BondGeometry<B> g;
+  V xu[6];  // x[0..3), u[0..3) of each lane's neighbour
+  B::gather_fields(&rec[0].x[0], j, live, xu);
   V dot = B::zero();
   V y2 = B::zero();
   for (int c = 0; c < 3; ++c) {
-    g.xi[c] = B::gather(&rec[0].x[c], idx, live) - B::set1(ri.x[c]);
-    const V eta = B::gather(&rec[0].u[c], idx, live) - B::set1(ri.u[c]);
+    g.xi[c] = xu[c] - B::set1(ri.x[c]);
+    const V eta = xu[3 + c] - B::set1(ri.u[c]);
     g.y[c] = g.xi[c] + eta;
     dot = dot + eta * (g.xi[c] + g.y[c]);
     y2 = y2 + g.y[c] * g.y[c];
@@ -103,17 +107,15 @@ inline typename B::M screen_breaks(const Bonds& bonds, const BreakRule& rule, st
 template <class B>
 double dilatation_row(const PointRecord<typename B::Real>* rec, std::size_t i, const Bonds& bonds,
                       const BreakRule& rule, std::vector<std::uint32_t>& broken) {
-  using Rec = PointRecord<typename B::Real>;
   using V = typename B::V;
   const std::uint64_t begin = bonds.offset[i];
   const std::uint64_t end = begin + bonds.intact_count[i];
   V sum = B::zero();
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
-    const auto idx = neighbour_index<B, Rec>(bonds, k, live);
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
-    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], idx, live);
+    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], bonds.neighbor.data() + k, live);
     const V e = lps::extension(g.y2_minus_xi2, g.y_len, xl);
     const auto ok = screen_breaks<B>(bonds, rule, begin, k, e, xl, live, broken);
     sum = sum + B::select(ok, lps::dilatation_term(w, xl, e));
@@ -124,17 +126,15 @@ double dilatation_row(const PointRecord<typename B::Real>* rec, std::size_t i, c
 template <class B>
 void moment_row(const PointRecord<typename B::Real>* rec, std::size_t i, const Bonds& bonds,
                 const BreakRule& rule, std::vector<std::uint32_t>& broken, double* moment) {
-  using Rec = PointRecord<typename B::Real>;
   using V = typename B::V;
   const std::uint64_t begin = bonds.offset[i];
   const std::uint64_t end = begin + bonds.intact_count[i];
   V s[6] = {B::zero(), B::zero(), B::zero(), B::zero(), B::zero(), B::zero()};
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
-    const auto idx = neighbour_index<B, Rec>(bonds, k, live);
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
-    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], idx, live);
+    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], bonds.neighbor.data() + k, live);
     const V e = lps::extension(g.y2_minus_xi2, g.y_len, xl);
     const auto ok = screen_breaks<B>(bonds, rule, begin, k, e, xl, live, broken);
     // ω V' e ξξᵀ/|ξ|: the bond's share of Σ ω V' |ξ| e n⊗n (surface_correction.hpp).
@@ -210,10 +210,9 @@ void force_row(const PointRecord<typename B::Real>* rec, const LpsCoefficients<t
   if constexpr (kResidual) theta3 = B::set1(static_cast<Real>(*state / 3.0));
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
-    const auto idx = neighbour_index<B, Rec>(bonds, k, live);
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
-    const BondGeometry<B> g = bond_geometry<B>(rec, ri, idx, live);
+    const BondGeometry<B> g = bond_geometry<B>(rec, ri, bonds.neighbor.data() + k, live);
     const ForceBatch<B> fb = force_batch<B>(g, xl);
     const auto cdx = neighbour_index<B, Coef>(bonds, k, live);
     const V aj = B::gather(&coef[0].a, cdx, live);
@@ -238,7 +237,6 @@ void force_row(const PointRecord<typename B::Real>* rec, const AffineCoefficient
                std::size_t i, const Bonds& bonds, double* f, const double* state, double* residual) {
   using Real = typename B::Real;
   using Rec = PointRecord<Real>;
-  using Coef = AffineCoefficients<Real>;
   using V = typename B::V;
   const Rec& ri = rec[i];
   const std::uint64_t begin = bonds.offset[i];
@@ -251,15 +249,15 @@ void force_row(const PointRecord<typename B::Real>* rec, const AffineCoefficient
   for (int q = 0; q < 6; ++q) E[q] = kResidual ? B::set1(static_cast<Real>(state[q])) : B::zero();
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
-    const auto idx = neighbour_index<B, Rec>(bonds, k, live);
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
-    const BondGeometry<B> g = bond_geometry<B>(rec, ri, idx, live);
+    const BondGeometry<B> g = bond_geometry<B>(rec, ri, bonds.neighbor.data() + k, live);
     const ForceBatch<B> fb = force_batch<B>(g, xl);
-    const auto cdx = neighbour_index<B, Coef>(bonds, k, live);
+    V cj[7];  // T (6) and b of each lane's neighbour
+    B::gather_fields(&coef[0].t[0], bonds.neighbor.data() + k, live, cj);
     V tsum[6];
-    for (int q = 0; q < 6; ++q) tsum[q] = ti[q] + B::gather(&coef[0].t[q], cdx, live);
-    const V bj = B::gather(&coef[0].b, cdx, live);
+    for (int q = 0; q < 6; ++q) tsum[q] = ti[q] + cj[q];
+    const V bj = cj[6];
     // t_i + t_j = ξᵀ(T_i + T_j)ξ/|ξ| + (b_i + b_j) e (surface_correction.hpp).
     const V t = quadratic_form(tsum, g.xi) / xl + (bi + bj) * fb.e;
     const V c = B::select(live, w * t * fb.inv_y);
@@ -278,7 +276,6 @@ template <class B>
 double lps_residual_row(const PointRecord<typename B::Real>* rec, std::size_t i, const Bonds& bonds,
                         double theta) {
   using Real = typename B::Real;
-  using Rec = PointRecord<Real>;
   using V = typename B::V;
   const std::uint64_t begin = bonds.offset[i];
   const std::uint64_t end = begin + bonds.intact_count[i];
@@ -286,10 +283,9 @@ double lps_residual_row(const PointRecord<typename B::Real>* rec, std::size_t i,
   V sum = B::zero();
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
-    const auto idx = neighbour_index<B, Rec>(bonds, k, live);
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
-    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], idx, live);
+    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], bonds.neighbor.data() + k, live);
     sum = sum + B::select(live, lps_residual_term<B>(g, xl, w, theta3));
   }
   return static_cast<double>(B::sum(sum));
@@ -299,7 +295,6 @@ template <class B>
 double affine_residual_row(const PointRecord<typename B::Real>* rec, std::size_t i, const Bonds& bonds,
                            const double* strain) {
   using Real = typename B::Real;
-  using Rec = PointRecord<Real>;
   using V = typename B::V;
   const std::uint64_t begin = bonds.offset[i];
   const std::uint64_t end = begin + bonds.intact_count[i];
@@ -308,10 +303,9 @@ double affine_residual_row(const PointRecord<typename B::Real>* rec, std::size_t
   V sum = B::zero();
   for (std::uint64_t k = begin; k < end; k += B::lanes) {
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
-    const auto idx = neighbour_index<B, Rec>(bonds, k, live);
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
-    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], idx, live);
+    const BondGeometry<B> g = bond_geometry<B>(rec, rec[i], bonds.neighbor.data() + k, live);
     sum = sum + B::select(live, affine_residual_term<B>(g, xl, w, E));
   }
   return static_cast<double>(B::sum(sum));

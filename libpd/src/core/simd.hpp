@@ -6,6 +6,7 @@
 /// sequence serves every bond, including row tails, which makes bond (i, j) and bond (j, i)
 /// bitwise mirror images.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -35,6 +36,12 @@ struct Scalar {
   static I record_index(const std::uint32_t* j, M) { return *j * S; }
   static V load(const float* p, M) { return static_cast<T>(*p); }
   static V gather(const T* base, I idx, M) { return base[idx]; }
+  /// The first F fields of the 8-Real records base[8 j .. 8 j + 8) of each live lane:
+  /// out[f] lane l = base[8 j_l + f] (PointRecord, AffineCoefficients).
+  template <int F>
+  static void gather_fields(const T* base, const std::uint32_t* j, M m, V (&out)[F]) {
+    for (int f = 0; f < F; ++f) out[f] = m ? base[8 * std::size_t{*j} + f] : T(0);
+  }
   static V set1(T v) { return v; }
   static V zero() { return T(0); }
   static V sqrt(V a) { return std::sqrt(a); }
@@ -70,6 +77,43 @@ struct Avx512Float {
   static V gather(const float* base, I idx, M m) {
     return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, idx, base, 4);
   }
+  /// gather_fields of Scalar for 16 lanes, by 16 aligned 32-byte loads and an 8 × 8
+  /// transpose in each 256-bit half instead of F gathers: a gather fetches one float per
+  /// lane, and on this loop's records (8 floats, one cache line holds two) the loads and
+  /// shuffles take a fraction of the F × 16 element fetches. Masked lanes read record 0 and
+  /// are zeroed, so every value is the one the gathers give.
+  template <int F>
+  static void gather_fields(const float* base, const std::uint32_t* j, M m, V (&out)[F]) {
+    static_assert(F >= 1 && F <= 8);
+    alignas(64) std::uint32_t jl[16];
+    _mm512_store_epi32(jl, _mm512_maskz_loadu_epi32(m, j));
+    // z[k]: record of lane k in the low half, of lane k + 8 in the high half.
+    __m512 z[8];
+    for (int k = 0; k < 8; ++k)
+      z[k] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + 8 * std::size_t{jl[k]})),
+                                _mm256_loadu_ps(base + 8 * std::size_t{jl[k + 8]}), 1);
+    // The 8 × 8 transpose of AVX (unpack, shuffle, 128-bit lane exchange), in both halves.
+    __m512 t[8], u[8];
+    for (int k = 0; k < 4; ++k) {
+      t[2 * k] = _mm512_unpacklo_ps(z[2 * k], z[2 * k + 1]);
+      t[2 * k + 1] = _mm512_unpackhi_ps(z[2 * k], z[2 * k + 1]);
+    }
+    for (int h = 0; h < 2; ++h) {
+      u[4 * h + 0] = _mm512_shuffle_ps(t[4 * h], t[4 * h + 2], 0x44);
+      u[4 * h + 1] = _mm512_shuffle_ps(t[4 * h], t[4 * h + 2], 0xEE);
+      u[4 * h + 2] = _mm512_shuffle_ps(t[4 * h + 1], t[4 * h + 3], 0x44);
+      u[4 * h + 3] = _mm512_shuffle_ps(t[4 * h + 1], t[4 * h + 3], 0xEE);
+    }
+    // Field f < 4: 128-bit lanes (a.0, b.0, a.2, b.2) of a = u[f], b = u[f + 4]; f ≥ 4: lanes
+    // (a.1, b.1, a.3, b.3) of a = u[f − 4], b = u[f].
+    const __m512i lo = _mm512_setr_epi32(0, 1, 2, 3, 16, 17, 18, 19, 8, 9, 10, 11, 24, 25, 26, 27);
+    const __m512i hi = _mm512_setr_epi32(4, 5, 6, 7, 20, 21, 22, 23, 12, 13, 14, 15, 28, 29, 30, 31);
+    for (int f = 0; f < F; ++f) {
+      const __m512 v = f < 4 ? _mm512_permutex2var_ps(u[f], lo, u[f + 4])
+                             : _mm512_permutex2var_ps(u[f - 4], hi, u[f]);
+      out[f] = _mm512_maskz_mov_ps(m, v);
+    }
+  }
   static V set1(float v) { return _mm512_set1_ps(v); }
   static V zero() { return _mm512_setzero_ps(); }
   static V sqrt(V a) { return _mm512_sqrt_ps(a); }
@@ -102,6 +146,12 @@ struct Avx512Double {
   static V load(const float* p, M m) { return _mm512_cvtps_pd(_mm256_maskz_loadu_ps(m, p)); }
   static V gather(const double* base, I idx, M m) {
     return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, idx, base, 8);
+  }
+  /// gather_fields of Scalar for 8 lanes (F gathers).
+  template <int F>
+  static void gather_fields(const double* base, const std::uint32_t* j, M m, V (&out)[F]) {
+    const I idx = record_index<8>(j, m);
+    for (int f = 0; f < F; ++f) out[f] = gather(base + f, idx, m);
   }
   static V set1(double v) { return _mm512_set1_pd(v); }
   static V zero() { return _mm512_setzero_pd(); }
