@@ -263,7 +263,9 @@ class Simulation {
   /// elastic_energy() after it costs no bond pass. Any other state still gets its energy, by
   /// that separate pass. @param every steps between energy readings (0 = none; default)
   void set_energy_schedule(std::uint64_t every) { energy_every_ = every; }
-  /// #N damage φ (internal order).
+  /// #N damage φ (internal order). Kept from the last call while no bond of this process's
+  /// rows has broken since: a run asks at every new peak row (the peak frame), and before
+  /// the first break that would be a pass over all bonds per row for zeros.
   std::vector<double> damage() const;
   /// Broken bonds, each pair once.
   std::size_t broken_bonds() const;
@@ -346,6 +348,9 @@ class Simulation {
   std::uint64_t energy_every_ = 0;
   bool residual_wanted_ = false, residual_current_ = false;
   std::vector<double> residual_;  // #N
+  // damage(): φ and the intact directed bonds it was computed for (a break lowers the count).
+  mutable std::vector<double> damage_;
+  mutable std::uint64_t damage_intact_ = ~std::uint64_t{0};
   PhaseTimes times_;
 };
 

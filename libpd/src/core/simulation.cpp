@@ -258,7 +258,15 @@ double Simulation::elastic_energy() {
 }
 
 std::vector<double> Simulation::damage() const {
-  return point_damage(bonds_, options_.influence, horizon_);
+  // Bonds only break (restore() resets the key), so an unchanged intact count is an
+  // unchanged intact set.
+  std::uint64_t intact = 0;
+  for (std::size_t i = 0; i < bonds_.points(); ++i) intact += bonds_.intact_count[i];
+  if (intact != damage_intact_) {
+    damage_ = point_damage(bonds_, options_.influence, horizon_);
+    damage_intact_ = intact;
+  }
+  return damage_;
 }
 
 std::size_t Simulation::broken_bonds() const {
@@ -384,6 +392,7 @@ void Simulation::restore(const SolverSnapshot& s) {
     const std::span<double> h = forces_[f]->history();
     std::copy(s.force_history[f].begin(), s.force_history[f].end(), h.begin());
   }
+  damage_intact_ = ~std::uint64_t{0};
   // θ, the records and the external forces' readings follow from the state; the
   // acceleration is the checkpoint's own, bit for bit.
   evaluate(state_.time, 0.0, false, true);
