@@ -111,7 +111,8 @@ double TouchAwareContact::contact_sum(const ContactPoints& p, const ContactFamil
       const double* ky = s.ky.data();
       const double* kz = s.kz.data();
       const double* kv = s.kv.data();
-#pragma omp simd reduction(+ : Q, in_reach)
+      // A plain loop, summed in q order: an `omp simd reduction` here did not vectorise (the
+      // sqrt may set errno) and kept Q in memory, a store-to-load round trip per term.
       for (std::size_t q = 0; q < nk; ++q) {
         const double dx = kx[q] - jx, dy = ky[q] - jy, dz = kz[q] - jz;
         const double d2 = dx * dx + dy * dy + dz * dz;
