@@ -266,7 +266,7 @@ class Simulation {
   /// #N damage φ (internal order). Kept from the last call while no bond of this process's
   /// rows has broken since: a run asks at every new peak row (the peak frame), and before
   /// the first break that would be a pass over all bonds per row for zeros.
-  std::vector<double> damage() const;
+  const std::vector<double>& damage() const;
   /// Broken bonds, each pair once.
   std::size_t broken_bonds() const;
 

@@ -257,7 +257,7 @@ double Simulation::elastic_energy() {
   return detail::global_ordered_sum(subdomain_.get(), in, [](const auto& x, std::size_t i) { return x[0][i] * x[1][i]; });
 }
 
-std::vector<double> Simulation::damage() const {
+const std::vector<double>& Simulation::damage() const {
   // Bonds only break (restore() resets the key), so an unchanged intact count is an
   // unchanged intact set.
   std::uint64_t intact = 0;

@@ -75,28 +75,59 @@ void append_row(History& h, const Run& r, const Measurement& m) {
   h.append(row);
 }
 
-// The frame at the current state; under MPI gathered on rank 0 (the other ranks get the
-// step and time only).
-Frame make_frame(const Simulation& sim, detail::DistributedRun* dist) {
+// The frame of a state given in the simulation's order; under MPI gathered on rank 0 (the
+// other ranks get the step and time only).
+Frame frame_of(const Simulation& sim, detail::DistributedRun* dist, std::int64_t step, double t,
+               std::span<const double> u, std::span<const double> v, std::span<const double> damage,
+               std::span<const double> external) {
   Frame f;
-  const SolverState& s = sim.state();
-  f.step = static_cast<std::int64_t>(s.step);
-  f.t = s.time;
+  f.step = step;
+  f.t = t;
   auto to_input = [&](std::span<const double> a, int c) {
     return dist ? dist->to_model_order(a, c) : sim.to_input_order(a, c);
   };
-  f.u = to_input(s.u, 3);
-  f.v = to_input(s.v, 3);
-  f.damage = to_input(sim.damage(), 1);
+  f.u = to_input(u, 3);
+  f.v = to_input(v, 3);
+  f.damage = to_input(damage, 1);
   // Contact force per point: the external force density times the volume. The only external
   // forces of a run are the contact and the rigid platens, so this is the contact force.
-  const auto fe = sim.external_force_density();
   const auto& V = sim.points().volume;
-  std::vector<double> fc(fe.size());
+  std::vector<double> fc(external.size());
   for (std::size_t i = 0; i < V.size(); ++i)
-    for (int k = 0; k < 3; ++k) fc[3 * i + k] = fe[3 * i + k] * V[i];
+    for (int k = 0; k < 3; ++k) fc[3 * i + k] = external[3 * i + k] * V[i];
   f.contact_force = to_input(fc, 3);
   return f;
+}
+
+// The frame at the current state.
+Frame make_frame(const Simulation& sim, detail::DistributedRun* dist) {
+  const SolverState& s = sim.state();
+  return frame_of(sim, dist, static_cast<std::int64_t>(s.step), s.time, s.u, s.v, sim.damage(),
+                  sim.external_force_density());
+}
+
+// Holds the current state as the newest peak (Run::PeakState).
+void take_peak_state(Run& r) {
+  const Simulation& sim = *r.sim;
+  const SolverState& s = sim.state();
+  Run::PeakState& p = r.peak_state ? *r.peak_state : r.peak_state.emplace();
+  p.step = static_cast<std::int64_t>(s.step);
+  p.t = s.time;
+  p.u.assign(s.u.begin(), s.u.end());
+  p.v.assign(s.v.begin(), s.v.end());
+  const std::vector<double>& phi = sim.damage();
+  p.damage.assign(phi.begin(), phi.end());
+  const auto fe = sim.external_force_density();
+  p.external.assign(fe.begin(), fe.end());
+}
+
+// Makes r.peak_state (if any) r.peak_frame. Collective under MPI: every rank calls it at the
+// same point (a checkpoint, the end), since it gathers.
+void settle_peak_frame(Run& r) {
+  if (!r.peak_state) return;
+  const Run::PeakState& p = *r.peak_state;
+  r.peak_frame = frame_of(*r.sim, r.dist.get(), p.step, p.t, p.u, p.v, p.damage, p.external);
+  r.peak_state.reset();
 }
 
 // The frame the schedule wants after the step of `clock`, on every rank (make_frame gathers
@@ -232,6 +263,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   auto write_checkpoint = [&] {
     Summary s;
     s.texts["run_options"] = encode(o);
+    settle_peak_frame(r);
     const CheckpointState state = to_state(r, loop_time_before + loop_timer.seconds());
     if (writer) writer->write_checkpoint(checkpoint, history, s, state);
     since_checkpoint.restart();
@@ -247,7 +279,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     // part (make_frame gathers under MPI).
     if (m.stress > r.peak_row_stress) {
       r.peak_row_stress = m.stress;
-      r.peak_frame = make_frame(sim, dist);
+      take_peak_state(r);
     }
     checkpoint_by_time =
         o.checkpoint_minutes > 0 && since_checkpoint.seconds() >= 60.0 * o.checkpoint_minutes;
@@ -290,6 +322,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   const double loop = loop_timer.seconds();
   out.loop_times = loop_times(r, times_before, loop, output_time);
   if (!interrupted && last_frame != static_cast<std::int64_t>(sim.state().step)) write_frame();
+  if (!interrupted) settle_peak_frame(r);
   if (!interrupted && writer && r.peak_frame) writer->insert_frame(*r.peak_frame);
 
   read_run(r, out);

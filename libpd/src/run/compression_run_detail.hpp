@@ -31,8 +31,19 @@ struct Run {
   double setup_time = 0;
   /// The frame at the history row of the highest stress so far (the peak once the run ends),
   /// written among the frames at the end; its stress. Under MPI the arrays are rank 0's.
+  /// Between checkpoints the newest peak is held as peak_state, and made this frame only when
+  /// written (compression_run.cpp's settle_peak_frame).
   std::optional<Frame> peak_frame;
   double peak_row_stress = -std::numeric_limits<double>::infinity();
+  /// The state of the newest peak row, in the simulation's order and this rank's points:
+  /// copied into the same buffers at every new peak row (a pre-peak run has one at nearly
+  /// every row), with no reordering and, under MPI, no gathers.
+  struct PeakState {
+    std::int64_t step = 0;
+    double t = 0;
+    std::vector<double> u, v, damage, external;  ///< #N×3, #N×3, #N, #N×3 force density
+  };
+  std::optional<PeakState> peak_state;
   /// Which steps get a frame (--output-every; adaptive by default); the same on every rank.
   FrameSchedule frames;
   bool root() const { return !dist || dist->root(); }
