@@ -202,14 +202,8 @@ GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
         rate-study convergence quick-sweep smoke-paper smoke-brazilian clean
 .DELETE_ON_ERROR:
-# Keep what the chains make (packings, samples, calibrations). Known limitation: with no
-# prerequisites this makes every target intermediate, and make then skips a missing result
-# whose report is newer than the results it has: after a run, a larger REPLICATES or a new seed
-# in TRIAXIAL_SAMPLES needs the old report removed first (rm OUT/<target>/report/summary.csv;
-# docs/pipelines.md). `.PRECIOUS: %.h5` does not replace it (it matches only rules whose target
-# pattern is literally %.h5, so the samples were deleted), and GNU make 4.3 has no
-# .NOTINTERMEDIATE.
-.SECONDARY:
+# What the pattern chains make on the way to a result (samples, packings, calibrations) is
+# kept: CHAIN_FILES, listed as .SECONDARY at the end of this file (not a bare `.SECONDARY:`).
 .SECONDEXPANSION:
 
 smoke:
@@ -488,3 +482,26 @@ $(OUT)/triaxial/pure-cement/p%.h5: $(OUT)/cylinder/sample.h5
 
 $(OUT)/triaxial/report/summary.csv: $(TRIAXIAL_RESULTS)
 	$(call report,$^)
+
+# --- keep what the chains make ------------------------------------------------------------
+# A file that only a pattern rule names (the sample.h5 beside each result, the packing it is
+# cut from, a calibration made here) is intermediate, and make deletes an intermediate it made
+# at the end of the run. Listed as .SECONDARY's prerequisites they are kept, and are still not
+# remade while what they lead to is up to date. Every sample of every sweep is listed,
+# whichever goal runs. Not a bare `.SECONDARY:`: in GNU make 4.3 (no .NOTINTERMEDIATE) that
+# makes every target intermediate, the results too, and a missing intermediate does not count
+# against a report newer than the results it has — a larger REPLICATES or a new seed in
+# TRIAXIAL_SAMPLES made nothing (found 2026-12-24). Nor `.PRECIOUS: %.h5`: it matches only rules
+# whose target pattern is literally %.h5 (the samples were deleted), and a precious file is
+# still intermediate. The results (named by the reports) and the targets of explicit rules
+# (particles, the cylinders' and the discs' steps) are never intermediate: make remakes them
+# when they are missing and never deletes them (tests/cli/pipeline_replicates.sh).
+chain_samples  = $(patsubst %/result.h5,%/sample.h5,$(filter %/result.h5,$(1)))
+chain_seeds    = $(sort $(seeds) $(PACKING_SEED) $(CONV_PACKING) \
+                   $(patsubst seed%,%,$(foreach s,$(TRIAXIAL_SAMPLES),$(call stem_word,$(s),3))))
+CHAIN_FILES = $(call chain_samples,$(SCHEME1_RESULTS) $(SCHEME2_RESULTS) $(SCHEME3_RESULTS) $(quick_results) \
+                $(QUICK_SWEEP_RESULTS) $(BRAZILIAN_RESULTS)) \
+              $(foreach s,$(TRIAXIAL_SAMPLES),$(OUT)/triaxial/$(s)/sample.h5) \
+              $(foreach k,$(chain_seeds),$(PACKINGS_DIR)/seed$(k)/packing.h5) \
+              $(CALIBRATIONS)
+.SECONDARY: $(CHAIN_FILES)
