@@ -28,6 +28,12 @@ struct PlotOptions {
   std::string gnuplot = "gnuplot";
 };
 
+/// How plot_curves draws a series.
+enum class CurveStyle {
+  lines,  ///< a line through the points in their order (a curve)
+  points  ///< a marker at each point, no line (scattered values, e.g. peaks at repeated σ₃)
+};
+
 /// One stress–strain curve to draw.
 struct CurveSeries {
   /// Legend entry, e.g. "bonds, φ = 15 %". Curves with the same label share a colour and one
@@ -39,6 +45,10 @@ struct CurveSeries {
   /// legend entry (e.g. family "φ = 15 %", labels "φ = 15 %, seed 1", "…, seed 2"); empty:
   /// the label is the family.
   std::string family;
+  /// Lines (the default, every curve plot) or markers only: the Mohr–Coulomb plot's peaks,
+  /// where several packings at each σ₃ would make a line zig-zag. Markers of one family share
+  /// its colour and differ in their shape, as lines differ in their dash pattern.
+  CurveStyle style = CurveStyle::lines;
 };
 
 /// Which quantity plot_vs_cement draws.
@@ -75,7 +85,8 @@ struct CurveAxes {
 };
 
 /// Curves in one plot, as plot_stress_strain with the quantities and labels of `axes`
-/// (CurveSeries::strain on x, CurveSeries::stress on y, each times its scale).
+/// (CurveSeries::strain on x, CurveSeries::stress on y, each times its scale), each drawn as
+/// its CurveSeries::style says.
 /// @throws geom::InputError as plot_stress_strain
 void plot_curves(const std::string& png_path, const std::vector<CurveSeries>& curves, const PlotOptions& opt,
                  const std::string& title, const CurveAxes& axes);

@@ -198,6 +198,9 @@ namespace {
 // The figures' shared helpers (plot_detail.hpp).
 using namespace detail;
 
+/// Marker shapes of a family's point series in turn (its lines' dash patterns' counterpart).
+constexpr int kFilledPoints[] = {7, 5, 9, 11, 13};
+
 void check_curve(const CurveSeries& c, std::size_t i) {
   const std::string name = "curve " + std::to_string(i) + " ('" + c.label + "')";
   if (c.strain.empty() || c.strain.size() != c.stress.size())
@@ -270,9 +273,13 @@ void plot_curves(const std::string& png_path, const std::vector<CurveSeries>& cu
     const int lt = colour[family];
     // A family's labels differ in their dash pattern, and so do the families beyond the
     // eight colours.
-    const int dt = 1 + (dash[curves[i].label] + (lt - 1) / 8) % 5;
-    gp << "  " << (i ? "''" : dat_name) << " index " << i << " using 1:2 with lines linetype "
-       << lt << " dashtype " << dt << ' ';
+    const int variant = dash[curves[i].label] + (lt - 1) / 8;
+    gp << "  " << (i ? "''" : dat_name) << " index " << i << " using 1:2 ";
+    if (curves[i].style == CurveStyle::points)
+      // Filled circle, square, triangle, inverted triangle, diamond (gnuplot's 7, 5, 9, 11, 13).
+      gp << "with points linetype " << lt << " pointtype " << kFilledPoints[variant % 5] << ' ';
+    else
+      gp << "with lines linetype " << lt << " dashtype " << 1 + variant % 5 << ' ';
     if (!titled[curves[i].label]) {
       gp << "title " << gp_quote(curves[i].label) << " noenhanced";
       titled[curves[i].label] = true;

@@ -68,7 +68,7 @@ std::string peaks_csv(const std::vector<TriaxialPeak>& peaks) {
   return s.str();
 }
 
-// The envelope's plot: per group its peaks (σ₃ ascending) and its fitted line from σ₃ = 0.
+// The envelope's plot: per group its peaks (markers, σ₃ ascending) and its fitted line from σ₃ = 0.
 void plot_envelope(const std::string& png, const std::map<std::string, Group>& groups,
                    const std::map<std::string, MohrCoulombFit>& fits, const PlotOptions& opt) {
   std::vector<CurveSeries> series;
@@ -76,7 +76,8 @@ void plot_envelope(const std::string& png, const std::map<std::string, Group>& g
     std::vector<std::size_t> order(g.sigma3.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return g.sigma3[a] < g.sigma3[b]; });
-    CurveSeries peaks{name + ": peaks", {}, {}, name};
+    // Markers only: the peaks of several packings at one σ₃ joined by a line zig-zag.
+    CurveSeries peaks{name + ": peaks", {}, {}, name, CurveStyle::points};
     for (std::size_t k : order) peaks.strain.push_back(g.sigma3[k]), peaks.stress.push_back(g.sigma1[k]);
     series.push_back(peaks);
     const auto fit = fits.find(name);
