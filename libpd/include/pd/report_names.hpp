@@ -12,8 +12,13 @@ namespace pd {
 
 /// One name per result, distinct over all results, usable as a file-name stem.
 ///
-/// A result is named by its file's stem (`pure-cement.h5` → "pure-cement") where no other
-/// result has that stem. Where stems repeat (the pipelines' `samples/<scheme>/<fraction>/
+/// One of a sample's runs, a file `<stem>.h5` other than `result.h5` in the pipelines' folder of
+/// the sample it holds (`<scheme>/<fraction>/seed<seed>/`, e.g. `make triaxial`'s p1e6.h5), is
+/// always `<scheme>-<target fraction %g>-seed<seed>-<stem>` ("clogs-0.265-seed1-p1e6"), and
+/// beside such runs an uncemented body's run takes its folder before its stem
+/// ("pure-cement-p4e6"), so that every run of a report is named alike. Otherwise a result is
+/// named by its file's stem (`pure-cement.h5` → "pure-cement") where no other result has that
+/// stem. Where stems repeat (the pipelines' `samples/<scheme>/<fraction>/
 /// seed<k>/result.h5`), a cemented sample is named by its /sample metadata instead,
 /// `<scheme>-<target fraction %g>-seed<seed>` ("bonds-0.15-seed1"); an uncemented body
 /// (scheme "none") keeps its stem, or beside such samples takes its folder before it

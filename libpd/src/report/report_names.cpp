@@ -1,5 +1,6 @@
 #include "pd/report_names.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -28,6 +29,13 @@ std::vector<std::string> folders_of(const std::string& file) {
   return out;
 }
 
+/// True when `file` sits in a pipeline's folder of the sample it holds,
+/// `<scheme>/<fraction>/seed<k>/` (pipelines/Makefile's samples/, brazilian/, triaxial/).
+bool in_sample_folder(const std::vector<std::string>& dirs, const SampleInfo& s) {
+  return s.scheme != "none" && dirs.size() >= 3 && dirs.back() == "seed" + std::to_string(s.seed) &&
+         dirs[dirs.size() - 3] == s.scheme;
+}
+
 /// The indices of the names that more than one result has, grouped by name.
 std::vector<std::vector<std::size_t>> repeated(const std::vector<std::string>& names) {
   std::map<std::string, std::vector<std::size_t>> by_name;
@@ -48,18 +56,33 @@ std::vector<std::string> result_names(const std::vector<std::string>& files,
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(fs::path(f).stem().string());
   const std::vector<std::string> stems = names;
+  // 0. One of a sample's runs, a file other than result.h5 in the sample's own pipeline folder
+  //    (`make triaxial`'s triaxial/<scheme>/<fraction>/seed<k>/p1e6.h5), is always
+  //    "<sample>-<stem>", whether or not its stem repeats: a run at a pressure no other
+  //    result was run at was named "p1e6" beside "clogs-0.265-seed2-p2e6" (2026-12-24).
+  //    Beside such runs every uncemented body's run takes its folder ("pure-cement-p4e6").
+  std::vector<bool> sample_run(files.size(), false);
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (stems[i] != "result" && in_sample_folder(folders_of(files[i]), samples[i])) {
+      names[i] = sample_name(samples[i]) + "-" + stems[i];
+      sample_run[i] = true;
+    }
+  const bool any_sample_run = std::find(sample_run.begin(), sample_run.end(), true) != sample_run.end();
   // 1. The sample's own description where file names repeat.
   //    An uncemented body beside them gets its folder before its stem ("pure-cement-p1e6").
-  for (const auto& group : repeated(names)) {
+  std::vector<bool> repeats(files.size(), false), beside_cemented(files.size(), false);
+  for (const auto& group : repeated(stems)) {
     bool cemented = false;
     for (std::size_t i : group) cemented = cemented || samples[i].scheme != "none";
-    for (std::size_t i : group) {
-      const std::vector<std::string> dirs = folders_of(files[i]);
-      if (samples[i].scheme != "none")
-        names[i] = sample_name(samples[i]);
-      else if (cemented && !dirs.empty())
-        names[i] = dirs.back() + "-" + names[i];
-    }
+    for (std::size_t i : group) repeats[i] = true, beside_cemented[i] = cemented;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (sample_run[i]) continue;
+    const std::vector<std::string> dirs = folders_of(files[i]);
+    if (samples[i].scheme != "none" && repeats[i])
+      names[i] = sample_name(samples[i]);
+    else if (samples[i].scheme == "none" && (beside_cemented[i] || any_sample_run) && !dirs.empty())
+      names[i] = dirs.back() + "-" + names[i];
   }
   //    Where that repeats too, for files of different names (one sample's runs, such as
   //    `make triaxial`'s p0.h5, p1e6.h5, …), the file's name after it.
