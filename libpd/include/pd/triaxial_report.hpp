@@ -39,8 +39,8 @@ struct TriaxialPeak {
 
 /// Writes `triaxial.csv` (a row per peak) and `mohr_coulomb.csv` (a row per group with two or
 /// more distinct σ₃: n, σ_c', k, φ [deg], c), and with `plots` `q_strain.png` (q against the
-/// axial strain, one curve per result) and `mohr_coulomb.png` (the peaks and the fitted lines
-/// in the σ₃–σ₁ plane); appends the files to `files`.
+/// axial strain, one curve per result) and `mohr_coulomb.png` (the peaks as markers and the
+/// fitted lines in the σ₃–σ₁ plane); appends the files to `files`.
 /// @param[in] peaks     #T peaks
 /// @param[in] curves    #T q–ε curves (CurveSeries::stress holds q)
 /// @param[in] dir       the report folder
