@@ -36,8 +36,9 @@ struct UniaxialOptions {
   /// rule waits for damage (a broken bond) and for the end of the speed ramp, so elastic
   /// oscillations at the start cannot trigger it.
   double stop_after_peak = 0.7;
-  /// The observer sees every history_every-th step (and the last): the elastic energy costs
-  /// one extra bond pass per observed step.
+  /// The observer sees every history_every-th step (and the last). The elastic energy of
+  /// those steps is summed inside their force pass (Simulation::set_energy_schedule); only a
+  /// last step off the schedule costs one extra bond pass.
   std::uint64_t history_every = 10;
 };
 
