@@ -6,6 +6,16 @@
 #include <cmath>
 #include <vector>
 
+#if defined(__AVX512F__)
+// GCC 12's own AVX-512 headers trip -Wmaybe-uninitialized (their undefined pass-through
+// operands), as in core/simd.hpp.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#endif
+
 #include "pd/contact_law.hpp"
 #include "contact_detail.hpp"
 
@@ -13,6 +23,63 @@ namespace pd {
 
 using detail::dist2;
 using detail::intact_bond;
+
+namespace {
+
+// The k side of a contact's terms (contact_sum): positions, volumes and indices, #nk.
+struct KTerms {
+  const double *x, *y, *z, *v;
+  const std::uint32_t* k;
+  std::size_t n;
+};
+
+// Q_j = Σ_k V_k/|y_k − y_j| over the k within r_c of j and, with kCheckBonds, not bonded to j
+// (eqs. 12–13), summed in k order: the results on record were made so, and a lane-wise sum
+// would change their last bits. The distances, the test and the terms go eight k at a time
+// with AVX-512 (the same operations as the scalar loop, d² = fma(dz, dz, fma(dx, dx, dy²))
+// as GCC contracts it there, and a correctly rounded sqrt and division); only the few in
+// reach are then added, in order. A term out of reach added +0 before, which changes no sum.
+// @param[out] in_reach  terms counted
+template <bool kCheckBonds>
+double reach_sum(const KTerms& K, const double yj[3], std::uint32_t j, double rc2, const ContactFamilies& f,
+                 std::uint64_t& in_reach) {
+  double Q = 0;
+  std::size_t q = 0;
+#if defined(__AVX512F__)
+  const __m512d jx = _mm512_set1_pd(yj[0]), jy = _mm512_set1_pd(yj[1]), jz = _mm512_set1_pd(yj[2]);
+  const __m512d r2 = _mm512_set1_pd(rc2);
+  alignas(64) double t[8];
+  for (; q < K.n; q += 8) {
+    const std::size_t left = K.n - q;
+    const __mmask8 live = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
+    const __m512d dx = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.x + q), jx);
+    const __m512d dy = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.y + q), jy);
+    const __m512d dz = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.z + q), jz);
+    const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+    // The scalar loops' tests: d² < r_c² without the bond check, !(d² ≥ r_c²) with it.
+    unsigned in = _mm512_mask_cmp_pd_mask(live, d2, r2, kCheckBonds ? _CMP_NGE_UQ : _CMP_LT_OQ);
+    if (!in) continue;
+    _mm512_store_pd(t, _mm512_maskz_div_pd(__mmask8(in), _mm512_maskz_loadu_pd(live, K.v + q),
+                                           _mm512_sqrt_pd(d2)));
+    for (; in; in &= in - 1) {
+      const int lane = __builtin_ctz(in);
+      if (kCheckBonds && intact_bond(f, K.k[q + static_cast<std::size_t>(lane)], j)) continue;
+      Q += t[lane];
+      ++in_reach;
+    }
+  }
+#endif
+  for (; q < K.n; ++q) {
+    const double dx = K.x[q] - yj[0], dy = K.y[q] - yj[1], dz = K.z[q] - yj[2];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    if (kCheckBonds ? (d2 >= rc2 || intact_bond(f, K.k[q], j)) : !(d2 < rc2)) continue;
+    Q += K.v[q] / std::sqrt(d2);
+    ++in_reach;
+  }
+  return Q;
+}
+
+}  // namespace
 
 bool TouchAwareContact::bondable(int a, int b) const {
   const auto B = static_cast<std::uint64_t>(kind_.size());
@@ -89,38 +156,17 @@ double TouchAwareContact::contact_sum(const ContactPoints& p, const ContactFamil
     s.kx.push_back(p.y[3 * k]), s.ky.push_back(p.y[3 * k + 1]), s.kz.push_back(p.y[3 * k + 2]);
     s.kv.push_back(p.volume[k]), s.kk.push_back(k);
   }
-  // The terms (k, j), j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13): S = Σ_j V_j Σ_k V_k/|y_k − y_j|,
-  // the k sum vectorised where no pair of the two bodies can be bonded.
+  // The terms (k, j), j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13): S = Σ_j V_j Σ_k V_k/|y_k − y_j|;
+  // the bond check only where the two bodies can be bonded (reach_sum).
   const bool check_bonds = bondable(p.body[i], c.body);
   const std::size_t nl = s.lj.size(), nk = s.kk.size();
   double S = 0;
+  const KTerms K{s.kx.data(), s.ky.data(), s.kz.data(), s.kv.data(), s.kk.data(), nk};
   for (std::size_t l = 0; l < nl; ++l) {
-    const double jx = s.lx[l], jy = s.ly[l], jz = s.lz[l];
-    double Q = 0;
     std::uint64_t in_reach = 0;
-    if (check_bonds) {
-      for (std::size_t q = 0; q < nk; ++q) {
-        const double dx = s.kx[q] - jx, dy = s.ky[q] - jy, dz = s.kz[q] - jz;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 >= rc2 || intact_bond(f, s.kk[q], s.lj[l])) continue;
-        Q += s.kv[q] / std::sqrt(d2);
-        ++in_reach;
-      }
-    } else {
-      const double* kx = s.kx.data();
-      const double* ky = s.ky.data();
-      const double* kz = s.kz.data();
-      const double* kv = s.kv.data();
-      // A plain loop, summed in q order: an `omp simd reduction` here did not vectorise (the
-      // sqrt may set errno) and kept Q in memory, a store-to-load round trip per term.
-      for (std::size_t q = 0; q < nk; ++q) {
-        const double dx = kx[q] - jx, dy = ky[q] - jy, dz = kz[q] - jz;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        const bool in = d2 < rc2;
-        Q += in ? kv[q] / std::sqrt(d2) : 0.0;
-        in_reach += in ? 1 : 0;
-      }
-    }
+    const double yj[3] = {s.lx[l], s.ly[l], s.lz[l]};
+    const double Q = check_bonds ? reach_sum<true>(K, yj, s.lj[l], rc2, f, in_reach)
+                                 : reach_sum<false>(K, yj, s.lj[l], rc2, f, in_reach);
     S += s.lv[l] * Q;
     terms += in_reach;
     checks += nk;
