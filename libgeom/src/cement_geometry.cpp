@@ -2,10 +2,13 @@
 #include "geom/cement_geometry.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <numbers>
+#include <optional>
+#include <random>
 #include <sstream>
 
 #include "cement_internal.hpp"
@@ -79,62 +82,60 @@ std::vector<double> min_gauge(const std::vector<double>& x, const std::vector<ch
   return tau;
 }
 
-}  // namespace
+// The sample's void lattice (cement_geometry's step 2) and the box of the cylinder.
+struct SampleLattice {
+  cement::VoidLattice lattice;
+  std::size_t N = 0;   // lattice points in the sample
+  std::size_t nv = 0;  // of them in the void (lattice.x holds these)
+  Box domain;
+};
 
-CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) {
-  check_options(opt);
-  const auto& rocks = in.rocks;
-  const auto& cutters = in.subtract.empty() ? in.rocks : in.subtract;
-  const SampleCylinder& cyl = in.cylinder;
-  if (rocks.empty()) throw InputError("the sample holds no rock: nothing to cement");
-  if (opt.fill_voids) return cement::fill_geometry(in, opt);
-  const bool clogs = opt.scheme != "bonds", band = opt.scheme == "clogs-defects";
-  CementGeometry out;
-  out.target_fraction = opt.cement_fraction;
-  auto t0 = std::chrono::steady_clock::now();
+// Buckets of 4 mm: the gauges' search cells.
+constexpr double kCell = 4e-3;
 
-  const SurfaceQuery rock_query(rocks);
-  std::vector<cement::Bond> bonds = cement::find_bonds(rocks, rock_query, opt);
-  out.seconds_bonds = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
-
-  // Void lattice (random offset: no alignment with the rocks or the cylinder).
-  std::mt19937_64 rng = cement::stream(opt.seed, 2);
+SampleLattice sample_lattice(const SurfaceQuery& rock_query, const SampleCylinder& cyl, const CementOptions& opt,
+                             std::mt19937_64& rng, CementGeometry& out) {
+  SampleLattice L;
+  // Random offset: no alignment with the rocks or the cylinder.
   const std::array<double, 3> offset{cement::u01(rng), cement::u01(rng), cement::u01(rng)};
-  const cement::VoidLattice lattice = cement::void_lattice(rock_query, cyl, opt.lattice_spacing, offset);
-  const std::size_t N = lattice.in_sample, nv = lattice.x.size() / 3;
-  out.lattice_points = N;
-  out.void_fraction = double(nv) / double(N);
+  L.lattice = cement::void_lattice(rock_query, cyl, opt.lattice_spacing, offset);
+  L.N = L.lattice.in_sample, L.nv = L.lattice.x.size() / 3;
+  out.lattice_points = L.N;
+  out.void_fraction = double(L.nv) / double(L.N);
   if (opt.cement_fraction >= out.void_fraction)
     throw InputError("cement fraction " + pct(opt.cement_fraction) + " exceeds the void fraction " +
                      pct(out.void_fraction) + " of this sample: lower --cement-fraction below it" +
                      (opt.scheme == "bonds" ? " (or fill every void: --fill-voids, the paper's two-phase 50 % sample)" : ""));
-  const std::size_t need = static_cast<std::size_t>(std::llround(opt.cement_fraction * double(N)));
+  const double R = cyl.polygon_radius();
+  const double lo[3] = {cyl.cx - R, cyl.cy - R, cyl.z0}, hi[3] = {cyl.cx + R, cyl.cy + R, cyl.z0 + cyl.height};
+  L.domain.add(lo), L.domain.add(hi);
+  return L;
+}
 
-  Box domain;
-  {
-    const double R = cyl.polygon_radius();
-    const double lo[3] = {cyl.cx - R, cyl.cy - R, cyl.z0}, hi[3] = {cyl.cx + R, cyl.cy + R, cyl.z0 + cyl.height};
-    domain.add(lo), domain.add(hi);
-  }
-  const double cell = 4e-3;
-  auto bond_tau = [&](bool kept_only) {
-    cement::Buckets buckets(domain, cell);
-    for (std::size_t k = 0; k < bonds.size(); ++k)
-      if (!kept_only || bonds[k].kept) buckets.add(int(k), bonds[k].box);
-    buckets.finish();
-    return min_gauge(lattice.x, nullptr, buckets, [&](int k, const double* p, double best) {
-      return std::min(best, cement::bond_gauge(bonds[k], opt.bond_segments, p));
-    });
-  };
+// The bond gauge of every void point: the smallest radius factor whose bond covers it.
+std::vector<double> bond_gauges(const std::vector<cement::Bond>& bonds, const SampleLattice& L, int segments,
+                                bool kept_only) {
+  cement::Buckets buckets(L.domain, kCell);
+  for (std::size_t k = 0; k < bonds.size(); ++k)
+    if (!kept_only || bonds[k].kept) buckets.add(int(k), bonds[k].box);
+  buckets.finish();
+  return min_gauge(L.lattice.x, nullptr, buckets, [&](int k, const double* p, double best) {
+    return std::min(best, cement::bond_gauge(bonds[k], segments, p));
+  });
+}
 
-  // Bonds: one factor for all radii (scheme 1: to the target; 2, 3: to the initial fraction).
+// Step 3: one factor for all bond radii (scheme 1: to the target; 2, 3: to the initial
+// fraction), with the bond ends brought up under the contact once it is known.
+// @param[out] tau_b  the void points' bond gauges at the bonds' final ends
+// @return the factor s_b
+double size_bonds(std::vector<cement::Bond>& bonds, const SampleLattice& L, const CementOptions& opt, bool clogs,
+                  std::vector<double>& tau_b) {
   const double bond_target = clogs ? opt.initial_bond_fraction : opt.cement_fraction;
   if (bonds.empty())
     throw InputError("no two rocks of the sample are closer than --bond-gap " + number(opt.bond_gap) +
                      " m: raise it, or check that the input is a packing");
-  const std::size_t bond_need = static_cast<std::size_t>(std::llround(bond_target * double(N)));
-  std::vector<double> tau_b = bond_tau(false);
+  const std::size_t bond_need = static_cast<std::size_t>(std::llround(bond_target * double(L.N)));
+  tau_b = bond_gauges(bonds, L, opt.bond_segments, false);
   double s_b = cement::factor_for(tau_b, bond_need);
   if (std::isfinite(s_b)) {
     // The ends were placed deep (bond_depth_ratio of the chord) while the radius was open.
@@ -148,169 +149,184 @@ CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) 
       cement::set_bond_ends(b, std::min(opt.bond_depth_ratio * b.chord_a, depth),
                             std::min(opt.bond_depth_ratio * b.chord_b, depth));
     }
-    tau_b = bond_tau(false);
+    tau_b = bond_gauges(bonds, L, opt.bond_segments, false);
     s_b = cement::factor_for(tau_b, bond_need);
   }
   if (!std::isfinite(s_b)) {
     std::size_t finite = 0;
     for (double t : tau_b) finite += t < kInf;
-    throw InputError("scheme " + opt.scheme + ": bonds reach at most " + pct(double(finite) / double(N)) +
+    throw InputError("scheme " + opt.scheme + ": bonds reach at most " + pct(double(finite) / double(L.N)) +
                      " cement in this sample (each bond radius is capped at " + number(opt.max_bond_radius_ratio) +
                      " x the equivalent diameter of its smaller rock, --max-bond-radius), not the " + pct(bond_target) +
                      " asked: lower the fraction" + (clogs ? "" : " or use --scheme clogs"));
   }
-  out.bond_scale = s_b;
+  return s_b;
+}
 
-  // Scheme 3: the band and its defects.
-  std::array<double, 3> bn{0, 0, 1}, b0{cyl.cx, cyl.cy, cyl.z0 + 0.5 * cyl.height};
-  const double half = 0.5 * opt.band_width;
-  auto in_band = [&](const double* p) {
-    return std::abs((p[0] - b0[0]) * bn[0] + (p[1] - b0[1]) * bn[1] + (p[2] - b0[2]) * bn[2]) < half;
-  };
-  if (band) {
-    std::mt19937_64 brng = cement::stream(opt.seed, 3);
-    // Through the middle third of the height; normal uniform on the cap of half-angle
-    // band_max_tilt about the axis (cos θ uniform).
-    b0[2] = cyl.z0 + cyl.height * (1.0 / 3.0 + cement::u01(brng) / 3.0);
-    const double cmin = std::cos(opt.band_max_tilt * std::numbers::pi / 180);
-    const double ct = 1.0 - (1.0 - cmin) * cement::u01(brng), st = std::sqrt(std::max(0.0, 1 - ct * ct));
-    const double ph = 2 * std::numbers::pi * cement::u01(brng);
-    bn = {st * std::cos(ph), st * std::sin(ph), ct};
-    out.band_point = b0, out.band_normal = bn, out.band_width = opt.band_width;
-    // Bonds meeting the band: their cylinder (at its final radius) reaches into it. One that
-    // spans it from side to side would join the two clusters: always a defect. Of the others,
-    // round(defect_fraction × count), drawn at random, are left out.
-    std::vector<std::size_t> meeting;
-    for (std::size_t k = 0; k < bonds.size(); ++k) {
-      cement::Bond& b = bonds[k];
-      const double r = std::min(s_b * b.rho, b.cap);
-      const double da = tri::dot(bn.data(), b.end_a.data()) - tri::dot(bn.data(), b0.data());
-      const double db = tri::dot(bn.data(), b.end_b.data()) - tri::dot(bn.data(), b0.data());
-      const double en = tri::dot(bn.data(), b.e.data());
-      const double spread = r * std::sqrt(std::max(0.0, 1.0 - en * en));
-      const double lo = std::min(da, db) - spread, hi = std::max(da, db) + spread;
-      if (lo < -half && hi > half) b.kept = false;
-      else if (hi > -half && lo < half) meeting.push_back(k);
-    }
-    const std::size_t drop = static_cast<std::size_t>(std::llround(opt.defect_fraction * double(meeting.size())));
-    for (std::size_t d = 0; d < drop; ++d) {
-      const std::size_t pick = d + std::min(meeting.size() - d - 1, std::size_t(cement::u01(brng) * double(meeting.size() - d)));
-      std::swap(meeting[d], meeting[pick]);
-      bonds[meeting[d]].kept = false;
-    }
-    tau_b = bond_tau(true);
+// Scheme 3's clog-free band: a slab of half-width `half` about the plane through `point`.
+struct Band {
+  bool on = false;
+  std::array<double, 3> normal{0, 0, 1}, point{};
+  double half = 0;
+  bool contains(const double* p) const {
+    return std::abs((p[0] - point[0]) * normal[0] + (p[1] - point[1]) * normal[1] + (p[2] - point[2]) * normal[2]) <
+           half;
   }
-  std::vector<char> covered(nv, 0);
-  std::size_t n_cov = 0;
-  for (std::size_t i = 0; i < nv; ++i)
-    if (tau_b[i] < s_b) covered[i] = 1, ++n_cov;
-  out.bond_fraction = double(n_cov) / double(N);
+};
 
-  // Clogs: burgeons at random void points (scheme 3: outside the band), one factor for all.
+// Step 4 (scheme 3): the band through the middle third of the height, its normal uniform on
+// the cap of half-angle band_max_tilt about the axis (cos θ uniform), and its defects: bonds
+// meeting it lose `kept` (one spanning it always, of the others round(defect_fraction ×
+// count) drawn at random).
+Band place_band(std::vector<cement::Bond>& bonds, double s_b, const SampleCylinder& cyl, const CementOptions& opt,
+                CementGeometry& out) {
+  Band band;
+  band.on = true;
+  band.point = {cyl.cx, cyl.cy, cyl.z0 + 0.5 * cyl.height};
+  band.half = 0.5 * opt.band_width;
+  std::array<double, 3>& bn = band.normal;
+  std::array<double, 3>& b0 = band.point;
+  const double half = band.half;
+  std::mt19937_64 brng = cement::stream(opt.seed, 3);
+  b0[2] = cyl.z0 + cyl.height * (1.0 / 3.0 + cement::u01(brng) / 3.0);
+  const double cmin = std::cos(opt.band_max_tilt * std::numbers::pi / 180);
+  const double ct = 1.0 - (1.0 - cmin) * cement::u01(brng), st = std::sqrt(std::max(0.0, 1 - ct * ct));
+  const double ph = 2 * std::numbers::pi * cement::u01(brng);
+  bn = {st * std::cos(ph), st * std::sin(ph), ct};
+  out.band_point = b0, out.band_normal = bn, out.band_width = opt.band_width;
+  // Bonds meeting the band: their cylinder (at its final radius) reaches into it. One that
+  // spans it from side to side would join the two clusters: always a defect.
+  std::vector<std::size_t> meeting;
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    cement::Bond& b = bonds[k];
+    const double r = std::min(s_b * b.rho, b.cap);
+    const double da = tri::dot(bn.data(), b.end_a.data()) - tri::dot(bn.data(), b0.data());
+    const double db = tri::dot(bn.data(), b.end_b.data()) - tri::dot(bn.data(), b0.data());
+    const double en = tri::dot(bn.data(), b.e.data());
+    const double spread = r * std::sqrt(std::max(0.0, 1.0 - en * en));
+    const double lo = std::min(da, db) - spread, hi = std::max(da, db) + spread;
+    if (lo < -half && hi > half) b.kept = false;
+    else if (hi > -half && lo < half) meeting.push_back(k);
+  }
+  const std::size_t drop = static_cast<std::size_t>(std::llround(opt.defect_fraction * double(meeting.size())));
+  for (std::size_t d = 0; d < drop; ++d) {
+    const std::size_t pick = d + std::min(meeting.size() - d - 1, std::size_t(cement::u01(brng) * double(meeting.size() - d)));
+    std::swap(meeting[d], meeting[pick]);
+    bonds[meeting[d]].kept = false;
+  }
+  return band;
+}
+
+// Step 5 (schemes 2, 3): burgeons at random void points (scheme 3: outside the band), grown by
+// one factor s_c until they hold the cement the bonds left missing.
+struct ClogSizing {
   std::vector<cement::Clog> clog;
   double s_c = 0;
-  if (clogs) {
-    std::vector<std::size_t> eligible;
-    for (std::size_t i = 0; i < nv; ++i)
-      if (!band || !in_band(&lattice.x[3 * i])) eligible.push_back(i);
-    const double void_volume = out.void_fraction * cyl.volume();
-    const int count = opt.clog_count > 0 ? opt.clog_count
-                                         : std::max(2, int(std::lround(void_volume / opt.clog_void_per_burgeon)));
-    std::mt19937_64 crng = cement::stream(opt.seed, 4);
-    std::vector<double> centres;
-    for (int k = 0; k < count; ++k) {
-      const std::size_t i = eligible[std::min(eligible.size() - 1, std::size_t(cement::u01(crng) * eligible.size()))];
-      centres.insert(centres.end(), &lattice.x[3 * i], &lattice.x[3 * i] + 3);
-    }
-    clog = cement::make_clogs(centres, opt.clog_level, out.clog_base_size, opt.seed);
-    out.clog_centre = centres;
-    double rmax = 0;
-    for (const auto& c : clog) rmax = std::max(rmax, c.shape.max_radius());
-    const std::size_t clog_need = need > n_cov ? need - n_cov : 0;
-    // Gauges are computed within R_cut of a centre; enough once s_c · (largest burgeon
-    // radius) ≤ R_cut. Start from three times the radius of equal spheres of the missing
-    // volume (half of each burgeon in rock), double until enough.
-    const double missing = double(clog_need) / double(N) * cyl.volume();
-    double r_cut = 3.0 * std::cbrt(3.0 * 2.0 * missing / (4.0 * std::numbers::pi * count));
-    const double diagonal = std::hypot(2 * cyl.polygon_radius(), 2 * cyl.polygon_radius(), cyl.height);
-    for (;;) {
-      cement::Buckets buckets(domain, std::max(cell, r_cut / 3));
-      for (std::size_t k = 0; k < clog.size(); ++k) {
-        Box b;
-        const double lo[3] = {clog[k].centre[0] - r_cut, clog[k].centre[1] - r_cut, clog[k].centre[2] - r_cut};
-        const double hi[3] = {clog[k].centre[0] + r_cut, clog[k].centre[1] + r_cut, clog[k].centre[2] + r_cut};
-        b.add(lo), b.add(hi);
-        buckets.add(int(k), b);
-      }
-      buckets.finish();
-      std::vector<char> skip = covered;
-      if (band)
-        for (std::size_t i = 0; i < nv; ++i) skip[i] = skip[i] || in_band(&lattice.x[3 * i]);
-      std::vector<double> tau_c = min_gauge(lattice.x, &skip, buckets, [&](int k, const double* p, double best) {
-        const cement::Clog& c = clog[k];
-        const double q[3] = {p[0] - c.centre[0], p[1] - c.centre[1], p[2] - c.centre[2]};
-        const double d = tri::norm(q);
-        // gauge ≥ d / max radius: skip burgeons that cannot beat the best so far.
-        if (d >= r_cut || d >= best * c.shape.max_radius()) return best;
-        return std::min(best, c.shape.gauge(q));
-      });
-      for (std::size_t i = 0; i < nv; ++i)
-        if (skip[i]) tau_c[i] = kInf;
-      s_c = cement::factor_for(tau_c, clog_need);
-      if (std::isfinite(s_c) && s_c * rmax <= r_cut) break;
-      if (r_cut > diagonal) {
-        std::size_t finite = 0;
-        for (double t : tau_c) finite += t < kInf;
-        throw InputError("scheme " + opt.scheme + " reaches at most " + pct(double(n_cov + finite) / double(N)) +
-                         " cement in this sample (the clog-free band stays empty), not the " +
-                         pct(opt.cement_fraction) + " asked: lower --cement-fraction or narrow --band-width");
-      }
-      r_cut *= 2;
-    }
-    out.clog_scale = s_c;
-    out.estimated_fraction = double(n_cov + clog_need) / double(N);
-  } else {
-    out.estimated_fraction = double(n_cov) / double(N);
-  }
-  for (const auto& b : bonds) {
-    out.bond_rocks.insert(out.bond_rocks.end(), {b.a, b.b});
-    out.bond_gap.push_back(b.gap);
-    out.bond_area.push_back(b.area);
-    out.bond_radius.push_back(std::min(s_b * b.rho, b.cap));
-    out.bond_axis.insert(out.bond_axis.end(), b.end_a.begin(), b.end_a.end());
-    out.bond_axis.insert(out.bond_axis.end(), b.end_b.begin(), b.end_b.end());
-    out.bond_kept.push_back(b.kept ? 1 : 0);
-  }
-  out.seconds_growth = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  std::size_t need = 0;  // void points the clogs cover
+};
 
-  // The exact Booleans, once: primitives united, rocks subtracted, cut by the cylinder.
+ClogSizing size_clogs(const SampleLattice& L, const std::vector<char>& covered, std::size_t n_cov, const Band& band,
+                      const SampleCylinder& cyl, const CementOptions& opt, CementGeometry& out) {
+  ClogSizing cs;
+  const std::size_t nv = L.nv, N = L.N;
+  const std::vector<double>& x = L.lattice.x;
+  std::vector<std::size_t> eligible;
+  for (std::size_t i = 0; i < nv; ++i)
+    if (!band.on || !band.contains(&x[3 * i])) eligible.push_back(i);
+  const double void_volume = out.void_fraction * cyl.volume();
+  const int count = opt.clog_count > 0 ? opt.clog_count
+                                       : std::max(2, int(std::lround(void_volume / opt.clog_void_per_burgeon)));
+  std::mt19937_64 crng = cement::stream(opt.seed, 4);
+  std::vector<double> centres;
+  for (int k = 0; k < count; ++k) {
+    const std::size_t i = eligible[std::min(eligible.size() - 1, std::size_t(cement::u01(crng) * eligible.size()))];
+    centres.insert(centres.end(), &x[3 * i], &x[3 * i] + 3);
+  }
+  cs.clog = cement::make_clogs(centres, opt.clog_level, out.clog_base_size, opt.seed);
+  out.clog_centre = centres;
+  double rmax = 0;
+  for (const auto& c : cs.clog) rmax = std::max(rmax, c.shape.max_radius());
+  const std::size_t need = static_cast<std::size_t>(std::llround(opt.cement_fraction * double(N)));
+  cs.need = need > n_cov ? need - n_cov : 0;
+  // Gauges are computed within R_cut of a centre; enough once s_c · (largest burgeon
+  // radius) ≤ R_cut. Start from three times the radius of equal spheres of the missing
+  // volume (half of each burgeon in rock), double until enough.
+  const double missing = double(cs.need) / double(N) * cyl.volume();
+  double r_cut = 3.0 * std::cbrt(3.0 * 2.0 * missing / (4.0 * std::numbers::pi * count));
+  const double diagonal = std::hypot(2 * cyl.polygon_radius(), 2 * cyl.polygon_radius(), cyl.height);
+  for (;;) {
+    cement::Buckets buckets(L.domain, std::max(kCell, r_cut / 3));
+    for (std::size_t k = 0; k < cs.clog.size(); ++k) {
+      Box b;
+      const double* c = cs.clog[k].centre.data();
+      const double lo[3] = {c[0] - r_cut, c[1] - r_cut, c[2] - r_cut};
+      const double hi[3] = {c[0] + r_cut, c[1] + r_cut, c[2] + r_cut};
+      b.add(lo), b.add(hi);
+      buckets.add(int(k), b);
+    }
+    buckets.finish();
+    std::vector<char> skip = covered;
+    if (band.on)
+      for (std::size_t i = 0; i < nv; ++i) skip[i] = skip[i] || band.contains(&x[3 * i]);
+    std::vector<double> tau_c = min_gauge(x, &skip, buckets, [&](int k, const double* p, double best) {
+      const cement::Clog& c = cs.clog[k];
+      const double q[3] = {p[0] - c.centre[0], p[1] - c.centre[1], p[2] - c.centre[2]};
+      const double d = tri::norm(q);
+      // gauge ≥ d / max radius: skip burgeons that cannot beat the best so far.
+      if (d >= r_cut || d >= best * c.shape.max_radius()) return best;
+      return std::min(best, c.shape.gauge(q));
+    });
+    for (std::size_t i = 0; i < nv; ++i)
+      if (skip[i]) tau_c[i] = kInf;
+    cs.s_c = cement::factor_for(tau_c, cs.need);
+    if (std::isfinite(cs.s_c) && cs.s_c * rmax <= r_cut) break;
+    if (r_cut > diagonal) {
+      std::size_t finite = 0;
+      for (double t : tau_c) finite += t < kInf;
+      throw InputError("scheme " + opt.scheme + " reaches at most " + pct(double(n_cov + finite) / double(N)) +
+                       " cement in this sample (the clog-free band stays empty), not the " +
+                       pct(opt.cement_fraction) + " asked: lower --cement-fraction or narrow --band-width");
+    }
+    r_cut *= 2;
+  }
+  return cs;
+}
+
+// The united primitives, before the rocks are subtracted: kept bonds at their radii, and the
+// clogs (scheme 3: less the band, a thin box reaching beyond the sample on every side).
+Mesh united_primitives(const std::vector<cement::Bond>& bonds, const ClogSizing* clogs, const Band& band,
+                       const SampleCylinder& cyl, const CementOptions& opt, const CementGeometry& out) {
   std::vector<Mesh> parts;
   for (std::size_t k = 0; k < bonds.size(); ++k)
     if (bonds[k].kept) parts.push_back(cement::bond_mesh(bonds[k], opt.bond_segments, out.bond_radius[k]));
   Mesh united = union_all(parts);
-  if (clogs) {
-    parts.clear();
-    for (const auto& c : clog) parts.push_back(cement::clog_mesh(c, s_c));
-    Mesh clog_union = union_all(parts);
-    if (band) {
-      // The band as a thin box reaching beyond the sample on every side.
-      double t[3] = {1, 0, 0};
-      if (std::abs(bn[0]) > 0.8) t[0] = 0, t[1] = 1;
-      std::array<double, 3> a0{}, a1{};
-      tri::cross(bn.data(), t, a0.data());
-      const double n0 = tri::norm(a0.data());
-      for (double& v : a0) v /= n0;
-      tri::cross(bn.data(), a0.data(), a1.data());
-      const double L = std::hypot(2 * cyl.polygon_radius(), cyl.height);
-      clog_union = mesh_boolean(clog_union, cement::oriented_box(b0, {a0, a1, bn}, {L, L, half}), BooleanOp::subtract);
-    }
-    united = union_all({united, clog_union});
+  if (!clogs) return united;
+  parts.clear();
+  for (const auto& c : clogs->clog) parts.push_back(cement::clog_mesh(c, clogs->s_c));
+  Mesh clog_union = union_all(parts);
+  if (band.on) {
+    const std::array<double, 3>& bn = band.normal;
+    double t[3] = {1, 0, 0};
+    if (std::abs(bn[0]) > 0.8) t[0] = 0, t[1] = 1;
+    std::array<double, 3> a0{}, a1{};
+    tri::cross(bn.data(), t, a0.data());
+    const double n0 = tri::norm(a0.data());
+    for (double& v : a0) v /= n0;
+    tri::cross(bn.data(), a0.data(), a1.data());
+    const double L = std::hypot(2 * cyl.polygon_radius(), cyl.height);
+    clog_union = mesh_boolean(clog_union, cement::oriented_box(band.point, {a0, a1, bn}, {L, L, band.half}),
+                              BooleanOp::subtract);
   }
+  return union_all({united, clog_union});
+}
+
+// Step 6: each solid of the union less the rocks near it (DESIGN §1: local Booleans), cut by
+// the cylinder; solids below min_solid_volume dropped. Fills out.solids, volume, fractions.
+void build_solids(const Mesh& united, const std::vector<Mesh>& cutters, const SampleCylinder& cyl,
+                  const CementOptions& opt, CementGeometry& out) {
   const std::vector<Mesh> primitives = split_solids(united);
   const Mesh cyl_mesh = cyl.mesh();
   const Subtractor subtractor(cutters);
-  // Each solid of the union loses only the rocks near it (DESIGN §1: local Booleans).
   std::vector<std::vector<Mesh>> pieces(primitives.size());
   std::vector<std::exception_ptr> error(primitives.size());
 #pragma omp parallel for schedule(dynamic, 1)
@@ -340,9 +356,12 @@ CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) 
       total += v;
     }
   out.cement_fraction = total / cyl.volume();
+}
 
-  // Which rocks each solid meets: its vertices on a rock surface (the interface faces are
-  // pieces of the rock's faces, so their vertices lie on it to rounding).
+// Step 7: which rocks each solid meets: its vertices on a rock surface (the interface faces
+// are pieces of the rock's faces, so their vertices lie on it to rounding). Fills
+// out.touch_offset, touch_rock.
+void find_touched_rocks(const SurfaceQuery& rock_query, CementGeometry& out) {
   std::vector<std::vector<int>> touch(out.solids.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t s = 0; s < out.solids.size(); ++s) {
@@ -359,6 +378,67 @@ CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) 
     out.touch_rock.insert(out.touch_rock.end(), t.begin(), t.end());
     out.touch_offset.push_back(int(out.touch_rock.size()));
   }
+}
+
+}  // namespace
+
+// The steps: 1 bonds between close rocks, 2 the void lattice, 3 the bonds' radius factor,
+// 4 scheme 3's band and defects, 5 the clogs' factor, then the exact Booleans once (6) and
+// the rocks each solid touches (7).
+CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) {
+  check_options(opt);
+  const auto& rocks = in.rocks;
+  const SampleCylinder& cyl = in.cylinder;
+  if (rocks.empty()) throw InputError("the sample holds no rock: nothing to cement");
+  if (opt.fill_voids) return cement::fill_geometry(in, opt);
+  const bool clogs = opt.scheme != "bonds", band_scheme = opt.scheme == "clogs-defects";
+  CementGeometry out;
+  out.target_fraction = opt.cement_fraction;
+  auto t0 = std::chrono::steady_clock::now();
+
+  const SurfaceQuery rock_query(rocks);
+  std::vector<cement::Bond> bonds = cement::find_bonds(rocks, rock_query, opt);
+  out.seconds_bonds = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+
+  std::mt19937_64 rng = cement::stream(opt.seed, 2);
+  const SampleLattice L = sample_lattice(rock_query, cyl, opt, rng, out);
+  std::vector<double> tau_b;
+  const double s_b = size_bonds(bonds, L, opt, clogs, tau_b);
+  out.bond_scale = s_b;
+  Band band;
+  if (band_scheme) {
+    band = place_band(bonds, s_b, cyl, opt, out);
+    tau_b = bond_gauges(bonds, L, opt.bond_segments, true);
+  }
+  std::vector<char> covered(L.nv, 0);
+  std::size_t n_cov = 0;
+  for (std::size_t i = 0; i < L.nv; ++i)
+    if (tau_b[i] < s_b) covered[i] = 1, ++n_cov;
+  out.bond_fraction = double(n_cov) / double(L.N);
+  std::optional<ClogSizing> clog;
+  if (clogs) {
+    clog = size_clogs(L, covered, n_cov, band, cyl, opt, out);
+    out.clog_scale = clog->s_c;
+    out.estimated_fraction = double(n_cov + clog->need) / double(L.N);
+  } else {
+    out.estimated_fraction = double(n_cov) / double(L.N);
+  }
+  for (const auto& b : bonds) {
+    out.bond_rocks.insert(out.bond_rocks.end(), {b.a, b.b});
+    out.bond_gap.push_back(b.gap);
+    out.bond_area.push_back(b.area);
+    out.bond_radius.push_back(std::min(s_b * b.rho, b.cap));
+    out.bond_axis.insert(out.bond_axis.end(), b.end_a.begin(), b.end_a.end());
+    out.bond_axis.insert(out.bond_axis.end(), b.end_b.begin(), b.end_b.end());
+    out.bond_kept.push_back(b.kept ? 1 : 0);
+  }
+  out.seconds_growth = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+
+  const Mesh united = united_primitives(bonds, clog ? &*clog : nullptr, band, cyl, opt, out);
+  build_solids(united, in.subtract.empty() ? in.rocks : in.subtract, cyl, opt, out);
+  find_touched_rocks(rock_query, out);
   out.seconds_booleans = seconds_since(t0);
 
   const std::array<double, 3> check_offset{cement::u01(rng), cement::u01(rng), cement::u01(rng)};
