@@ -275,8 +275,8 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
     last_step = m.step;
     append_row(history, r, m);
     // A frame at the history row of the peak stress (the report's peak), whatever the frame
-    // interval: kept until the run ends, since only then is the peak known. Every rank takes
-    // part (make_frame gathers under MPI).
+    // interval: kept until the run ends, since only then is the peak known. Each rank copies
+    // its points' state (Run::PeakState); the frame is made, and gathered, when written.
     if (m.stress > r.peak_row_stress) {
       r.peak_row_stress = m.stress;
       take_peak_state(r);
