@@ -1,4 +1,4 @@
-// Over 500 lines: run_rigid is one 445-line function (issue #20 item 5 splits it into named steps).
+// Over 500 lines, run_rigid one 445-line function, kept so: split into named steps it gave h5diff-identical packings only with -ffp-contract=off (GCC then fuses the loop's multiply-adds differently), and every committed packing and the references built on them would change (measured, stop 33).
 // The rigid-body packing model (docs/pack.md §2): every particle a rigid body whose surface
 // points feel the touch-aware contact (contact.hpp) of the other particles and the mould's
 // penalty contact (mould.hpp); velocity Verlet on the centroids and quaternions.
