@@ -92,12 +92,19 @@ double TouchAwareContact::mu(int a, int b) const {
   return platen && opt_.platen_friction >= 0 ? opt_.platen_friction : opt_.friction;
 }
 
-// Scratch of one thread in pair_terms: L_i of the contact at hand, and its k within 2 r_c.
+// Scratch of one thread in pair_terms: L_i of the contact at hand, and its k within 2 r_c,
+// written by index into arrays that only grow (push_back's capacity test and size update per
+// element cost a third of contact_sum, measured).
 struct TouchAwareContact::PairScratch {
   std::vector<double> lx, ly, lz, lv;
   std::vector<std::uint32_t> lj;
   std::vector<double> kx, ky, kz, kv;
   std::vector<std::uint32_t> kk;
+  // Room for n entries in each L array and m in each k array.
+  void fit(std::size_t n, std::size_t m) {
+    if (lj.size() < n) lx.resize(n), ly.resize(n), lz.resize(n), lv.resize(n), lj.resize(n);
+    if (kk.size() < m) kx.resize(m), ky.resize(m), kz.resize(m), kv.resize(m), kk.resize(m);
+  }
 };
 
 TouchAwareContact::PairCounts TouchAwareContact::pair_terms(const ContactPoints& p, const ContactFamilies& f,
@@ -139,27 +146,33 @@ double TouchAwareContact::contact_sum(const ContactPoints& p, const ContactFamil
   const double* yi = &p.y[3 * i];
   const double rc2 = rc_ * rc_;
   // L_i: points of B within r_c of i.
-  s.lx.clear(), s.ly.clear(), s.lz.clear(), s.lv.clear(), s.lj.clear();
-  for (std::uint64_t e = near_offset_[c.active]; e < near_offset_[c.active + 1]; ++e) {
+  const std::uint64_t near_begin = near_offset_[c.active], near_end = near_offset_[c.active + 1];
+  const std::uint32_t fam_n = fam_count_[c.active];
+  s.fit(near_end - near_begin, std::size_t{fam_n} + 1);
+  const double* y = p.y.data();
+  const double* vol = p.volume.data();
+  std::size_t nl = 0;
+  for (std::uint64_t e = near_begin; e < near_end; ++e) {
     const std::uint32_t j = near_[e];
-    if (p.body[j] != c.body || dist2(yi, &p.y[3 * j]) >= rc2) continue;
-    s.lx.push_back(p.y[3 * j]), s.ly.push_back(p.y[3 * j + 1]), s.lz.push_back(p.y[3 * j + 2]);
-    s.lv.push_back(p.volume[j]), s.lj.push_back(j);
+    if (p.body[j] != c.body || dist2(yi, &y[3 * j]) >= rc2) continue;
+    s.lx[nl] = y[3 * j], s.ly[nl] = y[3 * j + 1], s.lz[nl] = y[3 * j + 2];
+    s.lv[nl] = vol[j], s.lj[nl] = j;
+    ++nl;
   }
   // k ∈ {i} ∪ H_i within 2 r_c of i (no j lies within r_c of both i and a farther k), from
   // the family cached by the search.
-  s.kx.clear(), s.ky.clear(), s.kz.clear(), s.kv.clear(), s.kk.clear();
   const std::uint32_t* fam = &fam_[fam_offset_[c.active]];
-  for (std::uint32_t t = 0; t <= fam_count_[c.active]; ++t) {
+  std::size_t nk = 0;
+  for (std::uint32_t t = 0; t <= fam_n; ++t) {
     const std::uint32_t k = t == 0 ? i : fam[t - 1];
-    if (t > 0 && !(dist2(&p.y[3 * k], yi) < 4 * rc2)) continue;
-    s.kx.push_back(p.y[3 * k]), s.ky.push_back(p.y[3 * k + 1]), s.kz.push_back(p.y[3 * k + 2]);
-    s.kv.push_back(p.volume[k]), s.kk.push_back(k);
+    if (t > 0 && !(dist2(&y[3 * k], yi) < 4 * rc2)) continue;
+    s.kx[nk] = y[3 * k], s.ky[nk] = y[3 * k + 1], s.kz[nk] = y[3 * k + 2];
+    s.kv[nk] = vol[k], s.kk[nk] = k;
+    ++nk;
   }
   // The terms (k, j), j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13): S = Σ_j V_j Σ_k V_k/|y_k − y_j|;
   // the bond check only where the two bodies can be bonded (reach_sum).
   const bool check_bonds = bondable(p.body[i], c.body);
-  const std::size_t nl = s.lj.size(), nk = s.kk.size();
   double S = 0;
   const KTerms K{s.kx.data(), s.ky.data(), s.kz.data(), s.kv.data(), s.kk.data(), nk};
   for (std::size_t l = 0; l < nl; ++l) {
