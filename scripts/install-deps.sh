@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config ninja-build
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev   # CGAL 5.5 (Mesh_3, PMP, Booleans)
   libassimp-dev                                     # surface readers (STL/OBJ/PLY/OFF)
   libeigen3-dev                                     # small dense linear algebra
