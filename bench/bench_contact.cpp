@@ -17,7 +17,6 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
-#include <chrono>
 #include <ctime>
 #include <cmath>
 #include <limits>
@@ -27,6 +26,7 @@
 
 #include "geom/lattice_points.hpp"
 #include "geom/rockgen.hpp"
+#include "geom/wall_timer.hpp"
 #include "pd/body_platens.hpp"
 #include "pd/contact_force.hpp"
 #include "pd/simulation.hpp"
@@ -165,10 +165,10 @@ class Timed final : public pd::ExternalForce {
  public:
   explicit Timed(std::shared_ptr<pd::ExternalForce> f) : f_(std::move(f)) {}
   void add_forces(const pd::Simulation& sim, const pd::ForceEvaluation& ev, std::span<double> f) override {
-    const auto t0 = std::chrono::steady_clock::now();
+    const geom::WallTimer timer;
     const double c0 = process_cpu_seconds();
     f_->add_forces(sim, ev, f);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds += timer.seconds();
     cpu_seconds += process_cpu_seconds() - c0;
   }
   void add_stiffness(const pd::Simulation& sim, std::span<double> kappa) const override { f_->add_stiffness(sim, kappa); }
@@ -220,10 +220,10 @@ void run(benchmark::State& state, Sample sample, double contact_radius) {
   const pd::ContactStats before = s.contact->model().stats();
   s.timed->seconds = 0;
   s.timed->cpu_seconds = 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  const geom::WallTimer timer;
   const double c0 = process_cpu_seconds();
   for (auto _ : state) s.sim->step();
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total = timer.seconds();
   const double total_cpu = process_cpu_seconds() - c0;
   omp_set_num_threads(previous);
   const pd::ContactStats& after = s.contact->model().stats();

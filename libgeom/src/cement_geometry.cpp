@@ -1,9 +1,9 @@
 // cement_geometry: the three schemes of paper §4.3 (see the header and docs/cement.md).
 #include "geom/cement_geometry.hpp"
+#include "geom/wall_timer.hpp"
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <numbers>
@@ -28,10 +28,6 @@ namespace {
 using cement::kInf;
 using cement::pct;
 using detail::Box;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string number(double v) {
   std::ostringstream s;
@@ -394,12 +390,12 @@ CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) 
   const bool clogs = opt.scheme != "bonds", band_scheme = opt.scheme == "clogs-defects";
   CementGeometry out;
   out.target_fraction = opt.cement_fraction;
-  auto t0 = std::chrono::steady_clock::now();
+  geom::WallTimer timer;
 
   const SurfaceQuery rock_query(rocks);
   std::vector<cement::Bond> bonds = cement::find_bonds(rocks, rock_query, opt);
-  out.seconds_bonds = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  out.seconds_bonds = timer.seconds();
+  timer.restart();
 
   std::mt19937_64 rng = cement::stream(opt.seed, 2);
   const SampleLattice L = sample_lattice(rock_query, cyl, opt, rng, out);
@@ -433,13 +429,13 @@ CementGeometry cement_geometry(const CementInput& in, const CementOptions& opt) 
     out.bond_axis.insert(out.bond_axis.end(), b.end_b.begin(), b.end_b.end());
     out.bond_kept.push_back(b.kept ? 1 : 0);
   }
-  out.seconds_growth = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  out.seconds_growth = timer.seconds();
+  timer.restart();
 
   const Mesh united = united_primitives(bonds, clog ? &*clog : nullptr, band, cyl, opt, out);
   build_solids(united, in.subtract.empty() ? in.rocks : in.subtract, cyl, opt, out);
   find_touched_rocks(rock_query, out);
-  out.seconds_booleans = seconds_since(t0);
+  out.seconds_booleans = timer.seconds();
 
   const std::array<double, 3> check_offset{cement::u01(rng), cement::u01(rng), cement::u01(rng)};
   out.lattice_fraction = lattice_volume(out.solids, cyl, opt.lattice_spacing, check_offset).fraction();

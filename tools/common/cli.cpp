@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -234,11 +233,6 @@ int run(CLI::App& app, Common& common, int argc, char** argv, const std::functio
 
 namespace {
 
-double wall_seconds() {
-  using clock = std::chrono::steady_clock;
-  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
-}
-
 std::string duration(double s) {
   char buf[32];
   if (s < 90) std::snprintf(buf, sizeof buf, "%.1f s", s);
@@ -254,20 +248,18 @@ Progress::Progress(std::string tool, std::string what, double total, bool quiet,
       what_(std::move(what)),
       total_(total),
       quiet_(quiet),
-      eta_bound_(eta_bound),
-      start_(wall_seconds()) {}
+      eta_bound_(eta_bound) {}
 
-double Progress::elapsed() const { return wall_seconds() - start_; }
+double Progress::elapsed() const { return timer_.seconds(); }
 
 void Progress::update(double done, const std::string& extra) {
   if (quiet_) return;
   if (first_done_ < 0) first_done_ = done;
-  const double now = wall_seconds();
+  const double t = timer_.seconds();
   // A terminal gets one line redrawn twice a second; a log file a new line every 10 s.
   const bool tty = isatty(STDERR_FILENO);
-  if (last_ >= 0 && now - last_ < (tty ? 0.5 : 10.0)) return;
-  last_ = now;
-  const double t = now - start_;
+  if (last_ >= 0 && t - last_ < (tty ? 0.5 : 10.0)) return;
+  last_ = t;
   const double frac = total_ > 0 ? done / total_ : 0;
   // The rate of this process: from the first report's `done` (a restart starts part way).
   const double gained = total_ > 0 ? (done - first_done_) / total_ : 0;

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "geom/wall_timer.hpp"
+
 namespace cli {
 
 /// The largest value a length option takes [m]. pdcgm models laboratory samples (centimetres)
@@ -95,7 +97,8 @@ class Progress {
   std::string tool_, what_;
   double total_;
   bool quiet_, eta_bound_;
-  double start_, last_ = -1;
+  geom::WallTimer timer_;  // since construction
+  double last_ = -1;        // timer_ at the last line printed
   // `done` at the first report: a restarted run's rate counts from where it restarted.
   double first_done_ = -1;
 };

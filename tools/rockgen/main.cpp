@@ -1,7 +1,6 @@
 // rockgen: random rock-like particle surfaces fitted to CT-scanned limestone (the embedded
 // default particle source), or the closed mesh of a NIST spherical-harmonic file
 // (DESIGN.md §6, docs/rockgen.md).
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include "geom/shape_measures.hpp"
 #include "geom/spherical_harmonics_mesh.hpp"
 #include "geom/spherical_harmonics_read.hpp"
+#include "geom/wall_timer.hpp"
 #include "geom/write_stl.hpp"
 
 namespace fs = std::filesystem;
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   cli::add_common(app, common, true);
 
   return cli::run(app, common, argc, argv, [&] {
-    const auto t0 = std::chrono::steady_clock::now();
+    const geom::WallTimer timer;
     if (!cylinder.empty() || !disc.empty() || sphere != 0) {
       if (fs::is_directory(output))
         throw geom::InputError(output + " is a folder; with --cylinder, --disc or --sphere, -o names the .stl file");
@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
     }
     write_text_atomic((fs::path(output) / "rocks.csv").string(), csv);
     if (!common.quiet) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double s = timer.seconds();
       std::fprintf(stderr,
                    "rockgen: %d rocks (ESD %.1f-%.1f mm, seed %llu, level %d) in %s/, %d shape draws, "
                    "%.2f s\n",

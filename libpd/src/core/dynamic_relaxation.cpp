@@ -20,7 +20,6 @@ namespace pd {
 namespace {
 
 using detail::num;
-using detail::PhaseTimer;
 
 // @throws geom::InputError for bad options or a loading time that is not finite
 void check_relaxation(double time, const RelaxationOptions& o) {
@@ -173,7 +172,7 @@ RelaxationResult Simulation::relax(double time, const RelaxationOptions& o) {
     }
     if (n == o.max_iterations) break;
     {
-      PhaseTimer timer(times_.integration);
+      geom::PhaseTimer timer(times_.integration);
       const double c = damping(sums, n);
       const bool first = n == 0;
       records_->visit(options_, [&](auto& rec, auto&) {

@@ -24,7 +24,6 @@ namespace pd {
 namespace {
 
 using detail::num;
-using detail::PhaseTimer;
 
 }  // namespace
 
@@ -118,7 +117,7 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
   records_->visit(options_, [&](auto& rec, auto& coef) {
     using Real = std::decay_t<decltype(rec[0].x[0])>;
     {
-      PhaseTimer timer(times_.bond_pass1);
+      geom::PhaseTimer timer(times_.bond_pass1);
       if constexpr (requires { coef[0].t[0]; }) {
         detail::moment_pass(rec.data(), bonds_, rule, [&](std::size_t i, const double* M) {
           const double m = P.weighted_volume[i];
@@ -155,7 +154,7 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
     // plain LPS; T and b in the affine model, computed over the owner's full row, so they
     // carry its choice between the fit and plain LPS (uses_affine_fit) as well.
     if (subdomain_) subdomain_->update_ghosts(coef.data(), sizeof(coef[0]), sizeof(coef[0]));
-    PhaseTimer timer(times_.bond_pass2);
+    geom::PhaseTimer timer(times_.bond_pass2);
     detail::ResidualSums residual;
     if (residual_wanted_) {
       residual_.resize(P.size());
@@ -170,7 +169,7 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
 
   std::fill(f_external_.begin(), f_external_.end(), 0.0);
   for (std::size_t k = 0; k < forces_.size(); ++k) {
-    PhaseTimer timer(times_.external[k]);
+    geom::PhaseTimer timer(times_.external[k]);
     forces_[k]->add_forces(*this, ForceEvaluation{time, dt}, f_external_);
   }
   forces_current_ = true;
@@ -229,7 +228,7 @@ std::vector<double> Simulation::strain_energy_density() {
   std::vector<double> computed;
   if (!residual_current_) {
     // Only the separate pass is timed: a step on the energy schedule adds nothing here.
-    PhaseTimer timer(times_.energy);
+    geom::PhaseTimer timer(times_.energy);
     computed.assign(N, 0.0);
     records_->visit(options_, [&](auto& rec, auto& coef) {
       if constexpr (requires { coef[0].t[0]; })

@@ -7,7 +7,7 @@
 
 #include "lps_kernel.hpp"
 #include "pd/simulation.hpp"
-#include "wall_timer.hpp"
+#include "geom/wall_timer.hpp"
 
 namespace pd {
 

@@ -8,7 +8,6 @@
 
 namespace pd {
 
-using detail::PhaseTimer;
 
 void Simulation::impose_motion(double t0, double t1, double dt) {
   double* u = state_.u.data();
@@ -37,7 +36,7 @@ void Simulation::step() {
   double* u = state_.u.data();
   double* v = state_.v.data();
   double* a = state_.a.data();
-  std::optional<PhaseTimer> timer(std::in_place, times_.integration);
+  std::optional<geom::PhaseTimer> timer(std::in_place, times_.integration);
   // Kick, drift and the records' displacements in one sweep (one barrier).
   records_->visit(options_, [&](auto& rec, auto&) {
     using Real = std::decay_t<decltype(rec[0].x[0])>;

@@ -10,7 +10,7 @@
 #include "pd/model.hpp"
 #include "pd/mould.hpp"
 #include "pd/pack.hpp"
-#include "wall_timer.hpp"
+#include "geom/wall_timer.hpp"
 
 namespace pd::detail {
 
@@ -59,7 +59,7 @@ struct RestCheck {
 /// @param[in,out] end    the run's record
 template <class Step, class Check>
 void run_to_rest(double dt, const PackOptions& opt, double e_ref, Step step, Check check, PackEnd& end) {
-  const WallTimer timer;
+  const geom::WallTimer timer;
   PackReport& rep = end.report;
   rep.time_step = dt;
   RestCheck last = check();

@@ -12,12 +12,12 @@
 
 #include "distributed_run.hpp"
 #include "pd/subdomain.hpp"
-#include "wall_timer.hpp"
+#include "geom/wall_timer.hpp"
 
 namespace pd::detail {
 
 // An exchange's wall time, added to the rank's communication time.
-using CommTimer = detail::PhaseTimer;
+using CommTimer = geom::PhaseTimer;
 
 // The layout of an MPI_Gatherv to rank 0: every rank's count, the displacements and their
 // total (both zero on the other ranks).

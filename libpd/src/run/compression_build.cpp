@@ -4,7 +4,7 @@
 
 #include "compression_run_detail.hpp"
 #include "geom/error.hpp"
-#include "wall_timer.hpp"
+#include "geom/wall_timer.hpp"
 #include "pd/body_platens.hpp"
 #include "pd/compression_options_table.hpp"
 #include "pd/contact_force.hpp"
@@ -36,7 +36,7 @@ void check_triaxial(const Run& r) {
 }  // namespace
 
 void build(Run& r) {
-  const WallTimer timer;
+  const geom::WallTimer timer;
   if (!r.model.sample)
     throw InputError("the file holds no /sample: run cement first (cement --scheme none wraps any body)");
   const SampleInfo& s = *r.model.sample;

@@ -4,7 +4,7 @@
 
 #include "compression_run_detail.hpp"
 #include "geom/error.hpp"
-#include "wall_timer.hpp"
+#include "geom/wall_timer.hpp"
 
 namespace pd::detail {
 

@@ -20,14 +20,13 @@
 #include "pd/platens.hpp"
 #include "pd/read_model.hpp"
 #include "pd/result_file.hpp"
-#include "wall_timer.hpp"
+#include "geom/wall_timer.hpp"
 
 namespace pd {
 
 namespace {
 
 using geom::InputError;
-using detail::WallTimer;
 
 double peak_memory_bytes() {
   rusage u{};
@@ -250,10 +249,10 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   }
   if (dist) dist->mark_loop_start();
   const std::uint64_t first_step = sim.state().step;
-  WallTimer since_checkpoint;
+  geom::WallTimer since_checkpoint;
   const PhaseTimes times_before = sim.phase_times();
   double output_time = 0;
-  const WallTimer loop_timer;
+  const geom::WallTimer loop_timer;
   // Bond updates done: intact directed bonds × steps, sampled at each history row.
   double updates = 0;
   std::uint64_t last_step = sim.state().step;
@@ -298,7 +297,7 @@ CompressionSummary drive(Run& r, ResultWriter* writer, History& history, std::in
   // Frames and checkpoints count steps (adr: load steps) on their own, not only at history
   // rows: an interval that is not a multiple of the history's would otherwise never fire.
   auto after_step = [&](std::uint64_t clock) {
-    const WallTimer output_timer;
+    const geom::WallTimer output_timer;
     if (r.frames.due(clock)) {
       write_scheduled_frame(r, writer, clock);
       last_frame = static_cast<std::int64_t>(sim.state().step);

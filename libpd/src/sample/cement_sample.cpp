@@ -9,7 +9,7 @@
 #include "cement_steps.hpp"
 #include "geom/error.hpp"
 #include "pd/wrap_sample.hpp"
-#include "wall_timer.hpp"
+#include "geom/wall_timer.hpp"
 
 namespace pd {
 
@@ -54,7 +54,7 @@ Model cement_geometry_sample(const Model& in, const CementSampleOptions& opt, Ce
   }
   check_cement_input(in, opt);
   const std::size_t B = in.bodies.size();
-  detail::WallTimer timer;
+  geom::WallTimer timer;
   // A disc is cut, cemented and pointed in a frame where its axis is z (cement_steps.hpp).
   const bool disc = opt.test == "brazilian";
   const geom::SampleCylinder cyl = disc ? disc_cylinder(in, opt, sum) : sample_cylinder(in, opt, sum);

@@ -1,11 +1,12 @@
 #pragma once
-/// @file wall_timer.hpp (private)
-/// The one wall-clock timer of libpd: setup, loop, output, phase and communication times and
-/// the wall-clock checkpoints. Only recorded and reported, never read by the physics, so the
-/// results do not depend on it. The steady clock: a change of the system time does not move it.
+/// @file wall_timer.hpp
+/// The one wall-clock timer of the project (libgeom, libpd and the tools): setup, loop, output,
+/// phase and communication times, the cement steps' times and the wall-clock checkpoints. Only
+/// recorded and reported, never read by the physics, so the results do not depend on it. The
+/// steady clock: a change of the system time does not move it.
 #include <chrono>
 
-namespace pd::detail {
+namespace geom {
 
 /// Seconds since construction or the last restart().
 class WallTimer {
@@ -34,4 +35,4 @@ class PhaseTimer {
   WallTimer timer_;
 };
 
-}  // namespace pd::detail
+}  // namespace geom
