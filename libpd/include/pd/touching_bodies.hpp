@@ -7,7 +7,7 @@
 namespace pd {
 
 /// Pairs of distinct bodies (a < b) that have points within touching distance:
-/// |x_i − x_j| ≤ factor · (r_i + r_j), found with a uniform hash grid.
+/// |x_i − x_j| ≤ factor · (r_i + r_j), found with the cell grid (pd/cell_grid.hpp).
 /// @param[in] points  material points (x, radius, body)
 /// @param[in] factor  tolerance on touching, ≥ 1 (1.05: 5 % slack for discretisation)
 /// @return #P×2 body indices, sorted lexicographically

@@ -1,13 +1,13 @@
-// The touch-aware contact's candidate search (docs/contact.md): the cell grid, the points near
-// other bodies, and the lists that hold until the points have moved more than the skin.
+// The touch-aware contact's candidate search (docs/contact.md): the points near other bodies,
+// and the lists that hold until the points have moved more than the skin.
 #include "pd/contact.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "geom/error.hpp"
+#include "pd/cell_grid.hpp"
 #include "contact_detail.hpp"
 #include "format_number.hpp"
 #include "parallel.hpp"
@@ -21,81 +21,6 @@ using geom::InputError;
 using detail::dist2;
 using detail::intact_bond;
 using detail::num;
-
-/// Points binned into cubic cells (sorted by cell key, then index): fixed-radius queries whose
-/// results come out ascending, whatever the thread count.
-class CellGrid {
- public:
-  /// @param[in] y       #N×3 positions [m]
-  /// @param[in] subset  the points to bin (ascending), or null: all of them
-  /// @param[in] cell    cell edge [m]
-  CellGrid(std::span<const double> y, const std::vector<std::uint32_t>* subset, double cell) : cell_(cell) {
-    const std::size_t n = subset ? subset->size() : y.size() / 3;
-    auto point = [&](std::size_t u) { return subset ? (*subset)[u] : static_cast<std::uint32_t>(u); };
-    for (int c = 0; c < 3; ++c) {
-      lo_[c] = std::numeric_limits<double>::infinity();
-      double hi = -lo_[c];
-      for (std::size_t u = 0; u < n; ++u) {
-        lo_[c] = std::min(lo_[c], y[3 * point(u) + c]);
-        hi = std::max(hi, y[3 * point(u) + c]);
-      }
-      dim_[c] = n ? static_cast<std::int64_t>(std::floor((hi - lo_[c]) / cell_)) + 1 : 1;
-    }
-    entries_.resize(n);
-    for (std::size_t u = 0; u < n; ++u) entries_[u] = {key(&y[3 * point(u)]), point(u)};
-    std::sort(entries_.begin(), entries_.end());
-    // A table of where each cell starts, when the box holds not many more cells than points
-    // (a sparse box keeps the binary search).
-    const double cells = static_cast<double>(dim_[0]) * static_cast<double>(dim_[1]) * static_cast<double>(dim_[2]);
-    if (cells <= 8.0 * static_cast<double>(n) + 4096) {
-      start_.assign(static_cast<std::size_t>(cells) + 1, 0);
-      std::size_t e = 0;
-      for (std::size_t k = 0; k < start_.size(); ++k) {
-        while (e < n && entries_[e].key < k) ++e;
-        start_[k] = static_cast<std::uint32_t>(e);
-      }
-    }
-  }
-
-  /// Calls visit(j) for every point in the 27 cells around q (a superset of the points within
-  /// one cell edge of q).
-  template <class F>
-  void around(const double* q, F&& visit) const {
-    std::int64_t c[3];
-    for (int d = 0; d < 3; ++d) c[d] = static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) / cell_));
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const std::int64_t x = c[0] + dx, yy = c[1] + dy, z = c[2] + dz;
-          if (x < 0 || yy < 0 || z < 0 || x >= dim_[0] || yy >= dim_[1] || z >= dim_[2]) continue;
-          const std::uint64_t k = static_cast<std::uint64_t>(x + dim_[0] * (yy + dim_[1] * z));
-          if (!start_.empty()) {
-            for (std::uint32_t e = start_[k]; e < start_[k + 1]; ++e) visit(entries_[e].point);
-            continue;
-          }
-          auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{k, 0});
-          for (; it != entries_.end() && it->key == k; ++it) visit(it->point);
-        }
-  }
-
- private:
-  struct Entry {
-    std::uint64_t key;
-    std::uint32_t point;
-    bool operator<(const Entry& o) const { return key < o.key || (key == o.key && point < o.point); }
-  };
-  std::uint64_t key(const double* q) const {
-    std::int64_t c[3];
-    for (int d = 0; d < 3; ++d)
-      c[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) / cell_)), 0, dim_[d] - 1);
-    return static_cast<std::uint64_t>(c[0] + dim_[0] * (c[1] + dim_[1] * c[2]));
-  }
-  double cell_;
-  double lo_[3];
-  std::int64_t dim_[3];
-  std::vector<Entry> entries_;
-  std::vector<std::uint32_t> start_;  // #cells+1 first entry of each cell, or empty
-};
 
 // The points that may have a point of another body within `reach`: those within reach of the
 // bounding sphere of some other body's points (centre: the mean of the body's points, radius:
@@ -192,7 +117,7 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   std::vector<std::uint8_t> searched(N, 0);
   // Distributed: the other processes search for their own points.
   for (std::uint32_t i : near_points) searched[i] = exchange_ ? exchange_->owned()[i] : 1;
-  const CellGrid grid(p.y, &near_points, reach);
+  const CellGrid grid = CellGrid::of_points(p.y, reach, &near_points);
   // Touch candidates of every point: points of other bodies within r_i + r_max + 2 skin. Every
   // point near another body is searched (not only the surface points of now) so that a point
   // exposed later by a broken bond is covered without a new search, and the lists are a

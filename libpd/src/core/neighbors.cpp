@@ -10,6 +10,7 @@
 #include <string>
 
 #include "geom/error.hpp"
+#include "pd/cell_grid.hpp"
 
 namespace pd {
 
@@ -70,51 +71,11 @@ NeighborList find_neighbors(std::span<const double> x, double radius, const Pair
   out.offset.assign(N + 1, 0);
   if (N == 0) return out;
 
-  std::array<double, 3> lo{}, hi{};
-  for (int c = 0; c < 3; ++c) lo[c] = hi[c] = x[c];
-  for (std::size_t i = 0; i < N; ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double v = x[3 * i + c];
-      if (!std::isfinite(v))
-        throw geom::InputError("find_neighbors: point " + std::to_string(i) +
-                               " has a non-finite coordinate");
-      lo[c] = std::min(lo[c], v);
-      hi[c] = std::max(hi[c], v);
-    }
-
-  // Cell edge ≥ radius, so every neighbour lies in the 27 cells around a point's cell. A
-  // sparse cloud (few points, large box) would make the grid huge: grow the cell until the
-  // grid has at most max(8N, 2^20) cells.
-  double cell = radius;
-  std::array<std::size_t, 3> dim{};
-  const double max_cells = std::max(8.0 * static_cast<double>(N), 1048576.0);
-  for (;;) {
-    double total = 1;
-    for (int c = 0; c < 3; ++c) {
-      dim[c] = static_cast<std::size_t>(std::floor((hi[c] - lo[c]) / cell)) + 1;
-      total *= static_cast<double>(dim[c]);
-    }
-    if (total <= max_cells) break;
-    cell *= 1.5;
-  }
-  auto cell_coord = [&](std::size_t i, int c) {
-    auto k = static_cast<std::size_t>((x[3 * i + c] - lo[c]) / cell);
-    return std::min(k, dim[c] - 1);
-  };
-  const std::size_t ncell = dim[0] * dim[1] * dim[2];
-  std::vector<std::uint32_t> cell_of(N);
-  std::vector<std::uint64_t> cell_start(ncell + 1, 0);
-  for (std::size_t i = 0; i < N; ++i) {
-    const std::size_t c = (cell_coord(i, 2) * dim[1] + cell_coord(i, 1)) * dim[0] + cell_coord(i, 0);
-    cell_of[i] = static_cast<std::uint32_t>(c);
-    ++cell_start[c + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
-  std::vector<std::uint32_t> cell_points(N);
-  {
-    std::vector<std::uint64_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < N; ++i) cell_points[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  for (std::size_t i = 0; i < 3 * N; ++i)
+    if (!std::isfinite(x[i]))
+      throw geom::InputError("find_neighbors: point " + std::to_string(i / 3) + " has a non-finite coordinate");
+  // Every neighbour lies in the 27 cells around a point's cell.
+  const CellGrid grid = CellGrid::of_points(x, radius);
 
   // Upper half (j > i) per point, chunk by chunk; each chunk's list is in (i, j) order.
   const double r2 = radius * radius;
@@ -130,22 +91,14 @@ NeighborList find_neighbors(std::span<const double> x, double radius, const Pair
       const std::size_t i_end = std::min(N, (ch + 1) * kChunk);
       for (std::size_t i = ch * kChunk; i < i_end; ++i) {
         const std::size_t row_begin = js.size();
-        const std::size_t ci[3] = {cell_coord(i, 0), cell_coord(i, 1), cell_coord(i, 2)};
-        for (std::size_t cz = ci[2] == 0 ? 0 : ci[2] - 1; cz <= std::min(ci[2] + 1, dim[2] - 1); ++cz)
-          for (std::size_t cy = ci[1] == 0 ? 0 : ci[1] - 1; cy <= std::min(ci[1] + 1, dim[1] - 1); ++cy)
-            for (std::size_t cx = ci[0] == 0 ? 0 : ci[0] - 1; cx <= std::min(ci[0] + 1, dim[0] - 1); ++cx) {
-              const std::size_t c = (cz * dim[1] + cy) * dim[0] + cx;
-              for (std::uint64_t p = cell_start[c]; p < cell_start[c + 1]; ++p) {
-                const std::uint32_t j = cell_points[p];
-                if (j <= i) continue;
-                const double d0 = x[3 * j] - x[3 * i], d1 = x[3 * j + 1] - x[3 * i + 1],
-                             d2 = x[3 * j + 2] - x[3 * i + 2];
-                const double dd = d0 * d0 + d1 * d1 + d2 * d2;
-                if (dd > r2) continue;
-                if (keep && !keep(static_cast<std::uint32_t>(i), j, std::sqrt(dd))) continue;
-                js.push_back(j);
-              }
-            }
+        grid.around(&x[3 * i], [&](std::uint32_t j) {
+          if (j <= i) return;
+          const double d0 = x[3 * j] - x[3 * i], d1 = x[3 * j + 1] - x[3 * i + 1], d2 = x[3 * j + 2] - x[3 * i + 2];
+          const double dd = d0 * d0 + d1 * d1 + d2 * d2;
+          if (dd > r2) return;
+          if (keep && !keep(static_cast<std::uint32_t>(i), j, std::sqrt(dd))) return;
+          js.push_back(j);
+        });
         std::sort(js.begin() + static_cast<std::ptrdiff_t>(row_begin), js.end());
         upper_count[i] = static_cast<std::uint32_t>(js.size() - row_begin);
       }

@@ -7,7 +7,6 @@
 #include <Eigen/Dense>
 #pragma GCC diagnostic pop
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <set>

@@ -1,6 +1,7 @@
 #include "pd/pack_placement.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,9 +9,9 @@
 #include <numbers>
 #include <random>
 #include <string>
-#include <unordered_map>
 
 #include "geom/error.hpp"
+#include "pd/cell_grid.hpp"
 #include "pd/rigid_body.hpp"
 #include "format_number.hpp"
 
@@ -29,43 +30,31 @@ void rotate(const std::array<double, 9>& R, const double* a, double* out) {
   for (int r = 0; r < 3; ++r) out[r] = R[3 * r] * a[0] + R[3 * r + 1] * a[1] + R[3 * r + 2] * a[2];
 }
 
-// Placed point balls binned in cubic cells, for the overlap test of a trial position.
+// Placed point balls in the cell grid, for the overlap test of a trial position.
 class BallGrid {
  public:
-  explicit BallGrid(double cell) : cell_(cell) {}
+  // @param reach  2 r_max + gap: the farthest a placed ball's centre can be from a trial one's
+  //               while the two come closer than the gap
+  BallGrid(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double reach, std::size_t expected)
+      : grid_(lo, hi, reach, expected) {}
   void add(double x, double y, double z, double r) {
-    const std::size_t id = balls_.size();
-    balls_.push_back({x, y, z, r});
-    cells_[key(cell_of(x), cell_of(y), cell_of(z))].push_back(static_cast<std::uint32_t>(id));
+    const std::array<double, 4> b{x, y, z, r};
+    grid_.insert(static_cast<std::uint32_t>(balls_.size()), b.data());
+    balls_.push_back(b);
   }
-  // Whether a ball at (x, y, z) of radius r comes closer than `gap` to a placed ball (radii
-  // up to cell − gap − r: the 27 cells around it hold every ball that can).
+  // Whether a ball at (x, y, z) of radius r comes closer than `gap` to a placed ball.
   bool hits(double x, double y, double z, double r, double gap) const {
-    const long long i = cell_of(x), j = cell_of(y), k = cell_of(z);
-    for (long long dk = -1; dk <= 1; ++dk)
-      for (long long dj = -1; dj <= 1; ++dj)
-        for (long long di = -1; di <= 1; ++di) {
-          const auto it = cells_.find(key(i + di, j + dj, k + dk));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t id : it->second) {
-            const auto& b = balls_[id];
-            const double D = r + b[3] + gap;
-            const double dx = b[0] - x, dy = b[1] - y, dz = b[2] - z;
-            if (dx * dx + dy * dy + dz * dz < D * D) return true;
-          }
-        }
-    return false;
+    const double q[3] = {x, y, z};
+    return grid_.any_around(q, [&](std::uint32_t id) {
+      const auto& b = balls_[id];
+      const double D = r + b[3] + gap;
+      const double dx = b[0] - x, dy = b[1] - y, dz = b[2] - z;
+      return dx * dx + dy * dy + dz * dz < D * D;
+    });
   }
 
  private:
-  long long cell_of(double x) const { return static_cast<long long>(std::floor(x / cell_)); }
-  static std::uint64_t key(long long i, long long j, long long k) {
-    // 21 bits per coordinate, offset to be non-negative (±10⁶ cells).
-    const auto u = [](long long v) { return static_cast<std::uint64_t>(v + (1LL << 20)) & 0x1FFFFF; };
-    return u(i) | (u(j) << 21) | (u(k) << 42);
-  }
-  double cell_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  CellGrid grid_;
   std::vector<std::array<double, 4>> balls_;
 };
 
@@ -131,7 +120,10 @@ Placement initial_placement(const Model& particles, const PlacementOptions& opt)
     volume += vol[k % S] * scales[k] * scales[k] * scales[k];
   }
   double top = opt.mould.floor_z + volume / (opt.fraction * std::numbers::pi * R * R);
-  BallGrid balls(2 * r_max + gap);
+  // The balls fill the mould up to about the column's height (any above a raised top: top cells).
+  std::size_t expected_balls = 0;
+  for (int k = 0; k < opt.count; ++k) expected_balls += surf[k % S].size();
+  BallGrid balls({-R, -R, opt.mould.floor_z}, {R, R, top}, 2 * r_max + gap, expected_balls);
   std::vector<double> p;  // rotated, scaled surface points relative to the centroid, and radii
   for (int k = 0; k < opt.count; ++k) {
     const int s = k % S;

@@ -5,12 +5,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <set>
-#include <unordered_map>
 #include <array>
 #include <iterator>
 #include <utility>
@@ -20,6 +18,7 @@
 #include "parallel.hpp"
 #include "pd/contact.hpp"
 #include "geom/mesh.hpp"
+#include "pd/cell_grid.hpp"
 #include "pd/rigid_body.hpp"
 
 namespace pd::detail {
@@ -46,7 +45,7 @@ void mat_t_vec(const double* R, const double* a, double* out) {
 }
 
 // Vertices of a closed surface thinned to a spacing: kept greedily in vertex order when no
-// kept vertex lies within `spacing` (a hash grid of cells `spacing` wide), with their
+// kept vertex lies within `spacing` (found with the cell grid), with their
 // area-weighted vertex normals. Deterministic.
 struct SurfaceSamples {
   std::vector<double> p;  // #S×3 positions [m]
@@ -70,38 +69,26 @@ SurfaceSamples surface_samples(const geom::Mesh& mesh, double spacing) {
     for (int k = 0; k < 3; ++k)
       for (int d = 0; d < 3; ++d) vn[3 * t[k] + d] += fn[d];
   }
-  auto cell = [&](const double* x) {
-    std::array<long long, 3> k;
-    for (int d = 0; d < 3; ++d) k[d] = static_cast<long long>(std::floor(x[d] / spacing));
-    return k;
-  };
-  auto key = [](long long i, long long j, long long k) {
-    const auto u = [](long long v) { return static_cast<std::uint64_t>(v + (1LL << 20)) & 0x1FFFFF; };
-    return u(i) | (u(j) << 21) | (u(k) << 42);
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  // The mesh's bounding box holds every vertex.
+  std::array<double, 3> lo{}, hi{};
+  for (int d = 0; d < 3; ++d) lo[d] = hi[d] = V ? mesh.V[d] : 0.0;
+  for (std::size_t v = 0; v < V; ++v)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], mesh.V[3 * v + d]);
+      hi[d] = std::max(hi[d], mesh.V[3 * v + d]);
+    }
+  CellGrid grid(lo, hi, spacing, V);
   const double s2 = spacing * spacing;
   for (std::size_t v = 0; v < V; ++v) {
     const double* x = &mesh.V[3 * v];
-    const auto k = cell(x);
-    bool near = false;
-    for (long long dk = -1; dk <= 1 && !near; ++dk)
-      for (long long dj = -1; dj <= 1 && !near; ++dj)
-        for (long long di = -1; di <= 1 && !near; ++di) {
-          const auto it = grid.find(key(k[0] + di, k[1] + dj, k[2] + dk));
-          if (it == grid.end()) continue;
-          for (std::uint32_t u : it->second) {
-            const double* y = &out.p[3 * u];
-            const double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
-            if (dx * dx + dy * dy + dz * dz < s2) {
-              near = true;
-              break;
-            }
-          }
-        }
+    const bool near = grid.any_around(x, [&](std::uint32_t u) {
+      const double* y = &out.p[3 * u];
+      const double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
+      return dx * dx + dy * dy + dz * dz < s2;
+    });
     const double l = std::sqrt(vn[3 * v] * vn[3 * v] + vn[3 * v + 1] * vn[3 * v + 1] + vn[3 * v + 2] * vn[3 * v + 2]);
     if (near || !(l > 0)) continue;
-    grid[key(k[0], k[1], k[2])].push_back(static_cast<std::uint32_t>(out.p.size() / 3));
+    grid.insert(static_cast<std::uint32_t>(out.p.size() / 3), x);
     out.p.insert(out.p.end(), x, x + 3);
     for (int d = 0; d < 3; ++d) out.n.push_back(vn[3 * v + d] / l);
   }
