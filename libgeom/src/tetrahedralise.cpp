@@ -43,23 +43,8 @@ void point_of(const Tr& tr, Tr::Cell_handle c, int i, double* out) {
   out[0] = p.x(), out[1] = p.y(), out[2] = p.z();
 }
 
-}  // namespace
-
-PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
-  const double h = opt.spacing;
-  if (!(h > 0) || !std::isfinite(h))
-    throw InputError("tet spacing " + std::to_string(h) + " m must be positive");
-  const double enclosed = enclosed_volume(mesh);
-  if (!(enclosed > 0))
-    throw InputError("tet_points: the surface encloses a volume of " + std::to_string(enclosed) +
-                     " m^3; validate it first (validate_surface orients it outward)");
-
-  // Deterministic Mesh_3: its generators are seeded here, on the calling thread (CGAL's
-  // default random is thread-local), and no step has a time limit (a limit would make the
-  // result depend on the machine's speed).
-  CGAL::get_default_random() = CGAL::Random(unsigned(opt.seed));
-  CGAL::Random rng(unsigned(opt.seed));
-
+// The input surface as the polyhedron Mesh_3's domain is built on.
+Polyhedron polyhedron_of(const Mesh& mesh) {
   std::vector<K::Point_3> points(mesh.num_vertices());
   for (std::size_t v = 0; v < points.size(); ++v)
     points[v] = K::Point_3(mesh.V[3 * v], mesh.V[3 * v + 1], mesh.V[3 * v + 2]);
@@ -68,8 +53,12 @@ PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
     polygons[f] = {mesh.F[3 * f], mesh.F[3 * f + 1], mesh.F[3 * f + 2]};
   Polyhedron poly;
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, poly);
+  return poly;
+}
 
-  C3t3 c3t3;
+// Mesh_3 of the polyhedron at spacing h into c3t3.
+void refine(const Polyhedron& poly, const TetOptions& opt, CGAL::Random& rng, C3t3& c3t3) {
+  const double h = opt.spacing;
   try {
     Domain domain(poly, &rng);
     if (opt.feature_angle > 0) domain.detect_features(opt.feature_angle);
@@ -90,18 +79,23 @@ PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
   } catch (const CGAL::Failure_exception& e) {
     throw std::runtime_error(std::string("CGAL Mesh_3 failed: ") + e.what());
   }
+}
 
+// One point per tetrahedron of the complex, in cell order.
+struct CellPoints {
+  std::unordered_map<const void*, int> index;  // cell → its point
+  double raw_volume = 0;                       // Σ tetrahedron volumes, before the correction
+};
+
+// Appends to out the insphere centre, volume and insphere radius of each cell in the complex.
+CellPoints insphere_points(const C3t3& c3t3, PointSample& out) {
   const Tr& tr = c3t3.triangulation();
-  PointSample out;
   const std::size_t n = c3t3.number_of_cells_in_complex();
-  if (n == 0)
-    throw InputError("tet_points: Mesh_3 made no tetrahedra at spacing " + std::to_string(h) +
-                     " m; choose a spacing well below the body size");
   out.x.reserve(3 * n);
   out.volume.reserve(n);
   out.radius.reserve(n);
-  std::unordered_map<const void*, int> index;
-  index.reserve(n);
+  CellPoints cells;
+  cells.index.reserve(n);
   double raw_volume = 0;  // summed in cell order: reproducible
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
     double v[4][3];
@@ -126,12 +120,19 @@ PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
     for (int i = 0; i < 4; ++i)
       for (int k = 0; k < 3; ++k) centre[k] += area[i] * v[i][k];
     for (int k = 0; k < 3; ++k) centre[k] /= total;
-    index.emplace(&*c, int(out.volume.size()));
+    cells.index.emplace(&*c, int(out.volume.size()));
     out.x.insert(out.x.end(), centre, centre + 3);
     out.volume.push_back(volume);
     out.radius.push_back(3.0 * volume / total);
     raw_volume += volume;
   }
+  cells.raw_volume = raw_volume;
+  return cells;
+}
+
+// Sets out.surface and out.normal from the boundary facets of the complex.
+void boundary_normals(const C3t3& c3t3, const CellPoints& cells, PointSample& out) {
+  const Tr& tr = c3t3.triangulation();
   const std::size_t np = out.volume.size();
   out.surface.assign(np, 0);
   out.normal.assign(3 * np, 0.0);
@@ -141,8 +142,8 @@ PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
   for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
     Tr::Facet facet = *f;
     if (!c3t3.is_in_complex(facet.first)) facet = tr.mirror_facet(facet);
-    const auto it = index.find(&*facet.first);
-    if (it == index.end()) continue;  // facet between two outside cells: not a body boundary
+    const auto it = cells.index.find(&*facet.first);
+    if (it == cells.index.end()) continue;  // facet between two outside cells: not a body boundary
     const int i = facet.second;
     double v[4][3];
     for (int k = 0; k < 4; ++k) point_of(tr, facet.first, k, v[k]);
@@ -165,37 +166,69 @@ PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
     const double len = tri::norm(&out.normal[3 * p]);
     for (int k = 0; k < 3; ++k) out.normal[3 * p + k] = len > 0 ? out.normal[3 * p + k] / len : 0.0;
   }
-  // Where the input surface is concave, Mesh_3's boundary facets (chords) bulge outside it by
-  // up to facet_distance, and the insphere centre of a flat boundary tetrahedron can lie in
-  // the bulge. Such a point is moved to the mirror position inside the input surface, at
-  // depth max(its distance outside, its radius) below the closest surface point (a shift
-  // of about facet_distance + radius, far below the spacing). Checked in double precision
-  // against the input surface; the depth is halved until the point is inside.
-  {
-    SurfaceQuery query({mesh});
-    for (std::size_t p = 0; p < np; ++p) {
-      double* x = &out.x[3 * p];
-      if (query.inside(x, 0)) continue;
-      const SurfaceQuery::Closest c = query.closest(x, std::numeric_limits<double>::infinity(), 0);
-      double dir[3];
-      if (c.distance > 0) {
-        for (int k = 0; k < 3; ++k) dir[k] = (x[k] - c.point[k]) / c.distance;
-      } else {
-        for (int k = 0; k < 3; ++k) dir[k] = c.normal[k];
-      }
-      double depth = std::max(c.distance, out.radius[p]);
-      for (int attempt = 0; attempt < 30; ++attempt, depth *= 0.5) {
-        const double y[3] = {c.point[0] - depth * dir[0], c.point[1] - depth * dir[1],
-                             c.point[2] - depth * dir[2]};
-        if (query.inside(y, 0)) {
-          x[0] = y[0], x[1] = y[1], x[2] = y[2];
-          ++out.moved_inside;
-          break;
-        }
+}
+
+// Where the input surface is concave, Mesh_3's boundary facets (chords) bulge outside it by
+// up to facet_distance, and the insphere centre of a flat boundary tetrahedron can lie in
+// the bulge. Such a point is moved to the mirror position inside the input surface, at
+// depth max(its distance outside, its radius) below the closest surface point (a shift
+// of about facet_distance + radius, far below the spacing). Checked in double precision
+// against the input surface; the depth is halved until the point is inside.
+void move_inside(const Mesh& mesh, PointSample& out) {
+  const std::size_t np = out.volume.size();
+  SurfaceQuery query({mesh});
+  for (std::size_t p = 0; p < np; ++p) {
+    double* x = &out.x[3 * p];
+    if (query.inside(x, 0)) continue;
+    const SurfaceQuery::Closest c = query.closest(x, std::numeric_limits<double>::infinity(), 0);
+    double dir[3];
+    if (c.distance > 0) {
+      for (int k = 0; k < 3; ++k) dir[k] = (x[k] - c.point[k]) / c.distance;
+    } else {
+      for (int k = 0; k < 3; ++k) dir[k] = c.normal[k];
+    }
+    double depth = std::max(c.distance, out.radius[p]);
+    for (int attempt = 0; attempt < 30; ++attempt, depth *= 0.5) {
+      const double y[3] = {c.point[0] - depth * dir[0], c.point[1] - depth * dir[1],
+                           c.point[2] - depth * dir[2]};
+      if (query.inside(y, 0)) {
+        x[0] = y[0], x[1] = y[1], x[2] = y[2];
+        ++out.moved_inside;
+        break;
       }
     }
   }
+}
+
+}  // namespace
+
+PointSample tet_points(const Mesh& mesh, const TetOptions& opt) {
+  const double h = opt.spacing;
+  if (!(h > 0) || !std::isfinite(h))
+    throw InputError("tet spacing " + std::to_string(h) + " m must be positive");
+  const double enclosed = enclosed_volume(mesh);
+  if (!(enclosed > 0))
+    throw InputError("tet_points: the surface encloses a volume of " + std::to_string(enclosed) +
+                     " m^3; validate it first (validate_surface orients it outward)");
+
+  // Deterministic Mesh_3: its generators are seeded here, on the calling thread (CGAL's
+  // default random is thread-local), and no step has a time limit (a limit would make the
+  // result depend on the machine's speed).
+  CGAL::get_default_random() = CGAL::Random(unsigned(opt.seed));
+  CGAL::Random rng(unsigned(opt.seed));
+  const Polyhedron poly = polyhedron_of(mesh);
+  C3t3 c3t3;
+  refine(poly, opt, rng, c3t3);
+  if (c3t3.number_of_cells_in_complex() == 0)
+    throw InputError("tet_points: Mesh_3 made no tetrahedra at spacing " + std::to_string(h) +
+                     " m; choose a spacing well below the body size");
+
+  PointSample out;
+  const CellPoints cells = insphere_points(c3t3, out);
+  boundary_normals(c3t3, cells, out);
+  move_inside(mesh, out);
   // Mass conservation (DESIGN.md §1): Σ volume = enclosed volume of the input surface.
+  const double raw_volume = cells.raw_volume;
   out.volume_correction = enclosed / raw_volume;
   out.uncorrected_volume_error = (raw_volume - enclosed) / enclosed;
   for (double& v : out.volume) v *= out.volume_correction;

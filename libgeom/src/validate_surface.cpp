@@ -46,13 +46,13 @@ struct EdgeUse {
   }
 };
 
-}  // namespace
-
-SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
+// Refuses out-of-range indices and degenerate faces (repeated or exactly collinear corners):
+// PMP and Mesh_3 require none.
+void check_faces(const Mesh& mesh, const std::string& name) {
   const int nf = int(mesh.num_faces());
   const int nv = int(mesh.num_vertices());
   const auto& V = mesh.V;
-  auto& F = mesh.F;
+  const auto& F = mesh.F;
   if (nf == 0) throw InputError("surface " + name + " has no faces; give a closed triangle surface");
   if (mesh.V.size() % 3 != 0 || mesh.F.size() % 3 != 0)
     throw InputError("surface " + name + ": V and F must hold 3 entries per vertex and face");
@@ -61,7 +61,6 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
       throw InputError("surface " + name + ": face " + std::to_string(i / 3) + " refers to vertex " +
                        std::to_string(F[i]) + " of " + std::to_string(nv) + "; fix the face list");
 
-  // Degenerate faces (repeated or exactly collinear corners): PMP and Mesh_3 require none.
   int degenerate = 0, first_degenerate = -1;
   for (int f = 0; f < nf; ++f) {
     const int* t = &F[3 * f];
@@ -76,8 +75,23 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
                      " zero-area faces, e.g. face " + std::to_string(first_degenerate) + " near " +
                      where(&V[3 * F[3 * first_degenerate]]) +
                      ": remove them (read_surface does; or MeshLab's 'Remove Zero Area Faces')");
+}
 
-  // Edge uses, grouped by undirected edge.
+// Face adjacency across the undirected edges, and the fans of faces around each vertex.
+struct EdgeAdjacency {
+  // neighbour[3f + c]: face across the edge that starts at corner c, and whether both faces
+  // run that edge the same way (inconsistent orientation).
+  std::vector<int> neighbour;
+  std::vector<char> same_way;
+  UnionFind corners;  // corners of one vertex joined across shared edges → fans
+};
+
+// Builds the adjacency from the edge uses grouped by undirected edge; refuses border edges
+// (open surface) and edges shared by more than two faces.
+EdgeAdjacency edge_adjacency(const Mesh& mesh, const std::string& name) {
+  const int nf = int(mesh.num_faces());
+  const auto& V = mesh.V;
+  const auto& F = mesh.F;
   std::vector<EdgeUse> uses;
   uses.reserve(3 * nf);
   for (int f = 0; f < nf; ++f)
@@ -88,10 +102,7 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
   std::sort(uses.begin(), uses.end());
   int border = 0, nonmanifold = 0;
   std::size_t first_border = 0, first_nonmanifold = 0;
-  // neighbour[3f + c]: face across the edge that starts at corner c, and whether both faces
-  // run that edge the same way (inconsistent orientation).
-  std::vector<int> neighbour(3 * nf, -1);
-  std::vector<char> same_way(3 * nf, 0);
+  EdgeAdjacency adj{std::vector<int>(3 * nf, -1), std::vector<char>(3 * nf, 0), UnionFind(3 * nf)};
   auto corner_of = [&](int f, int lo, int hi) {
     for (int c = 0; c < 3; ++c) {
       const int u = F[3 * f + c], w = F[3 * f + (c + 1) % 3];
@@ -99,7 +110,6 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
     }
     return -1;
   };
-  UnionFind corners(3 * nf);  // corners of one vertex joined across shared edges → fans
   auto corner_at = [&](int f, int v) {
     for (int c = 0; c < 3; ++c)
       if (F[3 * f + c] == v) return 3 * f + c;
@@ -115,11 +125,11 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
     } else {
       const EdgeUse &a = uses[i], &b = uses[i + 1];
       const int ca = corner_of(a.face, a.lo, a.hi), cb = corner_of(b.face, b.lo, b.hi);
-      neighbour[3 * a.face + ca] = b.face;
-      neighbour[3 * b.face + cb] = a.face;
-      same_way[3 * a.face + ca] = same_way[3 * b.face + cb] = a.forward == b.forward;
-      corners.unite(corner_at(a.face, a.lo), corner_at(b.face, a.lo));
-      corners.unite(corner_at(a.face, a.hi), corner_at(b.face, a.hi));
+      adj.neighbour[3 * a.face + ca] = b.face;
+      adj.neighbour[3 * b.face + cb] = a.face;
+      adj.same_way[3 * a.face + ca] = adj.same_way[3 * b.face + cb] = a.forward == b.forward;
+      adj.corners.unite(corner_at(a.face, a.lo), corner_at(b.face, a.lo));
+      adj.corners.unite(corner_at(a.face, a.hi), corner_at(b.face, a.hi));
     }
     i = j;
   }
@@ -137,31 +147,49 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
                      ": remove duplicate faces and split touching parts (MeshLab 'Repair "
                      "non Manifold Edges')");
   }
-  // A vertex whose faces form more than one fan is pinched (two surfaces touch there).
-  {
-    std::vector<int> fan_root(nv, -1);
-    int pinched = 0, first_pinched = -1;
-    for (int k = 0; k < 3 * nf; ++k) {
-      const int v = F[k], r = corners.find(k);
-      if (fan_root[v] < 0) {
-        fan_root[v] = r;
-      } else if (fan_root[v] != r && fan_root[v] != -2) {
-        fan_root[v] = -2;
-        if (pinched++ == 0) first_pinched = v;
-      }
-    }
-    if (pinched > 0)
-      throw InputError("surface " + name + " is non-manifold: " + std::to_string(pinched) +
-                       " vertices are shared by separate fans of faces, e.g. at " +
-                       where(&V[3 * first_pinched]) +
-                       ": split the surfaces that touch there (MeshLab 'Repair non Manifold "
-                       "Vertices')");
-  }
+  return adj;
+}
 
-  // Consistent orientation by breadth-first search from face 0 of each component.
-  SurfaceReport report;
+// A vertex whose faces form more than one fan is pinched (two surfaces touch there).
+void check_fans(const Mesh& mesh, UnionFind& corners, const std::string& name) {
+  const int nf = int(mesh.num_faces());
+  const int nv = int(mesh.num_vertices());
+  const auto& V = mesh.V;
+  const auto& F = mesh.F;
+  std::vector<int> fan_root(nv, -1);
+  int pinched = 0, first_pinched = -1;
+  for (int k = 0; k < 3 * nf; ++k) {
+    const int v = F[k], r = corners.find(k);
+    if (fan_root[v] < 0) {
+      fan_root[v] = r;
+    } else if (fan_root[v] != r && fan_root[v] != -2) {
+      fan_root[v] = -2;
+      if (pinched++ == 0) first_pinched = v;
+    }
+  }
+  if (pinched > 0)
+    throw InputError("surface " + name + " is non-manifold: " + std::to_string(pinched) +
+                     " vertices are shared by separate fans of faces, e.g. at " +
+                     where(&V[3 * first_pinched]) +
+                     ": split the surfaces that touch there (MeshLab 'Repair non Manifold "
+                     "Vertices')");
+}
+
+// What orient_consistently found.
+struct Orientation {
+  int components = 0;        // connected components (1: more are refused)
+  int reoriented_faces = 0;  // faces reversed to agree with face 0
+};
+
+// Consistent orientation by breadth-first search from face 0 of each component; refuses a
+// non-orientable surface and several components, then reverses the faces that disagree.
+Orientation orient_consistently(Mesh& mesh, const EdgeAdjacency& adj, const std::string& name) {
+  const int nf = int(mesh.num_faces());
+  const auto& V = mesh.V;
+  auto& F = mesh.F;
+  Orientation out;
   std::vector<signed char> flip(nf, -1);
-  int components = 0;
+  int& components = out.components;
   for (int seed = 0; seed < nf; ++seed) {
     if (flip[seed] >= 0) continue;
     ++components;
@@ -171,8 +199,8 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
       const int f = queue.front();
       queue.pop_front();
       for (int c = 0; c < 3; ++c) {
-        const int g = neighbour[3 * f + c];
-        const signed char want = static_cast<signed char>(flip[f] ^ same_way[3 * f + c]);
+        const int g = adj.neighbour[3 * f + c];
+        const signed char want = static_cast<signed char>(flip[f] ^ adj.same_way[3 * f + c]);
         if (flip[g] < 0) {
           flip[g] = want;
           queue.push_back(g);
@@ -191,53 +219,86 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
   for (int f = 0; f < nf; ++f)
     if (flip[f]) {
       std::swap(F[3 * f + 1], F[3 * f + 2]);
-      ++report.reoriented_faces;
+      ++out.reoriented_faces;
     }
+  return out;
+}
 
-  // CGAL mesh for the geometric checks; face i of sm is face i of mesh.
-  std::vector<Point> points(nv);
-  for (int v = 0; v < nv; ++v) points[v] = Point(V[3 * v], V[3 * v + 1], V[3 * v + 2]);
+// The surface as a CGAL mesh for the geometric checks; face i of sm is face i of mesh.
+struct CgalSurface {
+  std::vector<Point> points;
+  SurfaceMesh sm;
+};
+
+CgalSurface cgal_surface(const Mesh& mesh, const std::string& name) {
+  const int nf = int(mesh.num_faces());
+  const int nv = int(mesh.num_vertices());
+  const auto& V = mesh.V;
+  const auto& F = mesh.F;
+  CgalSurface s;
+  s.points.resize(nv);
+  for (int v = 0; v < nv; ++v) s.points[v] = Point(V[3 * v], V[3 * v + 1], V[3 * v + 2]);
   std::vector<std::array<int, 3>> polygons(nf);
   for (int f = 0; f < nf; ++f) polygons[f] = {F[3 * f], F[3 * f + 1], F[3 * f + 2]};
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
     throw InputError("surface " + name + " cannot be turned into a polygon mesh (CGAL); repair it");
-  SurfaceMesh sm;
-  PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
+  PMP::polygon_soup_to_polygon_mesh(s.points, polygons, s.sm);
+  return s;
+}
 
-  if (PMP::does_self_intersect(sm)) {
-    std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
-    PMP::self_intersections(sm, std::back_inserter(pairs));
-    std::string detail;
-    if (!pairs.empty()) {
-      const int fa = int(pairs.front().first), fb = int(pairs.front().second);
-      auto tri = [&](int f) {
-        return K::Triangle_3(points[F[3 * f]], points[F[3 * f + 1]], points[F[3 * f + 2]]);
-      };
-      // Locate the meeting: centroid of the intersection's points, else of face A.
-      double at[3] = {0, 0, 0};
-      int n = 0;
-      auto add = [&](const Point& p) {
-        at[0] += p.x(), at[1] += p.y(), at[2] += p.z();
-        ++n;
-      };
-      if (auto x = CGAL::intersection(tri(fa), tri(fb))) {
-        if (const Point* p = boost::get<Point>(&*x)) add(*p);
-        else if (const K::Segment_3* s = boost::get<K::Segment_3>(&*x)) add(s->source()), add(s->target());
-        else if (const K::Triangle_3* t = boost::get<K::Triangle_3>(&*x)) for (int k = 0; k < 3; ++k) add(t->vertex(k));
-        else if (const auto* ps = boost::get<std::vector<Point>>(&*x)) for (const auto& p : *ps) add(p);
-      }
-      if (n == 0)
-        for (int k = 0; k < 3; ++k) add(points[F[3 * fa + k]]);
-      for (double& c : at) c /= n;
-      detail = ", e.g. faces " + std::to_string(fa) + " and " + std::to_string(fb) + " near " + where(at);
+// Refuses a self-intersecting surface, naming the first pair of faces found and where they meet.
+void check_self_intersections(const Mesh& mesh, const CgalSurface& surface, const std::string& name) {
+  if (!PMP::does_self_intersect(surface.sm)) return;
+  const auto& F = mesh.F;
+  const auto& points = surface.points;
+  std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
+  PMP::self_intersections(surface.sm, std::back_inserter(pairs));
+  std::string detail;
+  if (!pairs.empty()) {
+    const int fa = int(pairs.front().first), fb = int(pairs.front().second);
+    auto tri = [&](int f) {
+      return K::Triangle_3(points[F[3 * f]], points[F[3 * f + 1]], points[F[3 * f + 2]]);
+    };
+    // Locate the meeting: centroid of the intersection's points, else of face A.
+    double at[3] = {0, 0, 0};
+    int n = 0;
+    auto add = [&](const Point& p) {
+      at[0] += p.x(), at[1] += p.y(), at[2] += p.z();
+      ++n;
+    };
+    if (auto x = CGAL::intersection(tri(fa), tri(fb))) {
+      if (const Point* p = boost::get<Point>(&*x)) add(*p);
+      else if (const K::Segment_3* s = boost::get<K::Segment_3>(&*x)) add(s->source()), add(s->target());
+      else if (const K::Triangle_3* t = boost::get<K::Triangle_3>(&*x)) for (int k = 0; k < 3; ++k) add(t->vertex(k));
+      else if (const auto* ps = boost::get<std::vector<Point>>(&*x)) for (const auto& p : *ps) add(p);
     }
-    throw InputError("surface " + name + " intersects itself (" + std::to_string(pairs.size()) +
-                     " face pairs" + detail +
-                     "): repair it, e.g. MeshLab 'Select Self Intersecting Faces' then remesh, or "
-                     "CGAL's autorefine");
+    if (n == 0)
+      for (int k = 0; k < 3; ++k) add(points[F[3 * fa + k]]);
+    for (double& c : at) c /= n;
+    detail = ", e.g. faces " + std::to_string(fa) + " and " + std::to_string(fb) + " near " + where(at);
   }
+  throw InputError("surface " + name + " intersects itself (" + std::to_string(pairs.size()) +
+                   " face pairs" + detail +
+                   "): repair it, e.g. MeshLab 'Select Self Intersecting Faces' then remesh, or "
+                   "CGAL's autorefine");
+}
 
-  double volume = PMP::volume(sm);
+}  // namespace
+
+SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
+  check_faces(mesh, name);
+  EdgeAdjacency adj = edge_adjacency(mesh, name);
+  check_fans(mesh, adj.corners, name);
+  const Orientation orientation = orient_consistently(mesh, adj, name);
+  const CgalSurface surface = cgal_surface(mesh, name);
+  check_self_intersections(mesh, surface, name);
+
+  const int nf = int(mesh.num_faces());
+  const int nv = int(mesh.num_vertices());
+  auto& F = mesh.F;
+  SurfaceReport report;
+  report.reoriented_faces = orientation.reoriented_faces;
+  double volume = PMP::volume(surface.sm);
   if (!(volume != 0.0))
     throw InputError("surface " + name + " encloses zero volume; give a closed surface of a solid");
   if (volume < 0) {
@@ -250,8 +311,8 @@ SurfaceReport validate_surface(Mesh& mesh, const std::string& name) {
   for (int v : F) used[v] = 1;
   report.vertices = int(std::count(used.begin(), used.end(), 1));
   report.volume = volume;
-  report.area = PMP::area(sm);
-  report.components = components;
+  report.area = PMP::area(surface.sm);
+  report.components = orientation.components;
   return report;
 }
 
