@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include <malloc.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -280,6 +281,11 @@ void Progress::finish(const std::string& extra) {
                what_.c_str(), duration(elapsed()).c_str(), extra.empty() ? "" : ", ",
                extra.c_str(), tty ? "\033[K" : "");
   progress_line_open = false;
+}
+
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
 }
 
 std::string now_iso() {

@@ -103,6 +103,14 @@ class Progress {
   double first_done_ = -1;
 };
 
+/// Lets freed blocks of up to 4 MiB go back to the heap and keeps up to 64 MiB of free heap,
+/// instead of glibc's default of unmapping blocks over 128 KiB and trimming the heap at 128 KiB.
+/// A result frame's buffers (HDF5's chunk copies, the fields in input order: 0.2–0.5 MiB each
+/// on a 20k-point sample) are then reused from frame to frame instead of mapped afresh, and a
+/// fresh page costs a page fault: on the 20,304-point cylinder of docs/profile.md, 1000 steps,
+/// the output went from 1.60 to 0.29 s of a 13.4 s loop. Results do not depend on it.
+void keep_freed_memory();
+
 /// Current local time as ISO 8601, e.g. 2026-12-12T15:46:39+0000.
 std::string now_iso();
 

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   pd::MpiSession mpi(argc, argv);
   // After MPI_Init, so that these handlers are the ones in place.
   install_stop_handlers();
+  cli::keep_freed_memory();
   CLI::App app{"pdsolve: uniaxial compression of a sample with state-based peridynamics", "pdsolve"};
   cli::Common common;
   std::string input, output, restart;
