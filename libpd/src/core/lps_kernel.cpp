@@ -34,10 +34,6 @@ struct VectorBackend<double> {
 // them; the result of each point does not depend on which thread computes it.
 constexpr int kRowChunk = 512;
 
-// Stride in Reals between consecutive entries of a per-point array of T.
-template <class T, class Real>
-constexpr unsigned kStride = sizeof(T) / sizeof(Real);
-
 // One batch of bonds of row i: reference ξ (from the records), Y = ξ + η, |Y|, and
 // η·(ξ + Y) = |Y|² − |ξ|² (lps::extension).
 template <class B>
@@ -46,16 +42,19 @@ struct BondGeometry {
   typename B::V y[3];
   typename B::V y_len;
   typename B::V y2_minus_xi2;
+  typename B::V pad[2];  // the neighbours' PointRecord::pad, read only with kPad
 };
 
 // @param j  the batch's neighbour indices (B::lanes of them, live lanes only read)
-template <class B, class Rec>
+// kPad: also the records' pad (plain LPS: the neighbours' a, b, pack_coefficients).
+template <class B, bool kPad = false, class Rec>
 inline BondGeometry<B> bond_geometry(const Rec* rec, const Rec& ri, const std::uint32_t* j, typename B::M live) {
   using V = typename B::V;
   static_assert(sizeof(Rec) == 8 * sizeof(typename B::Real), "gather_fields reads 8-Real records");
   BondGeometry<B> g;
-  V xu[6];  // x[0..3), u[0..3) of each lane's neighbour
+  V xu[kPad ? 8 : 6];  // x[0..3), u[0..3) (and pad[0..2)) of each lane's neighbour
   B::gather_fields(&rec[0].x[0], j, live, xu);
+  if constexpr (kPad) g.pad[0] = xu[6], g.pad[1] = xu[7];
   V dot = B::zero();
   V y2 = B::zero();
   for (int c = 0; c < 3; ++c) {
@@ -68,12 +67,6 @@ inline BondGeometry<B> bond_geometry(const Rec* rec, const Rec& ri, const std::u
   g.y_len = B::sqrt(y2);
   g.y2_minus_xi2 = dot;
   return g;
-}
-
-// Index of the neighbours of a batch into a per-point array of T: j · stride (in Reals).
-template <class B, class T>
-inline typename B::I neighbour_index(const Bonds& bonds, std::uint64_t k, typename B::M live) {
-  return B::template record_index<kStride<T, typename B::Real>>(bonds.neighbor.data() + k, live);
 }
 
 // DESIGN §3.2: s = e/|ξ| > s_c breaks the bond (tension only). Screens the batch with the
@@ -199,7 +192,6 @@ void force_row(const PointRecord<typename B::Real>* rec, const LpsCoefficients<t
                std::size_t i, const Bonds& bonds, double* f, const double* state, double* residual) {
   using Real = typename B::Real;
   using Rec = PointRecord<Real>;
-  using Coef = LpsCoefficients<Real>;
   using V = typename B::V;
   const Rec& ri = rec[i];
   const std::uint64_t begin = bonds.offset[i];
@@ -212,11 +204,12 @@ void force_row(const PointRecord<typename B::Real>* rec, const LpsCoefficients<t
     const auto live = B::tail(static_cast<std::int64_t>(end - k));
     const V xl = B::load(bonds.xi_len.data() + k, live);
     const V w = B::load(bonds.weight.data() + k, live);
-    const BondGeometry<B> g = bond_geometry<B>(rec, ri, bonds.neighbor.data() + k, live);
+    // The neighbours' a, b ride in their records (pack_coefficients): the loads of the records
+    // fetch them, where two gathers from coef did (a fifth of this loop's time, perf).
+    const BondGeometry<B> g = bond_geometry<B, true>(rec, ri, bonds.neighbor.data() + k, live);
     const ForceBatch<B> fb = force_batch<B>(g, xl);
-    const auto cdx = neighbour_index<B, Coef>(bonds, k, live);
-    const V aj = B::gather(&coef[0].a, cdx, live);
-    const V bj = B::gather(&coef[0].b, cdx, live);
+    const V aj = g.pad[0];
+    const V bj = g.pad[1];
     // DESIGN §3.1: f_i += (t_i<ξ> + t_j<−ξ>) M V', M = Y/|Y|.
     const V t = lps::pair_force_state(ai + aj, bi + bj, xl, fb.e);
     const V c = B::select(live, w * t * fb.inv_y);
@@ -417,9 +410,16 @@ void force_pass_impl(const PointRecord<Real>* rec, const Coef* coef, const Bonds
 }
 
 template <class Real>
-void force_pass(const PointRecord<Real>* rec, const LpsCoefficients<Real>* coef, const Bonds& bonds,
+void force_pass(PointRecord<Real>* rec, const LpsCoefficients<Real>* coef, const Bonds& bonds,
                 std::span<double> f, bool vectorize, const ResidualSums& residual) {
-  force_pass_impl(rec, coef, bonds, f, vectorize, residual);
+  // After pass 1 and the ghosts' update: no thread writes a record another one reads.
+  const std::size_t N = bonds.points();
+#pragma omp parallel for schedule(static) if (N >= kParallelMinPoints)
+  for (std::size_t i = 0; i < N; ++i) {
+    rec[i].pad[0] = coef[i].a;
+    rec[i].pad[1] = coef[i].b;
+  }
+  force_pass_impl<Real>(rec, coef, bonds, f, vectorize, residual);
 }
 template <class Real>
 void force_pass(const PointRecord<Real>* rec, const AffineCoefficients<Real>* coef, const Bonds& bonds,
@@ -456,7 +456,7 @@ void affine_residual_pass(const PointRecord<Real>* rec, const Bonds& bonds, std:
                                                const RowFinish&, bool);                            \
   template std::uint64_t moment_pass<Real>(const PointRecord<Real>*, Bonds&, const BreakRule&,       \
                                            const RowFinish&, bool);                                \
-  template void force_pass<Real>(const PointRecord<Real>*, const LpsCoefficients<Real>*, const Bonds&, \
+  template void force_pass<Real>(PointRecord<Real>*, const LpsCoefficients<Real>*, const Bonds&,       \
                                  std::span<double>, bool, const ResidualSums&);                    \
   template void force_pass<Real>(const PointRecord<Real>*, const AffineCoefficients<Real>*,          \
                                  const Bonds&, std::span<double>, bool, const ResidualSums&);      \

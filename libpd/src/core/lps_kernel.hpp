@@ -20,7 +20,7 @@ template <class Real>
 struct alignas(8 * sizeof(Real)) PointRecord {
   Real x[3];
   Real u[3];
-  Real pad[2];
+  Real pad[2];  ///< plain LPS: the point's a, b during force_pass (else unused)
 };
 
 /// LPS force-state coefficients a, b of lps::ForceCoefficients (t = a|ξ| + b e per unit
@@ -79,8 +79,10 @@ struct ResidualSums {
 
 /// Pass 2: internal force density f_i = Σ_j weight (t_i + t_j) M over intact bonds, #N×3
 /// [N/m³]; with a non-empty `residual.out` also the energy residuals (ResidualSums).
+/// Plain LPS first copies each point's a, b into its record's pad (#N records), where the
+/// row loop's loads of the neighbours' records fetch them.
 template <class Real>
-void force_pass(const PointRecord<Real>* rec, const LpsCoefficients<Real>* coef, const Bonds& bonds,
+void force_pass(PointRecord<Real>* rec, const LpsCoefficients<Real>* coef, const Bonds& bonds,
                 std::span<double> f, bool vectorize, const ResidualSums& residual = {});
 template <class Real>
 void force_pass(const PointRecord<Real>* rec, const AffineCoefficients<Real>* coef, const Bonds& bonds,
