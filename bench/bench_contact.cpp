@@ -10,7 +10,8 @@
 // Counters: contact_share = wall time inside the contact / step time; contact_cpu_share =
 // the same in process CPU time (all threads; on a loaded machine the wall clock of a step
 // also holds the time other jobs took); pair_terms = (k, j) terms per second of contact CPU
-// time; searches = candidate searches per 1000 steps;
+// time; terms_per_check = terms found / (k, j) distance tests made in the last evaluation;
+// searches = candidate searches per 1000 steps;
 // direct = direct contacts at the end; dt_ratio = Δt with contact / Δt without it (the
 // contact's stiffness in the stable step). Arg = OpenMP threads. Variants: the default
 // r_c = 1.5 h and the paper's r_c = δ.
@@ -241,6 +242,10 @@ void run(benchmark::State& state, Sample sample, double contact_radius) {
   state.counters["r_c"] = s.contact->model().contact_radius();
   state.counters["pairs_per_contact"] =
       static_cast<double>(after.pair_terms) / std::max<double>(1.0, static_cast<double>(after.direct_contacts));
+  // The share of the (k, j) distance tests that find a term: a sharper candidate list could
+  // save at most the rest.
+  state.counters["terms_per_check"] =
+      static_cast<double>(after.pair_terms) / std::max<double>(1.0, static_cast<double>(after.pair_checks));
 }
 
 void BM_ContactRocks(benchmark::State& s) { run(s, Sample::rocks, 0.0); }
