@@ -79,3 +79,9 @@ foreach(_long cli.pipeline_smoke:300 cli.mpi:160 cli.pipeline_quickstart:120 cli
     set_tests_properties(${_name} PROPERTIES COST ${_cost})
   endif()
 endforeach()
+# cli.mpi runs up to 3 ranks, which poll while they wait for each other: beside another test
+# on 2 cores every step waits for a descheduled rank (measured: 29 s alone, 286 s beside the
+# others, and it slowed them too). It takes the slots of its ranks.
+if(TEST cli.mpi)
+  set_tests_properties(cli.mpi PROPERTIES PROCESSORS 3)
+endif()
