@@ -65,6 +65,12 @@ same serial.h5 restart3.h5 "2-rank checkpoint restarted on 3 ranks"
 run "$bin" --restart np_ck2.h5 -o restart1.h5 --threads 1 -q
 same serial.h5 restart1.h5 "2-rank checkpoint restarted on one process"
 
+# The rate schedule (--fast-loading): its slow-down starts at the step where the bonds broken
+# on all ranks together reach its share, the serial run's step.
+run "${solve[@]}" --fast-loading 4 -o fast_serial.h5
+run mpi 2 "${solve[@]}" --fast-loading 4 -o fast2.h5
+same fast_serial.h5 fast2.h5 "rate schedule, 2 ranks"
+
 # A cemented granular sample between PD platen bodies: rocks, clogs and interface bonds that
 # break, the touch-aware contact between the bodies (rock–rock, rock–platen, crack faces),
 # friction, the measured step bound (Δt lowered as contacts form), run to the post-peak stop

@@ -69,6 +69,24 @@ if command -v h5diff >/dev/null; then
   run "$bindir/pdsolve" --restart pck.h5 -o p3.h5 -q --threads 1
   same p1.h5 p2.h5 "the peak frame on 1 and 2 threads"
   same p1.h5 p3.h5 "the peak frame after a restart from before the peak"
+  # The rate schedule (--fast-loading, docs/solver.md §6): 1 and 2 threads identical, and a
+  # restart from a checkpoint before the slow-down (step 100: it starts at step 153 here) and
+  # from one after it (step 900) gives the uninterrupted run; fewer steps than the plain run.
+  fast=("${solve[@]}" --fast-loading 4 --slow-down-time 2e-5)
+  run "${fast[@]}" -o s1.h5 --threads 1
+  run "${fast[@]}" -o s2.h5 --threads 2 --checkpoint-every 900 --keep-checkpoint --checkpoint sck.h5
+  run "${fast[@]}" -o s0.h5 --threads 1 --steps 120 --checkpoint-every 100 --keep-checkpoint --checkpoint sck0.h5
+  slowed() { h5dump -d /state/f8/slowed_at "$1" | sed -n 's/.*(0): *//p'; }
+  [ "$(slowed sck0.h5)" = inf ] || fail "the checkpoint at step 100 is after the slow-down ($(slowed sck0.h5))"
+  awk -v t="$(slowed sck.h5)" 'BEGIN { exit !(t + 0 > 0) }' || fail "the checkpoint at step 900 has no slow-down ($(slowed sck.h5))"
+  run "$bindir/pdsolve" --restart sck.h5 -o s3.h5 -q --threads 1
+  run "$bindir/pdsolve" --restart sck0.h5 -o s4.h5 -q --threads 2 --steps 0
+  same s1.h5 s2.h5 "rate schedule, 1 and 2 threads"
+  same s1.h5 s3.h5 "rate schedule, restarted after the slow-down"
+  same s1.h5 s4.h5 "rate schedule, restarted before the slow-down"
+  attr() { h5dump -a "/history/$2" "$1" | sed -n 's/.*(0): *//p'; }
+  awk -v a="$(attr s1.h5 steps)" -v b="$(attr r1.h5 steps)" 'BEGIN { exit !(a + 0 > 0 && a + 0 < b + 0) }' ||
+    fail "the rate schedule took $(attr s1.h5 steps) steps, the plain run $(attr r1.h5 steps)"
   col() { h5dump -d "/history/$2" -y -w 0 "$1" | sed -n '/DATA {/,/}/p' | tr -s ', ' '\n' | grep -E '^[-+]?[0-9]'; }
   peak="$(paste <(col p1.h5 step) <(col p1.h5 stress) | sort -k2 -g | tail -1 | cut -f1)"
   steps="$(for g in $(h5ls p1.h5/frames | awk '{print $1}' | sort -n); do
@@ -92,6 +110,8 @@ expect 1 "point spacing" -- thin_sample.h5
 expect 2 "" -- sample.h5 --influence sideways
 expect 1 "give off, bonds, or a target" -- sample.h5 --mass-scaling fast
 expect 1 "mass scaling sets" -- sample.h5 --mass-scaling bonds --time-step 1e-8
+expect 1 "fast-loading" -- sample.h5 --fast-loading 0.5
+expect 1 "rate schedule is for the explicit" -- sample.h5 --fast-loading 4 --integrator adr
 
 [ "$failures" -eq 0 ] && echo "pdsolve CLI: all checks passed"
 exit "$failures"

@@ -27,9 +27,11 @@ struct Curve {
 
 // The cylinder D 50 × H 100 mm at spacing h, δ = `horizon`, loaded by rigid platens (μ 0.5).
 // rate > 0: explicit at that ε̇ with the default ramp; rate = 0: ADR with `adr`.
-// `mass_scaling`: pdsolve's --mass-scaling bonds, uncapped (docs/solver.md §5).
+// `mass_scaling`: pdsolve's --mass-scaling bonds, uncapped (docs/solver.md §5); `schedule`:
+// pdsolve's --fast-loading (the platens built at its factor × ε̇, as pdsolve does).
 Curve compress(double h, double horizon, double s_c, bool damage, double max_strain, double rate,
-               const pd::RelaxationOptions& adr = {}, std::uint64_t history_every = 1, bool mass_scaling = false) {
+               const pd::RelaxationOptions& adr = {}, std::uint64_t history_every = 1, bool mass_scaling = false,
+               const pd::RateSchedule& schedule = {}) {
   const double D = 0.05, H = 0.1;
   pd::Model model = test::cylinder_sample(D, H, h, test::cement(horizon, s_c));
   pd::SolverOptions so;
@@ -46,11 +48,12 @@ Curve compress(double h, double horizon, double s_c, bool damage, double max_str
   co.platen_friction = 0.5;
   sim.add_external_force(std::make_shared<pd::ContactForce>(sim, co));
   pd::RigidPlatenOptions po = pd::rigid_platen_options(*model.sample);
-  po.strain_rate = rate > 0 ? rate : 0.01;
+  po.strain_rate = schedule.fast_factor * (rate > 0 ? rate : 0.01);
   auto platens = std::make_shared<pd::RigidPlatens>(sim, po);
   pd::UniaxialOptions uo;
   uo.max_strain = max_strain;
   uo.history_every = history_every;
+  uo.rate_schedule = schedule;
   pd::UniaxialTest test(sim, platens, uo);
   Curve c;
   auto observe = [&](const pd::Measurement& m) {
@@ -193,7 +196,8 @@ TEST(DynamicRelaxationValidation, CylinderAgainstSlowExplicit) {
     EXPECT_EQ(c.reason, pd::StopReason::post_peak) << name;
     return a;
   };
-  const pd::CurveAnalysis fast = compare("explicit 1/s", compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 1.0, {}, 1));
+  const Curve one_per_second = compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 1.0, {}, 1);
+  const pd::CurveAnalysis fast = compare("explicit 1/s", one_per_second);
   EXPECT_NEAR(fast.ucs / slow_ucs, 1.0, 0.02);
   EXPECT_NEAR(fast.youngs_modulus / slow_E, 1.0, 0.02);
   // Mass scaling at 1/s: the platens' penalty holds this cylinder's step below the bonds'; its
@@ -204,6 +208,17 @@ TEST(DynamicRelaxationValidation, CylinderAgainstSlowExplicit) {
   const pd::CurveAnalysis scaled = compare("explicit 1/s, mass-scaled", scaled_run);
   EXPECT_NEAR(scaled.ucs / slow_ucs, 1.0, 0.02);
   EXPECT_NEAR(scaled.youngs_modulus / slow_E, 1.0, 0.02);
+  // The rate schedule (pdsolve --fast-loading 4): 4/s until 1e-5 of the bonds are broken,
+  // then 1/s (docs/solver.md §6). The bonds start to break near the peak here, so most of the
+  // loading runs fast. Measured 2026-12-25: UCS +1.78 %, E −0.00 % against the slow run, in
+  // 1,828 steps against the 1/s run's 4,295 (−57 %).
+  pd::RateSchedule schedule;
+  schedule.fast_factor = 4;
+  const Curve fast_run = compress(kSlowH, kSlowDelta, kSlowSc, true, 8e-3, 1.0, {}, 1, false, schedule);
+  const pd::CurveAnalysis scheduled = compare("explicit 4/s then 1/s (rate schedule)", fast_run);
+  EXPECT_NEAR(scheduled.ucs / slow_ucs, 1.0, 0.02);
+  EXPECT_NEAR(scheduled.youngs_modulus / slow_E, 1.0, 0.02);
+  EXPECT_LT(static_cast<double>(fast_run.steps), 0.6 * static_cast<double>(one_per_second.steps));
   pd::RelaxationOptions adr;
   adr.strain_increment = 1e-4;
   adr.break_in_iterations = true;

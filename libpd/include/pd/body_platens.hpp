@@ -66,6 +66,8 @@ class BodyPlatens final : public LoadingBoundary {
   double initial_height() const override { return opt_.height; }
   double area() const override;
   double ramp_time() const override { return ramp_.ramp_time; }
+  void change_speed(double time, double factor, double duration) override;
+  double transit_time() const override { return transit_; }
   /// Speed of the top grip towards the bottom at t [m/s].
   double speed(double time) const { return ramp_.velocity(time); }
   const BodyPlatenOptions& options() const { return opt_; }
@@ -80,8 +82,9 @@ class BodyPlatens final : public LoadingBoundary {
   BodyPlatenOptions opt_;
   std::array<double, 3> n_{};
   SpeedRamp ramp_;
+  double transit_ = 0;  // H₀/c of the stiffest sample material
   std::shared_ptr<ContactForce> contact_;
-  std::array<std::shared_ptr<const PrescribedMotion>, 2> grips_;
+  std::array<std::shared_ptr<PrescribedMotion>, 2> grips_;
   PlatenReading reading_;
 };
 

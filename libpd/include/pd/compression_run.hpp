@@ -5,6 +5,7 @@
 /// §3.5, §6).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -35,6 +36,8 @@ struct CompressionOptions {
   /// false: no contact between bodies nor repulsion across broken bonds (rigid platens only).
   bool use_contact = true;
   double ramp_time = -1;         ///< speed ramp [s]; < 0: RigidPlatenOptions' default
+  /// Fast loading until the sample starts to break (explicit runs); none by default.
+  RateSchedule rate_schedule;
   double max_strain = 0.01;      ///< stop at this strain (--max-strain)
   std::uint64_t max_steps = 0;   ///< stop after this many steps; 0: no limit (--steps)
   double stop_after_peak = 0.7;  ///< stop when σ < this × peak after the peak; 0: never
@@ -117,6 +120,10 @@ struct CompressionSummary {
   LoopTimes loop_times;              ///< the loop's wall time by phase (this session)
   double peak_memory = 0;            ///< resident set high-water mark [bytes]
   double peak_stress = 0;            ///< [Pa]
+  /// The rate schedule's slow-down: its start [s] and the platen strain then; ∞ and NaN if
+  /// the loading never slowed down (no schedule, or no bond broke)
+  double slow_down_time = std::numeric_limits<double>::infinity();
+  double slow_down_strain = std::numeric_limits<double>::quiet_NaN();
   double peak_strain = 0;
   StopReason reason = StopReason::max_strain;
   std::size_t frames = 0;

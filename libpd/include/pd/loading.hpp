@@ -29,6 +29,22 @@ struct Measurement {
   std::size_t contacts = 0;   ///< points touching a platen
 };
 
+/// The rate schedule (issue #22 lever 2; docs/solver.md §6): the boundary is built at
+/// fast_factor × the strain rate and the test slows it down to the strain rate once the
+/// sample starts to break. Bonds are linear elastic until they break, so before the first
+/// breaks the rate only has to stay quasi-static (the start ramp keeps the sample's response
+/// free of waves); the damage, which is rate sensitive, runs at the strain rate.
+struct RateSchedule {
+  /// Loading at this multiple of the strain rate until the slow-down; 1: no schedule
+  double fast_factor = 1;
+  /// The slow-down starts after the first step at which at least this share of the bonds is
+  /// broken (at least one bond)
+  double slow_at_broken = 1e-5;
+  /// Length of the slow-down's half-cosine [s]; < 0: four transit times of the stiffest
+  /// sample material (LoadingBoundary::transit_time)
+  double slow_down_time = -1;
+};
+
 struct UniaxialOptions {
   double max_strain = 0.01;       ///< stop when the strain reaches this (--max-strain)
   std::uint64_t max_steps = 0;    ///< stop after this many steps in all; 0: no limit (--steps)
@@ -40,6 +56,8 @@ struct UniaxialOptions {
   /// those steps is summed inside their force pass (Simulation::set_energy_schedule); only a
   /// last step off the schedule costs one extra bond pass.
   std::uint64_t history_every = 10;
+  /// Fast loading until the damage starts (explicit run only); none by default.
+  RateSchedule rate_schedule;
 };
 
 /// Why a run stopped.
@@ -51,6 +69,8 @@ struct UniaxialState {
   double peak_stress = 0;         ///< [Pa]
   double peak_strain = 0;         ///< strain at the peak [-]
   std::uint64_t peak_step = 0;
+  /// Time the rate schedule's slow-down started [s]; ∞: not (yet)
+  double slowed_at = std::numeric_limits<double>::infinity();
 };
 
 /// Drives a Simulation loaded by a LoadingBoundary until a stopping rule fires.
@@ -89,7 +109,8 @@ class UniaxialTest {
   Measurement measure(bool with_elastic_energy = true) const;
 
   const UniaxialState& state() const { return state_; }
-  void restore(const UniaxialState& s) { state_ = s; }
+  /// Takes the peak and the rate schedule's slow-down (applied to the boundary) of a checkpoint.
+  void restore(const UniaxialState& s);
   const UniaxialOptions& options() const { return options_; }
   /// Changes the stopping rules and the observer cadence (e.g. for a restart); the state
   /// (peak) is kept. @throws geom::InputError as the constructor
@@ -104,9 +125,14 @@ class UniaxialTest {
   std::shared_ptr<const Extensometer> extensometer_;
   // Tracks the peak and applies the stopping rules after a step or load step.
   bool stop_now(StopReason& reason, bool after_ramp);
+  // The rate schedule: slows the boundary down once enough bonds are broken.
+  void follow_rate_schedule();
+  // The schedule's slow-down from `time` on.
+  void slow_down(double time);
 
   UniaxialOptions options_;
   UniaxialState state_;
+  std::size_t slow_at_bonds_ = 0;  // broken bonds that start the slow-down
   RelaxationTotals totals_;
 };
 

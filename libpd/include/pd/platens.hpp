@@ -7,6 +7,7 @@
 
 #include "pd/external_force.hpp"
 #include "pd/model.hpp"
+#include "pd/prescribed_motion.hpp"
 #include "pd/subdomain.hpp"
 
 namespace pd {
@@ -32,6 +33,12 @@ class LoadingBoundary : public ExternalForce {
   virtual double ramp_time() const = 0;              ///< end of the speed ramp [s]
   /// The lateral stress σ₃ at t [Pa] (a triaxial run's confining pressure); 0: uniaxial.
   virtual double confining_pressure(double time) const { return 0; }
+  /// The rate schedule's slow-down (pd/loading.hpp RateSchedule): from `time` on, the loading
+  /// speed goes from its value then to `factor` × the full speed along a half-cosine of
+  /// `duration` [s] (SpeedRamp's change of speed).
+  virtual void change_speed(double time, double factor, double duration) = 0;
+  /// The longitudinal wave's transit time H₀ sqrt(ρ/E) of the stiffest sample material [s].
+  virtual double transit_time() const = 0;
 };
 
 /// The isotropic stage of a triaxial test (pd/membrane.hpp): while the membrane's pressure
@@ -110,8 +117,10 @@ class RigidPlatens final : public LoadingBoundary {
   double approach(double time) const override;
   double initial_height() const override { return height_; }
   double area() const override;
-  double ramp_time() const override { return stage_end_ + ramp_; }
+  double ramp_time() const override { return stage_end_ + ramp_.ramp_time; }
   double confining_pressure(double time) const override;
+  void change_speed(double time, double factor, double duration) override;
+  double transit_time() const override { return transit_; }
   /// End of the isotropic stage [s]: the axial loading starts then (0 without a stage).
   double stage_end() const { return stage_end_; }
   /// t_p of the confining pressure's ramp [s] (0 without a stage).
@@ -131,8 +140,8 @@ class RigidPlatens final : public LoadingBoundary {
   RigidPlatenOptions opt_;
   std::array<double, 3> n_{};   // unit axis
   double height_ = 0;           // H₀
-  double v0_ = 0;               // ε̇ H₀
-  double ramp_ = 0;             // t_r
+  double transit_ = 0;          // H₀/c of the stiffest material
+  SpeedRamp ramp_;              // the axial loading's speed (v₀ = ε̇ H₀, t_r) from the stage's end
   std::vector<double> k_;       // #N penalty stiffness [N/m]; 0 for platen bodies
   std::vector<std::uint8_t> candidate_;  // #N counted in the stable step
   // #N×3 stick-spring force [N], the history; with an isotropic stage one more value: the

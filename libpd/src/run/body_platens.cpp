@@ -64,6 +64,7 @@ BodyPlatens::BodyPlatens(Simulation& sim, const BodyPlatenOptions& opt, std::sha
   // The whole model's, not only this rank's points.
   if (sub) c_max = sub->max(c_max);
   ramp_.speed = opt.strain_rate * opt.height;
+  transit_ = c_max > 0 ? opt.height / c_max : 0.0;
   ramp_.ramp_time = opt.ramp_time >= 0 ? opt.ramp_time : (c_max > 0 ? 10.0 * opt.height / c_max : 0.0);
 
   // Grips: the outer layer of each platen (the bottom one's lowest points, the top one's
@@ -94,6 +95,13 @@ BodyPlatens::BodyPlatens(Simulation& sim, const BodyPlatenOptions& opt, std::sha
     grips_[k] = std::make_shared<PrescribedMotion>(std::move(pts), down, r);
     sim.add_prescribed_motion(grips_[k]);
   }
+}
+
+void BodyPlatens::change_speed(double time, double factor, double duration) {
+  ramp_.change_start = time;
+  ramp_.change_time = duration;
+  ramp_.final_speed = factor * ramp_.speed;
+  grips_[1]->set_ramp(ramp_);  // the top grip; the bottom one stays at rest
 }
 
 double BodyPlatens::area() const {

@@ -69,13 +69,14 @@ void build(Run& r) {
   if (r.opt.confining_pressure != 0) check_triaxial(r);
   if (s.platen_mode == "body") {
     BodyPlatenOptions bo = body_platen_options(s);
-    bo.strain_rate = r.opt.strain_rate;
+    // The rate schedule starts fast (RateSchedule); the test slows the boundary down.
+    bo.strain_rate = r.opt.rate_schedule.fast_factor * r.opt.strain_rate;
     if (r.opt.ramp_time >= 0) bo.ramp_time = r.opt.ramp_time;
     platens = std::make_shared<BodyPlatens>(*r.sim, bo, contact);
   } else {
     if (contact) r.sim->add_external_force(contact);
     RigidPlatenOptions po = rigid_platen_options(s);
-    po.strain_rate = r.opt.strain_rate;
+    po.strain_rate = r.opt.rate_schedule.fast_factor * r.opt.strain_rate;
     po.friction = r.opt.friction;
     if (r.opt.ramp_time >= 0) po.ramp_time = r.opt.ramp_time;
     po.isotropic.pressure = r.opt.confining_pressure;
@@ -98,6 +99,7 @@ void build(Run& r) {
   uo.max_strain = r.opt.max_strain;
   uo.max_steps = r.opt.max_steps;
   uo.stop_after_peak = r.opt.stop_after_peak;
+  uo.rate_schedule = r.opt.rate_schedule;
   r.test = std::make_unique<UniaxialTest>(*r.sim, platens, uo);
   // The middle-half strain of the experiment's LVDTs, on every history row (issue #18).
   r.test->set_extensometer(std::make_shared<const Extensometer>(*r.sim, extensometer_options(r.model)));

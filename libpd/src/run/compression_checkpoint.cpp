@@ -29,6 +29,7 @@ CheckpointState to_state(const Run& r, double loop_time) {
     st.f8["force_history_" + std::to_string(k)] = s.force_history[k];
   const UniaxialState& u = r.test->state();
   st.f8["peak"] = {u.peak_stress, u.peak_strain};
+  st.f8["slowed_at"] = {u.slowed_at};
   st.f8["loop_wall_time"] = {loop_time};
   st.u8["step"] = {s.state.step};
   st.u8["topology_hash"] = {s.topology_hash};
@@ -94,6 +95,8 @@ double restore_state(Run& r, const CheckpointState& st, const std::string& file)
   u.peak_stress = f8("peak").at(0);
   u.peak_strain = f8("peak").at(1);
   u.peak_step = u8("peak_step");
+  // Added later: a checkpoint without it ran without a rate schedule.
+  if (st.f8.count("slowed_at")) u.slowed_at = f8("slowed_at").at(0);
   r.test->restore(u);
   // Added later: a checkpoint without them has no peak frame cached.
   if (st.f8.count("peak_row_stress")) r.peak_row_stress = f8("peak_row_stress").at(0);

@@ -93,6 +93,20 @@ void add_loading(Table& t) {
          "triaxial: length of the confining pressure's smooth ramp, then held as long [s] (< 0: 20 wave transit "
          "times)")
       .added_later("-1");
+  // Added later: a checkpoint without them ran without a schedule.
+  const RateSchedule schedule;
+  t.real("fast_factor", "--fast-loading", [](O& o) -> double& { return o.rate_schedule.fast_factor; }, "",
+         "rate schedule: load at this multiple of --strain-rate until --slow-at-broken of the bonds are broken, "
+         "then slow down to it (1 = no schedule; explicit runs; docs/solver.md)")
+      .in(OptionRange::at_least(1, "1 = no schedule, e.g. 4"))
+      .added_later(option_number(schedule.fast_factor));
+  t.real("slow_at_broken", "--slow-at-broken", [](O& o) -> double& { return o.rate_schedule.slow_at_broken; }, "",
+         "rate schedule: the share of the bonds broken that starts the slow-down (at least one bond)")
+      .in({0, true, 1, false, "a share of the bonds, default 1e-5"})
+      .added_later(option_number(schedule.slow_at_broken));
+  t.real("slow_down_time", "--slow-down-time", [](O& o) -> double& { return o.rate_schedule.slow_down_time; }, "s",
+         "rate schedule: length of the smooth slow-down [s] (< 0: 4 wave transit times)")
+      .added_later(option_number(schedule.slow_down_time));
 }
 
 bool with_contact(const O& o) { return o.use_contact; }

@@ -6,6 +6,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -177,6 +178,9 @@ void read_run(const Run& r, CompressionSummary& out) {
   out.peak_memory = r.dist ? r.dist->max(peak_memory_bytes()) : peak_memory_bytes();
   out.peak_stress = r.test->state().peak_stress;
   out.peak_strain = r.test->state().peak_strain;
+  out.slow_down_time = r.test->state().slowed_at;
+  if (std::isfinite(out.slow_down_time))
+    out.slow_down_strain = r.platens->approach(out.slow_down_time) / r.platens->initial_height();
 }
 
 // The result's /history attributes: the run's summary numbers, stop reason and options.
@@ -207,6 +211,10 @@ Summary summary_attributes(const CompressionSummary& out, const CompressionOptio
                {"loop_time_energy", out.loop_times.energy},
                {"loop_time_output", out.loop_times.output},
                {"loop_time_other", out.loop_times.other}};
+  if (o.rate_schedule.fast_factor != 1) {
+    s.numbers["slow_down_time"] = out.slow_down_time;
+    s.numbers["slow_down_strain"] = out.slow_down_strain;
+  }
   if (adr) {
     s.numbers["adr_load_steps"] = static_cast<double>(out.relaxation.load_steps);
     s.numbers["adr_relaxations"] = static_cast<double>(out.relaxation.relaxations);

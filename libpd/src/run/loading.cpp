@@ -1,5 +1,6 @@
 #include "pd/loading.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -34,7 +35,21 @@ void UniaxialTest::set_options(const UniaxialOptions& options) {
                            " must be in [0, 1) (0 = never stop after the peak)");
   if (options.history_every == 0)
     throw geom::InputError("uniaxial test: history_every must be at least 1");
+  const RateSchedule& rs = options.rate_schedule;
+  if (!(rs.fast_factor >= 1) || !std::isfinite(rs.fast_factor))
+    throw geom::InputError("rate schedule: fast factor " + std::to_string(rs.fast_factor) +
+                           " must be ≥ 1 and finite (1 = no schedule)");
+  if (!(rs.slow_at_broken >= 0 && rs.slow_at_broken < 1))
+    throw geom::InputError("rate schedule: slow-down share of broken bonds " + std::to_string(rs.slow_at_broken) +
+                           " must be in [0, 1) (default 1e-5)");
+  if (!std::isfinite(rs.slow_down_time))
+    throw geom::InputError("rate schedule: the slow-down time must be finite (< 0 = automatic)");
   options_ = options;
+  // Bonds are stored directed, both ways; a distributed run counts every rank's.
+  std::uint64_t directed = sim_.bonds().size();
+  if (Subdomain* sub = sim_.subdomain()) directed = sub->sum(directed);
+  slow_at_bonds_ = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(rs.slow_at_broken * 0.5 * static_cast<double>(directed))));
   // The observer's rows read the strain energy: their steps sum it inside the force pass.
   sim_.set_energy_schedule(options.history_every);
 }
@@ -89,10 +104,29 @@ bool UniaxialTest::stop_now(StopReason& reason, bool after_ramp) {
   return false;
 }
 
+void UniaxialTest::restore(const UniaxialState& s) {
+  state_ = s;
+  if (std::isfinite(s.slowed_at)) slow_down(s.slowed_at);
+}
+
+void UniaxialTest::slow_down(double time) {
+  const RateSchedule& rs = options_.rate_schedule;
+  state_.slowed_at = time;
+  boundary_->change_speed(time, 1.0 / rs.fast_factor,
+                          rs.slow_down_time >= 0 ? rs.slow_down_time : 4.0 * boundary_->transit_time());
+}
+
+void UniaxialTest::follow_rate_schedule() {
+  if (options_.rate_schedule.fast_factor == 1 || std::isfinite(state_.slowed_at)) return;
+  // An integer over every rank: the same step on any rank or thread count.
+  if (sim_.broken_bonds() >= slow_at_bonds_) slow_down(sim_.state().time);
+}
+
 StopReason UniaxialTest::run(const std::function<bool(const Measurement&)>& observer,
                              const std::function<bool(std::uint64_t)>& after_step) {
   for (;;) {
     sim_.step();
+    follow_rate_schedule();
     const SolverState& s = sim_.state();
     StopReason reason{};
     const bool stop = stop_now(reason, s.time > boundary_->ramp_time());
@@ -110,6 +144,8 @@ StopReason UniaxialTest::run_relaxation(const RelaxationOptions& ro,
   if (!(ro.strain_increment > 0) || !std::isfinite(ro.strain_increment))
     throw geom::InputError("relaxation: strain increment " + std::to_string(ro.strain_increment) +
                            " must be positive (default 5e-5)");
+  if (options_.rate_schedule.fast_factor != 1)
+    throw geom::InputError("relaxation: the rate schedule is for the explicit integrator (adr has no rate)");
   const double H0 = boundary_->initial_height();
   const double dd = ro.strain_increment * H0;
   // The boundary's time at which the approach is d (approach is non-decreasing in t).

@@ -58,7 +58,7 @@ RigidPlatens::RigidPlatens(const Simulation& sim, const RigidPlatenOptions& opt)
   if (!std::isfinite(opt.ramp_time))
     throw geom::InputError("platens: ramp time must be finite (< 0 = automatic)");
   height_ = opt.top - opt.bottom;
-  v0_ = opt.strain_rate * height_;
+  ramp_.speed = opt.strain_rate * height_;
 
   const SolverPoints& P = sim.points();
   const std::size_t N = P.size();
@@ -87,7 +87,8 @@ RigidPlatens::RigidPlatens(const Simulation& sim, const RigidPlatenOptions& opt)
   }
   // The stiffest material of the whole model, not only of this rank's points.
   if (Subdomain* sub = sim.subdomain()) c_max = sub->max(c_max);
-  ramp_ = opt.ramp_time >= 0 ? opt.ramp_time : (c_max > 0 ? 10.0 * height_ / c_max : 0.0);
+  transit_ = c_max > 0 ? height_ / c_max : 0.0;
+  ramp_.ramp_time = opt.ramp_time >= 0 ? opt.ramp_time : (c_max > 0 ? 10.0 * height_ / c_max : 0.0);
   if (opt.isotropic.pressure != 0 && sim.subdomain())
     throw geom::InputError("platens: a confining pressure runs on one process only (run pdsolve without mpirun)");
   if (opt.isotropic.pressure != 0) setup_stage(c_max > 0 ? height_ / c_max : 0.0, e_max);
@@ -148,23 +149,19 @@ double RigidPlatens::area() const {
   return opt_.area > 0 ? opt_.area : 0.25 * std::numbers::pi * opt_.diameter * opt_.diameter;
 }
 
-double RigidPlatens::speed(double t) const {
-  t -= stage_end_;
-  if (t <= 0) return 0;
-  if (t >= ramp_) return v0_;
-  return 0.5 * v0_ * (1.0 - std::cos(std::numbers::pi * t / ramp_));
-}
+double RigidPlatens::speed(double t) const { return ramp_.velocity(t - stage_end_); }
 
 double RigidPlatens::approach(double t) const {
   if (stage_end_ == 0) return loading_approach(t);
   return tangential_.back() + loading_approach(t - stage_end_);
 }
 
-double RigidPlatens::loading_approach(double t) const {
-  if (t <= 0) return 0;
-  if (t >= ramp_) return v0_ * (t - 0.5 * ramp_);
-  // ∫ speed: v₀ (t/2 − t_r/(2π) sin(π t/t_r)).
-  return v0_ * (0.5 * t - ramp_ / (2.0 * std::numbers::pi) * std::sin(std::numbers::pi * t / ramp_));
+double RigidPlatens::loading_approach(double t) const { return ramp_.distance(t); }
+
+void RigidPlatens::change_speed(double time, double factor, double duration) {
+  ramp_.change_start = time - stage_end_;
+  ramp_.change_time = duration;
+  ramp_.final_speed = factor * ramp_.speed;
 }
 
 void RigidPlatens::add_stiffness(const Simulation& sim, std::span<double> kappa) const {

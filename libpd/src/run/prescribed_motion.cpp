@@ -7,23 +7,21 @@
 
 namespace pd {
 
-double SpeedRamp::velocity(double t) const {
-  if (t <= 0) return 0;
-  if (t >= ramp_time) return speed;
-  return 0.5 * speed * (1.0 - std::cos(std::numbers::pi * t / ramp_time));
+namespace {
+
+void check_ramp(const SpeedRamp& r) {
+  if (!(r.ramp_time >= 0) || !std::isfinite(r.ramp_time) || !std::isfinite(r.speed))
+    throw geom::InputError("prescribed motion: the speed must be finite and the ramp time ≥ 0");
+  if (!(r.change_time >= 0) || !std::isfinite(r.change_time) || !std::isfinite(r.final_speed) ||
+      std::isnan(r.change_start))
+    throw geom::InputError("prescribed motion: the change of speed needs a finite final speed and a time ≥ 0");
 }
 
-double SpeedRamp::distance(double t) const {
-  if (t <= 0) return 0;
-  if (t >= ramp_time) return speed * (t - 0.5 * ramp_time);
-  // ∫ v: v₀ (t/2 − t_r/(2π) sin(π t/t_r)).
-  return speed * (0.5 * t - ramp_time / (2.0 * std::numbers::pi) * std::sin(std::numbers::pi * t / ramp_time));
-}
+}  // namespace
 
 PrescribedMotion::PrescribedMotion(std::vector<std::uint32_t> points, std::array<double, 3> direction, SpeedRamp ramp)
     : points_(std::move(points)), ramp_(ramp) {
-  if (!(ramp.ramp_time >= 0) || !std::isfinite(ramp.ramp_time) || !std::isfinite(ramp.speed))
-    throw geom::InputError("prescribed motion: the speed must be finite and the ramp time ≥ 0");
+  check_ramp(ramp);
   const double len = std::sqrt(direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
   if (ramp.speed != 0 && (!(len > 0) || !std::isfinite(len)))
     throw geom::InputError("prescribed motion: the direction must be a finite non-zero vector");
@@ -38,6 +36,11 @@ std::array<double, 3> PrescribedMotion::displacement(double t) const {
 std::array<double, 3> PrescribedMotion::velocity(double t) const {
   const double v = ramp_.velocity(t);
   return {v * e_[0], v * e_[1], v * e_[2]};
+}
+
+void PrescribedMotion::set_ramp(const SpeedRamp& ramp) {
+  check_ramp(ramp);
+  ramp_ = ramp;
 }
 
 }  // namespace pd

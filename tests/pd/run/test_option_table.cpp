@@ -104,7 +104,8 @@ TEST(OptionTable, EntriesCarryWhatTheCommandLineNeeds) {
 
 // The recorded text of a default run, as pdsolve wrote it before the table (1356634): result
 // files and checkpoints hold it, so it must not change, but for the keys added later at the
-// end of their group (confining_pressure, confining_ramp_time: 2026-12-24).
+// end of their group (confining_pressure, confining_ramp_time: 2026-12-24; fast_factor,
+// slow_at_broken, slow_down_time: 2026-12-25).
 TEST(CompressionOptionTable, EncodesADefaultRunAsBefore) {
   const std::string before =
       "horizon=0\ninfluence=0\npartial_volumes=1\nsurface_correction=1\ndamage=1\ninterface_critical_stretch=-1\n"
@@ -112,6 +113,7 @@ TEST(CompressionOptionTable, EncodesADefaultRunAsBefore) {
       "vectorize=1\nstrain_rate=0.01\nfriction=0.5\nramp_time=-1\nmax_strain=0.01\nmax_steps=0\n"
       "stop_after_peak=0.69999999999999996\nhistory_every=0\noutput_every=0\nbond_filter=1\nuse_contact=1\n"
       "confining_pressure=0\nconfining_ramp_time=-1\n"
+      "fast_factor=1\nslow_at_broken=1.0000000000000001e-05\nslow_down_time=-1\n"
       "contact_stiffness=550000000\ncontact_friction=0.5\ncontact_damping=0.050000000000000003\n"
       "contact_radius=0\ncontact_radius_factor=1.5\ncontact_skin=0\ncontact_repulsion=1\n"
       "contact_touch_free_reference=1\ncontact_direction=0\ncontact_stiffness_cap=0\ncontact_step_bound=0\n"
