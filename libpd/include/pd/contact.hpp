@@ -58,7 +58,7 @@ struct ContactOptions {
   double contact_radius = 0;
   double contact_radius_factor = 1.5;  ///< used when contact_radius = 0
   /// Verlet skin [m]: the candidate lists are rebuilt when some point has moved more than
-  /// this since the last build. 0: half the median point radius.
+  /// this since the last build. 0: an eighth of the median point radius.
   double skin = 0;
   /// Repulsion between points of one body whose bond has broken (fragments must not pass
   /// through each other; Peridigm issue #96).

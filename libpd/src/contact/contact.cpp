@@ -56,7 +56,11 @@ ContactScales contact_scales(const ContactOptions& opt, std::span<const double> 
   out.contact_radius = opt.contact_radius > 0
                            ? opt.contact_radius
                            : std::max(opt.contact_radius_factor * median(h), 2.5 * out.max_radius);
-  out.skin = opt.skin > 0 ? opt.skin : 0.5 * median(r);
+  // An eighth of the median radius: the forces do not depend on the skin (the lists are
+  // supersets), only the cost does. Measured on the quickstart's clogs sample (1 thread, 1/s to
+  // its post-peak stop): contact 17.5 s at r/2, 14.3 s at r/4, 12.5 s at r/8, 12.8 s at r/16;
+  // a thinner skin searches more often, a thicker one tests more pairs each step.
+  out.skin = opt.skin > 0 ? opt.skin : 0.125 * median(r);
   return out;
 }
 
@@ -194,10 +198,17 @@ double TouchAwareContact::make_contacts(const ContactPoints& p, const NormalFunc
   if (!cpoints_.empty() && normals && opt_.direction == ContactDirection::surface_normal) {
     std::vector<std::uint64_t> nb_offset(cpoints_.size() + 1, 0);
     std::vector<std::uint32_t> nb;
+    // The normal's family: the intact members within 2 r_c now, in family order. The list holds
+    // those within 2 r_c + 2 skin at the last search; all of it would make the normal depend on
+    // when that search ran (and a restart, which searches at once, go another way).
+    const double reach2 = 4 * rc_ * rc_;
     for (std::size_t u = 0; u < cpoints_.size(); ++u) {
       const std::size_t a = cand_active[u];
-      nb.insert(nb.end(), fam_.begin() + static_cast<std::ptrdiff_t>(fam_offset_[a]),
-                fam_.begin() + static_cast<std::ptrdiff_t>(fam_offset_[a] + fam_count_[a]));
+      const std::uint32_t i = cpoints_[u];
+      for (std::uint32_t q = 0; q < fam_count_[a]; ++q) {
+        const std::uint32_t k = fam_[fam_offset_[a] + q];
+        if (dist2(&p.y[3 * i], &p.y[3 * k]) < reach2) nb.push_back(k);
+      }
       nb_offset[u + 1] = nb.size();
     }
     normals(NormalRequest{cpoints_, nb_offset, nb}, n_buf);

@@ -234,16 +234,108 @@ TEST(Contact, SearchRunsOnlyWhenAPointMovedMoreThanTheSkin) {
   TwoPoints t;
   t.y[3] = 1.1 * kH;
   pd::TouchAwareContact c(frictionless(), 3 * kH, t.bodies(), t.points());
-  EXPECT_DOUBLE_EQ(c.skin(), 0.25 * kH);  // half the median radius
+  EXPECT_DOUBLE_EQ(c.skin(), 0.0625 * kH);  // an eighth of the median radius
   c.evaluate(t.points(), t.families(), kFacing, 1e-9);
   EXPECT_EQ(c.stats().searches, 1u);
-  t.y[3] = 1.1 * kH - 0.2 * kH;  // moved 0.2 h < skin: touches, found without a search
+  t.y[0] = 0.06 * kH;  // each moved 0.06 h < skin, now 0.98 h apart: touches, found without a search
+  t.y[3] = 1.1 * kH - 0.06 * kH;
   c.evaluate(t.points(), t.families(), kFacing, 1e-9);
   EXPECT_EQ(c.stats().searches, 1u);
   EXPECT_EQ(c.stats().direct_contacts, 2u);
   t.y[3] = 3 * kH;  // moved past the skin
   c.evaluate(t.points(), t.families(), kFacing, 1e-9);
   EXPECT_EQ(c.stats().searches, 2u);
+}
+
+// The surface-normal direction's normals (ContactDirection::surface_normal) take each contact
+// point's family within 2 r_c at the evaluation, whenever the candidate lists were built: a
+// jittered 5 × 5 × 5 block (δ 4.5 h, families past 2 r_c = 3 h) pressed by a point of a second
+// body, searched once at rest and evaluated stretched by 1 % (no point moved past the skin),
+// asks for the same neighbours, and gives the same forces bit for bit, as a contact searched at
+// the stretched configuration itself (as a restart does). Until 2026-12-25 the normals summed
+// the whole list, within 2 r_c + 2 skin of the last search, and a restart went another way.
+TEST(Contact, SurfaceNormalsDoNotDependOnWhenTheSearchRan) {
+  const int n = 5;
+  const double delta = 4.5 * kH;
+  std::vector<double> x;
+  std::uint32_t seed = 7;
+  auto jitter = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return 0.04 * kH * (static_cast<double>(seed >> 8) / 16777216.0 - 0.5);
+  };
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) x.insert(x.end(), {i * kH + jitter(), j * kH + jitter(), k * kH + jitter()});
+  const std::size_t block = x.size() / 3;
+  x.insert(x.end(), {-0.95 * kH, 2 * kH, 2 * kH});  // the probe touches the x = 0 face's centre
+  const std::size_t N = block + 1;
+  std::vector<double> radius(N, kH / 2), volume(N, kV), density(N, 2300), K(N, 11.1e9), v(3 * N, 0.0);
+  std::vector<int> body(N, 0);
+  body[block] = 1;
+  std::vector<std::uint8_t> surface(N, 1);
+  std::vector<pd::BodyKind> kind{pd::BodyKind::rock, pd::BodyKind::rock};
+  std::vector<std::uint64_t> offset{0};
+  std::vector<std::uint32_t> intact, neighbor;
+  for (std::size_t i = 0; i < N; ++i) {
+    std::uint32_t count = 0;
+    for (std::size_t k = 0; k < N; ++k) {
+      double d2 = 0;
+      for (int q = 0; q < 3; ++q) d2 += (x[3 * k + q] - x[3 * i + q]) * (x[3 * k + q] - x[3 * i + q]);
+      if (k != i && body[k] == body[i] && d2 < delta * delta) neighbor.push_back(static_cast<std::uint32_t>(k)), ++count;
+    }
+    intact.push_back(count);
+    offset.push_back(neighbor.size());
+  }
+  std::vector<double> stretched = x;
+  for (std::size_t i = 0; i < block; ++i) stretched[3 * i] *= 1.01;  // ≤ 0.04 h: below the skin h/16
+  pd::ContactOptions opt = frictionless();
+  opt.direction = pd::ContactDirection::surface_normal;
+  const pd::ContactFamilies fam{offset, intact, neighbor, {}, {}, {}, {}};
+  const pd::ContactBodies bodies{kind, {}};
+  // Records each request's neighbours; the normals themselves: −x for the block, +x for the probe.
+  std::vector<std::vector<std::uint32_t>> asked;
+  const pd::NormalFunction record = [&](const pd::NormalRequest& r, std::span<double> out) {
+    asked.assign(N, {});
+    for (std::size_t u = 0; u < r.points.size(); ++u) {
+      const std::uint32_t i = r.points[u];
+      asked[i].assign(r.neighbor.begin() + static_cast<std::ptrdiff_t>(r.neighbor_offset[u]),
+                      r.neighbor.begin() + static_cast<std::ptrdiff_t>(r.neighbor_offset[u + 1]));
+      out[3 * u] = i == block ? 1.0 : -1.0;
+      out[3 * u + 1] = out[3 * u + 2] = 0;
+    }
+  };
+  auto points = [&](const std::vector<double>& y) {
+    return pd::ContactPoints{x, y, v, radius, volume, density, K, body, surface};
+  };
+  pd::TouchAwareContact early(opt, delta, bodies, points(x));
+  early.evaluate(points(x), fam, record, 1e-9);
+  early.evaluate(points(stretched), fam, record, 0);
+  EXPECT_EQ(early.stats().searches, 1u);
+  ASSERT_GT(early.stats().direct_contacts, 0u);
+  const std::vector<std::vector<std::uint32_t>> asked_early = asked;
+  const std::vector<double> force_early(early.force().begin(), early.force().end());
+  pd::TouchAwareContact late(opt, delta, bodies, points(stretched));
+  late.evaluate(points(stretched), fam, record, 0);
+  const double rc = late.contact_radius();
+  std::size_t beyond = 0;  // family members the lists hold past 2 r_c (what the old normals summed)
+  for (std::size_t i = 0; i < N; ++i) {
+    EXPECT_EQ(asked_early[i], asked[i]) << "point " << i;
+    if (asked[i].empty()) continue;
+    std::vector<std::uint32_t> within;
+    for (std::uint64_t e = offset[i]; e < offset[i + 1]; ++e) {
+      const std::uint32_t k = neighbor[e];
+      double d2 = 0;
+      for (int q = 0; q < 3; ++q) d2 += (stretched[3 * k + q] - stretched[3 * i + q]) * (stretched[3 * k + q] - stretched[3 * i + q]);
+      if (d2 < 4 * rc * rc)
+        within.push_back(k);
+      else if (d2 < std::pow(2 * rc + 2 * late.skin(), 2))
+        ++beyond;
+    }
+    EXPECT_EQ(asked[i], within) << "point " << i;
+  }
+  EXPECT_GT(beyond, 0u) << "no family member between 2 r_c and 2 r_c + 2 skin: the case tests nothing";
+  ASSERT_EQ(force_early.size(), late.force().size());
+  for (std::size_t k = 0; k < force_early.size(); ++k) EXPECT_EQ(force_early[k], late.force()[k]) << k;
 }
 
 TEST(Contact, RejectsBadParameters) {

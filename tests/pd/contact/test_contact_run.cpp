@@ -158,10 +158,12 @@ TEST(ContactRun, MassScalingHoldsItsStepAndTheResponse) {
   EXPECT_GT(capped.added_mass_fraction, 0.0);
 }
 
-// The cases of the restart test: a step bound, with or without mass scaling.
+// The cases of the restart test: a step bound, with or without mass scaling, a contact direction.
 struct RestartCase {
   pd::ContactStepBound bound;
   bool mass_scaling;
+  pd::ContactDirection direction = pd::ContactDirection::centre_line;
+  double skin = 0;  ///< the contact's Verlet skin [m]; 0: its default
 };
 
 class ContactRunRestart : public ::testing::TestWithParam<RestartCase> {};
@@ -170,12 +172,15 @@ TEST_P(ContactRunRestart, WithBodyPlatensIsBitIdentical) {
   test::ScopedThreads one(1);
   // A folder of its own per case: ctest runs the cases side by side.
   const auto dir = test::scratch_dir("contact_run_restart_" + std::to_string(static_cast<int>(GetParam().bound)) +
-                                     (GetParam().mass_scaling ? "_ms" : ""));
+                                     (GetParam().mass_scaling ? "_ms" : "") +
+                                     "_" + std::to_string(static_cast<int>(GetParam().direction)));
   const std::string sample = stacked_sample(dir);
   pd::CompressionOptions o = fast_run();
   o.contact.step_bound = GetParam().bound;
   o.solver.mass_scaling.enabled = GetParam().mass_scaling;
   o.solver.mass_scaling.max_added_mass = 0.2;
+  o.contact.direction = GetParam().direction;
+  o.contact.skin = GetParam().skin;
   o.checkpoint = (dir / "ck.h5").string();
   o.checkpoint_every = 200;
   o.keep_checkpoint = true;
@@ -200,12 +205,18 @@ TEST_P(ContactRunRestart, WithBodyPlatensIsBitIdentical) {
 
 // The measured bound lowers Δt between the checkpoints: the checkpoint holds Δt and the step
 // and time it last changed at. Mass scaling raises the inertia of points between them: the
-// checkpoint holds ρ' and the mass added so far (the cap's budget).
+// checkpoint holds ρ' and the mass added so far (the cap's budget). The surface-normal
+// direction sums each contact point's normal over its family within 2 r_c: over the list's
+// members within 2 r_c + 2 skin of the last search it depended on when that search ran, and a
+// restart (which searches at once) went another way (before 2026-12-25).
 INSTANTIATE_TEST_SUITE_P(StepBound, ContactRunRestart,
                          ::testing::Values(RestartCase{pd::ContactStepBound::estimate, false},
                                            RestartCase{pd::ContactStepBound::measured, false},
-                                           RestartCase{pd::ContactStepBound::measured, true}),
+                                           RestartCase{pd::ContactStepBound::measured, true},
+                                           RestartCase{pd::ContactStepBound::measured, false, pd::ContactDirection::surface_normal}),
                          [](const auto& info) {
+                           if (info.param.direction == pd::ContactDirection::surface_normal)
+                             return std::string("MeasuredSurfaceNormal");
                            if (info.param.mass_scaling) return std::string("MeasuredMassScaled");
                            return std::string(info.param.bound == pd::ContactStepBound::estimate ? "Estimate"
                                                                                                  : "Measured");
