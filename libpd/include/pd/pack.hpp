@@ -50,7 +50,7 @@ struct PackOptions {
   ///   pd model the contact's default (1.5 × the median point spacing, at least 2.5 r_max);
   /// - skin of the contact search [m]; 0: rigid model adaptive, 25 steps of the fastest
   ///   ball's motion between h/8 and h (h the ball spacing; the forces do not depend on it,
-  ///   docs/pack.md §4), pd model the contact's own default (half the median point radius).
+  ///   docs/pack.md §4), pd model the contact's own default (an eighth of the median point radius).
   ContactOptions contact{.stiffness = 0};
   double mould_friction = -1;    ///< μ between particles and mould; < 0: contact.friction
   BodyForceField::Kind body_force = BodyForceField::Kind::gravity;

@@ -216,8 +216,8 @@ PackEnd run_rigid(const PackStart& st, const PackOptions& opt) {
   copt.contact_radius = opt.contact.contact_radius > 0 ? opt.contact.contact_radius : 2.2 * r_ball;
   copt.repulsion = false;  // rigid: no broken bonds
   // Particles move as wholes, so the candidate lists stay good for longer: a skin of one
-  // surface-point spacing cuts the searches against the contact's default (half the median
-  // radius) for a few % more candidates (docs/pack.md §4).
+  // surface-point spacing cuts the searches against the contact's default of then (half the
+  // median radius; an eighth now) for a few % more candidates (docs/pack.md §4).
   copt.skin = opt.contact.skin > 0 ? opt.contact.skin : h_s;
   const std::vector<BodyKind> kinds(B, BodyKind::rock);
   // Built once at a trial stiffness to find r_c, the families and the stiffness per point
