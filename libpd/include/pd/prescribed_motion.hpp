@@ -25,6 +25,12 @@ struct SpeedRamp {
   double final_speed = 0;   ///< v_f [m/s]
   double velocity(double t) const;  ///< v(t) [m/s]
   double distance(double t) const;  ///< ∫₀ᵗ v [m]
+  /// Sets the change of speed: from t_c = `start` to `factor` × v₀ over t_d = `duration`.
+  void change_speed(double start, double factor, double duration) {
+    change_start = start;
+    change_time = duration;
+    final_speed = factor * speed;
+  }
 };
 
 namespace detail {

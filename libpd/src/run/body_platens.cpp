@@ -98,9 +98,7 @@ BodyPlatens::BodyPlatens(Simulation& sim, const BodyPlatenOptions& opt, std::sha
 }
 
 void BodyPlatens::change_speed(double time, double factor, double duration) {
-  ramp_.change_start = time;
-  ramp_.change_time = duration;
-  ramp_.final_speed = factor * ramp_.speed;
+  ramp_.change_speed(time, factor, duration);
   grips_[1]->set_ramp(ramp_);  // the top grip; the bottom one stays at rest
 }
 

@@ -159,9 +159,7 @@ double RigidPlatens::approach(double t) const {
 double RigidPlatens::loading_approach(double t) const { return ramp_.distance(t); }
 
 void RigidPlatens::change_speed(double time, double factor, double duration) {
-  ramp_.change_start = time - stage_end_;
-  ramp_.change_time = duration;
-  ramp_.final_speed = factor * ramp_.speed;
+  ramp_.change_speed(time - stage_end_, factor, duration);
 }
 
 void RigidPlatens::add_stiffness(const Simulation& sim, std::span<double> kappa) const {

@@ -39,9 +39,7 @@ TEST(SpeedRamp, ChangeOfSpeedIsContinuousAndDistanceItsIntegral) {
   for (const double tc : {5e-4, 1.2e-4}) {
     pd::SpeedRamp r{0.4, 2e-4};
     const pd::SpeedRamp start = r;
-    r.change_start = tc;
-    r.change_time = 8e-5;
-    r.final_speed = 0.1;
+    r.change_speed(tc, 0.25, 8e-5);
     const double td = r.change_time;
     EXPECT_EQ(r.velocity(tc), start.velocity(tc)) << tc;
     EXPECT_EQ(r.distance(tc), start.distance(tc)) << tc;
