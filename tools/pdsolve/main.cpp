@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <csignal>
+#include <cmath>
 #include <cstdio>
 
 #include "cli.hpp"
@@ -135,6 +136,18 @@ int main(int argc, char** argv) {
                    "pdsolve: the engaged contacts lowered the step %llu times, from %.3g s to %.3g s (%.2fx)\n",
                    static_cast<unsigned long long>(s.time_step_changes), s.initial_time_step, s.time_step,
                    s.initial_time_step / s.time_step);
+    if (!quiet && s.fast_factor != 1) {
+      if (std::isfinite(s.slow_down_time))
+        std::fprintf(stderr,
+                     "pdsolve: rate schedule: %g x the strain rate up to strain %.4g (t = %.3g s), the strain rate "
+                     "after (docs/solver.md §6)\n",
+                     s.fast_factor, s.slow_down_strain, s.slow_down_time);
+      else
+        std::fprintf(stderr,
+                     "pdsolve: warning: rate schedule: no bond broke, so the whole run loaded at %g x the strain "
+                     "rate (docs/solver.md §6)\n",
+                     s.fast_factor);
+    }
     if (!quiet && s.mass_scaled_points > 0)
       std::fprintf(stderr,
                    "pdsolve: mass scaling made %zu points heavier, %.3g %% of the sample's mass added "

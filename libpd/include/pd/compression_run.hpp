@@ -120,6 +120,7 @@ struct CompressionSummary {
   LoopTimes loop_times;              ///< the loop's wall time by phase (this session)
   double peak_memory = 0;            ///< resident set high-water mark [bytes]
   double peak_stress = 0;            ///< [Pa]
+  double fast_factor = 1;  ///< the run's RateSchedule::fast_factor (1: no schedule)
   /// The rate schedule's slow-down: its start [s] and the platen strain then; ∞ and NaN if
   /// the loading never slowed down (no schedule, or no bond broke)
   double slow_down_time = std::numeric_limits<double>::infinity();

@@ -178,6 +178,7 @@ void read_run(const Run& r, CompressionSummary& out) {
   out.peak_memory = r.dist ? r.dist->max(peak_memory_bytes()) : peak_memory_bytes();
   out.peak_stress = r.test->state().peak_stress;
   out.peak_strain = r.test->state().peak_strain;
+  out.fast_factor = r.opt.rate_schedule.fast_factor;
   out.slow_down_time = r.test->state().slowed_at;
   if (std::isfinite(out.slow_down_time))
     out.slow_down_strain = r.platens->approach(out.slow_down_time) / r.platens->initial_height();
