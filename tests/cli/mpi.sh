@@ -164,5 +164,18 @@ same cgm_aff_serial.h5 cgm_aff_restart1.h5 "affine CGM 2-rank checkpoint restart
 run mpi 3 "$bin" --restart cgm_aff_ck2.h5 -o cgm_aff_restart3.h5 --threads 1 -q
 same cgm_aff_serial.h5 cgm_aff_restart3.h5 "affine CGM 2-rank checkpoint restarted on 3 ranks"
 
+# The measured bond step bound (docs/solver.md §5): the Lanczos probe's sums in the global
+# point order and its start vector by global index, so the step and the run are the serial
+# one's on 2 ranks (affine CGM sample: ghosts, contact, damage), and its 2-rank checkpoint
+# continues on one process to the same result.
+measured=("${affine[@]}" --bond-step-bound measured)
+run "${measured[@]}" -o meas_serial.h5
+run mpi 2 "${measured[@]}" -o meas2.h5 --checkpoint-every 200 --keep-checkpoint --checkpoint meas_ck2.h5
+same meas_serial.h5 meas2.h5 "measured step bound, affine CGM sample, 2 ranks"
+run "$bin" --restart meas_ck2.h5 -o meas_restart1.h5 --threads 1 -q
+same meas_serial.h5 meas_restart1.h5 "measured step bound, 2-rank checkpoint restarted on one process"
+[ "$(attr meas_serial.h5 time_step)" != "$(attr cgm_aff_serial.h5 time_step)" ] ||
+  fail "the measured bound gave the estimate's step: measurement untested"
+
 [ "$failures" -eq 0 ] && echo "pdsolve MPI: all checks passed"
 exit "$failures"

@@ -95,6 +95,18 @@ if command -v h5diff >/dev/null; then
   [ "$(echo "$steps" | wc -w)" -eq 3 ] || fail "expected frames at 0, the peak and the end, got steps $steps"
   [ "$(echo "$steps" | tr ' ' '\n' | sed '/^$/d' | sort -n | tr '\n' ' ')" = "$steps" ] ||
     fail "the frames are not in step order: $steps"
+  # The measured bond step bound (--bond-step-bound measured, docs/solver.md §5): 1 and 2
+  # threads identical, a restart identical (the probe runs again on the fresh model), a longer
+  # step than the PD estimate's and so fewer steps.
+  meas=("${solve[@]}" --bond-step-bound measured)
+  run "${meas[@]}" -o m1.h5 --threads 1
+  run "${meas[@]}" -o m2.h5 --threads 2 --checkpoint-every 300 --keep-checkpoint --checkpoint mck.h5
+  run "$bindir/pdsolve" --restart mck.h5 -o m3.h5 -q --threads 1
+  same m1.h5 m2.h5 "measured step bound, 1 and 2 threads"
+  same m1.h5 m3.h5 "measured step bound, restarted"
+  awk -v a="$(attr m1.h5 time_step)" -v b="$(attr r1.h5 time_step)" -v n="$(attr m1.h5 steps)" -v m="$(attr r1.h5 steps)" \
+    'BEGIN { exit !(a + 0 > b + 0 && n + 0 < m + 0) }' ||
+    fail "the measured bound's step $(attr m1.h5 time_step) s ($(attr m1.h5 steps) steps) is not above the estimate's $(attr r1.h5 time_step) s ($(attr r1.h5 steps) steps)"
 fi
 
 expect 1 "run cement first" -- cyl.h5
@@ -112,6 +124,9 @@ expect 1 "give off, bonds, or a target" -- sample.h5 --mass-scaling fast
 expect 1 "mass scaling sets" -- sample.h5 --mass-scaling bonds --time-step 1e-8
 expect 1 "fast-loading" -- sample.h5 --fast-loading 0.5
 expect 1 "rate schedule is for the explicit" -- sample.h5 --fast-loading 4 --integrator adr
+expect 1 "does not combine with mass scaling" -- sample.h5 --bond-step-bound measured --mass-scaling bonds
+expect 1 "explicit time step leaves nothing" -- sample.h5 --bond-step-bound measured --time-step 1e-8
+expect 1 "measured bond step bound is for the explicit" -- sample.h5 --bond-step-bound measured --integrator adr
 
 [ "$failures" -eq 0 ] && echo "pdsolve CLI: all checks passed"
 exit "$failures"

@@ -12,6 +12,7 @@
 
 #include "pd/model.hpp"
 #include "pd/platens.hpp"
+#include "pd/simulation.hpp"
 
 namespace test {
 
@@ -162,6 +163,19 @@ inline pd::Material cement(double horizon, double critical_stretch = 1e-4) {
   m.horizon = horizon;
   m.critical_stretch = critical_stretch;
   return m;
+}
+
+/// Whether explicit steps stay stable: max |u| [m] after `steps` steps of a Simulation of
+/// `model` with `opt` from the displacement u0 at rest (∞ once any value is not finite).
+inline double max_displacement_after(const pd::Model& model, const std::vector<double>& u0,
+                                     const pd::SolverOptions& opt, int steps) {
+  pd::Simulation sim(model, opt);
+  sim.set_displacement(u0);
+  sim.compute_forces();
+  for (int s = 0; s < steps; ++s) sim.step();
+  double u_max = 0;
+  for (double v : sim.state().u) u_max = std::isfinite(v) ? std::max(u_max, std::abs(v)) : INFINITY;
+  return u_max;
 }
 
 }  // namespace test

@@ -88,15 +88,7 @@ TEST(LpsDiagonal, LimitKeepsABodyBelowTheResolutionStable) {
   std::mt19937_64 rng(3);
   std::vector<double> u0(3 * N);
   for (double& v : u0) v = 1e-9 * h * (2 * test::unit_double(rng) - 1);
-  auto run = [&](pd::SolverOptions o, int steps) {
-    pd::Simulation sim(model, o);
-    sim.set_displacement(u0);
-    sim.compute_forces();
-    for (int s = 0; s < steps; ++s) sim.step();
-    double u_max = 0;
-    for (double v : sim.state().u) u_max = std::isfinite(v) ? std::max(u_max, std::abs(v)) : INFINITY;
-    return u_max;
-  };
+  auto run = [&](const pd::SolverOptions& o, int steps) { return test::max_displacement_after(model, u0, o, steps); };
   pd::SolverOptions opt = plain_lps(pd::Influence::unit);
   pd::Simulation plain(model, opt);
   EXPECT_EQ(plain.stiff_points(), N);

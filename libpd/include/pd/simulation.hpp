@@ -25,6 +25,17 @@ namespace pd {
 /// both cases; the per-bond arrays are float in both.
 enum class Precision { single_precision, double_precision };
 
+/// What bounds Δt for the bonds (DESIGN §3.5, docs/solver.md §5).
+enum class BondStepBound {
+  /// the PD estimate min_i sqrt(2ρ_i/Σ_j V'_j c_b/|ξ|) (Silling & Askari 2005), with K × κ_i
+  /// at the affine model's points: 2.4–2.8× below the measured limit on the pipelines' samples
+  estimate,
+  /// 2/ω_max of the bonds' linear stiffness at the reference state, ω_max² the largest
+  /// eigenvalue of M⁻¹K by the Lanczos iteration (pd/lanczos.hpp; 10–30 force evaluations
+  /// before the first step), combined with the external springs' κ_i/ρ_i by Weyl's inequality
+  measured,
+};
+
 /// PD surface-effect correction (DESIGN §3.1).
 enum class SurfaceCorrection {
   none,    ///< plain LPS with numerically computed m
@@ -83,6 +94,9 @@ struct SolverOptions {
   Precision precision = Precision::single_precision;
   bool reorder_points = true;  ///< Morton-sort the points internally (outputs keep input order)
   bool vectorize = true;       ///< false: scalar bond loops (reference for the SIMD ones)
+  /// estimate (the default: the results on record) or measured (2.4–2.8× larger steps on the
+  /// pipelines' samples; not with mass scaling or an explicit time step)
+  BondStepBound bond_step_bound = BondStepBound::estimate;
 };
 
 /// The points in the simulation's internal order (see Simulation::input_index).
@@ -310,6 +324,13 @@ class Simulation {
   void finalize_time_step();
   // Bond breaking, f_internal_ and f_external_ at the current u (records packed if `pack`).
   void evaluate(double time, double dt, bool allow_breaking, bool pack);
+  // The bond passes of evaluate: θ and f_internal_ at the records' u, breaking if allowed.
+  void evaluate_bonds(bool allow_breaking);
+  // ω_max² [1/s²] of M⁻¹K + diag(2κ/ρ) of the intact bonds at the reference state (#N κ
+  // [N/m⁴] or empty; BondStepBound::measured), by Lanczos over force evaluations at small
+  // displacements; u, the records and the forces' state are left as they were
+  // (time_step_probe.cpp).
+  double bond_frequency_squared(std::span<const double> kappa);
   void pack_displacements();
   // u and the half-step v of the prescribed points for the step from t0 to t1 (and records).
   void impose_motion(double t0, double t1, double dt);

@@ -5,6 +5,7 @@
 /// the contacts engage, and the selective mass scaling that raises the inertia ρ' of the
 /// points that would hold Δt below a target, up to a cap on the added mass.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -14,6 +15,10 @@ namespace pd {
 class ExternalForce;
 class Simulation;
 struct SolverState;
+
+/// measure(κ): ω_max² [1/s²] of M⁻¹K of the bonds plus diag(2κ_i/ρ_i), #N κ [N/m⁴] or empty
+/// (Simulation::bond_frequency_squared).
+using BondSpectrum = std::function<double(std::span<const double> kappa)>;
 
 class TimeStepControl {
  public:
@@ -27,10 +32,15 @@ class TimeStepControl {
   /// @param[in] sim     the Simulation (options, points, bonds, subdomain, model's mass)
   /// @param[in] forces  its external forces, in the order added
   /// @param[in] stable_bulk_modulus #N K of the stable step (with the surface correction) [Pa]
+  /// @param[in] measure  empty: the bonds' PD estimate; else (BondStepBound::measured)
+  ///            measure(κ) = ω_max² [1/s²] of M⁻¹K of the bonds plus diag(2κ_i/ρ_i) (κ empty:
+  ///            the bonds alone), and the stable step is 2/ω_max of the bonds with the forces'
+  ///            static springs; engaged springs add their 2κ/ρ to that ω_max² (Weyl's
+  ///            inequality: it bounds the sum's top eigenvalue)
   /// @throws geom::InputError when no finite Δt results, or the mass scaling's target needs
   ///         more than its cap
   void fix(const Simulation& sim, std::span<const std::shared_ptr<ExternalForce>> forces,
-           std::span<const double> stable_bulk_modulus);
+           std::span<const double> stable_bulk_modulus, const BondSpectrum& measure = {});
   /// Lowers Δt to safety × min over the engaged points of sqrt(2ρ'/(k + κ_engaged)), where
   /// forces bound the step by their engaged springs; t then counts from the current step.
   /// With mass scaling, the points that need it get heavier first (their momentum kept: v and
@@ -73,6 +83,9 @@ class TimeStepControl {
   // leaves the others out.
   double engaged_step_limit(const Simulation& sim, std::span<const std::shared_ptr<ExternalForce>> forces,
                             SolverState& state, bool scale);
+  // Measured bonds: the step of ω_max² plus the springs' ω² = 4/springs_only², springs_only
+  // the springs' own sqrt(2ρ/κ) bound [s] (+∞: none).
+  double springs_bound(double springs_only) const;
   // s_m, at most the solver's safety factor.
   double scaled_safety(const Simulation& sim) const;
   // Before the first step: ρ' of the points whose static springs need more than the target
@@ -85,6 +98,7 @@ class TimeStepControl {
 
   double stable_dt_ = 0;
   double stable_dt_bonds_ = 0;  // bonds alone (bonds_only_time_step)
+  double omega2_static_ = 0;    // > 0: the measured ω_max² of bonds and static springs (fix)
   double dt_ = 0;
   double dt_initial_ = 0;
   bool fixed_ = false;

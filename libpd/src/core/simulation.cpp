@@ -44,7 +44,13 @@ void Simulation::add_prescribed_motion(std::shared_ptr<const PrescribedMotion> m
   motions_.push_back(std::move(motion));
 }
 
-void Simulation::finalize_time_step() { step_control_.fix(*this, forces_, stable_bulk_modulus_); }
+void Simulation::finalize_time_step() {
+  if (step_control_.fixed()) return;
+  BondSpectrum measure;
+  if (options_.bond_step_bound == BondStepBound::measured)
+    measure = [this](std::span<const double> kappa) { return bond_frequency_squared(kappa); };
+  step_control_.fix(*this, forces_, stable_bulk_modulus_, measure);
+}
 
 double Simulation::model_mass() const {
   if (subdomain_) gather_constants();
@@ -107,8 +113,21 @@ void Simulation::pack_displacements() {
 }
 
 void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack) {
-  const SolverPoints& P = points_;
   if (pack) pack_displacements();
+  evaluate_bonds(allow_breaking);
+  // The contact reads this step's breaks, the ghosts' too.
+  if (!ghost_rows_.empty()) ghost_rows_.sync(bonds_, *subdomain_);
+
+  std::fill(f_external_.begin(), f_external_.end(), 0.0);
+  for (std::size_t k = 0; k < forces_.size(); ++k) {
+    geom::PhaseTimer timer(times_.external[k]);
+    forces_[k]->add_forces(*this, ForceEvaluation{time, dt}, f_external_);
+  }
+  forces_current_ = true;
+}
+
+void Simulation::evaluate_bonds(bool allow_breaking) {
+  const SolverPoints& P = points_;
   detail::BreakRule rule;
   rule.enabled = options_.damage && allow_breaking;
   rule.min_critical_stretch = min_critical_stretch_;
@@ -164,15 +183,6 @@ void Simulation::evaluate(double time, double dt, bool allow_breaking, bool pack
     detail::force_pass(rec.data(), coef.data(), bonds_, f_internal_, vec, residual);
   });
   residual_current_ = residual_wanted_;
-  // The contact reads this step's breaks, the ghosts' too.
-  if (!ghost_rows_.empty()) ghost_rows_.sync(bonds_, *subdomain_);
-
-  std::fill(f_external_.begin(), f_external_.end(), 0.0);
-  for (std::size_t k = 0; k < forces_.size(); ++k) {
-    geom::PhaseTimer timer(times_.external[k]);
-    forces_[k]->add_forces(*this, ForceEvaluation{time, dt}, f_external_);
-  }
-  forces_current_ = true;
 }
 
 void Simulation::update_acceleration() {

@@ -51,6 +51,14 @@ void check_input(const Model& model, const SolverOptions& opt, const Subdomain* 
       throw geom::InputError("solver: mass scaling sets Δt from its target; give the target as the "
                              "mass-scaling time step instead of an explicit time step");
   }
+  if (opt.bond_step_bound == BondStepBound::measured) {
+    if (ms.enabled)
+      throw geom::InputError("solver: the measured bond step bound does not combine with mass scaling (which "
+                             "scales the masses against the estimate); drop one of the two");
+    if (opt.time_step > 0)
+      throw geom::InputError("solver: an explicit time step leaves nothing to measure; drop the time step or "
+                             "the measured bond step bound");
+  }
   if (!std::isfinite(opt.interface_critical_stretch))
     throw geom::InputError("solver: interface critical stretch must be finite (< 0 = the "
                            "sample's, else the smaller of the two materials')");

@@ -18,21 +18,36 @@ namespace pd {
 using detail::num;
 
 void TimeStepControl::fix(const Simulation& sim, std::span<const std::shared_ptr<ExternalForce>> forces,
-                          std::span<const double> stable_bulk_modulus) {
+                          std::span<const double> stable_bulk_modulus, const BondSpectrum& measure) {
   if (fixed_) return;
   const SolverOptions& opt = sim.options();
   Subdomain* subdomain = sim.subdomain();
   const std::size_t N = sim.points().size();
   std::vector<double> kappa(N, 0.0);
   for (const auto& f : forces) f->add_stiffness(sim, kappa);
-  const std::vector<double> k_bonds =
+  std::vector<double> k_bonds =
       pd::bond_stiffness_density(sim.bonds(), stable_bulk_modulus, sim.horizon(), opt.influence);
-  stable_dt_ = pd::stable_time_step(sim.points().density, k_bonds, kappa);
-  stable_dt_bonds_ = pd::stable_time_step(sim.points().density, k_bonds);
-  // A ghost's estimate (no bonds) is above its owner's: the global minimum is the serial one.
-  if (subdomain) {
-    stable_dt_ = subdomain->min(stable_dt_);
-    stable_dt_bonds_ = subdomain->min(stable_dt_bonds_);
+  if (measure) {
+    // Measured: the bonds' ω_max², and that of the bonds with the static springs on the
+    // diagonal as 2κ/ρ (a pair spring's, as the estimate takes it; a spring to a rigid
+    // platen has half). The engaged springs then add to the latter (springs_bound).
+    const double omega2_bonds = measure({});
+    double kappa_max = 0;
+    for (double k : kappa) kappa_max = std::max(kappa_max, k);
+    if (subdomain) kappa_max = subdomain->max(kappa_max);
+    omega2_static_ = kappa_max > 0 ? measure(kappa) : omega2_bonds;
+    stable_dt_bonds_ = 2.0 / std::sqrt(omega2_bonds);
+    stable_dt_ = 2.0 / std::sqrt(omega2_static_);
+    std::fill(k_bonds.begin(), k_bonds.end(), 0.0);
+    std::fill(kappa.begin(), kappa.end(), 0.0);
+  } else {
+    stable_dt_ = pd::stable_time_step(sim.points().density, k_bonds, kappa);
+    stable_dt_bonds_ = pd::stable_time_step(sim.points().density, k_bonds);
+    // A ghost's estimate (no bonds) is above its owner's: the global minimum is the serial one.
+    if (subdomain) {
+      stable_dt_ = subdomain->min(stable_dt_);
+      stable_dt_bonds_ = subdomain->min(stable_dt_bonds_);
+    }
   }
   adaptive_ = false;
   if (opt.time_step == 0)
@@ -70,8 +85,10 @@ void TimeStepControl::fix(const Simulation& sim, std::span<const std::shared_ptr
       if (lambda[i] > 0) limit[i] = 2.0 * std::sqrt(P.density[i] / lambda[i]);
     lps_limit_ = limit.empty() ? std::numeric_limits<double>::infinity() : *std::min_element(limit.begin(), limit.end());
     if (subdomain) lps_limit_ = subdomain->min(lps_limit_);
+    // (A measured bound holds every mode: no point is stepped above it.)
     stiff_points_ = 0;
-    for (double l : limit) stiff_points_ += opt.safety_factor * l < dt_;
+    if (!measure)
+      for (double l : limit) stiff_points_ += opt.safety_factor * l < dt_;
     if (subdomain) stiff_points_ = subdomain->sum(stiff_points_);
     if (opt.lps_step_limit && opt.time_step == 0) dt_ = std::min(dt_, opt.safety_factor * lps_limit_);
   }
@@ -137,6 +154,13 @@ double TimeStepControl::scale_static_masses(const Simulation& sim, std::span<con
   return target;
 }
 
+double TimeStepControl::springs_bound(double springs_only) const {
+  // sqrt(2ρ/κ) = 2/sqrt(2κ/ρ): the engaged springs' ω² is 4/springs_only², which adds to the
+  // measured one at most (Weyl's inequality).
+  if (!std::isfinite(springs_only)) return 2.0 / std::sqrt(omega2_static_);
+  return 2.0 / std::sqrt(omega2_static_ + 4.0 / (springs_only * springs_only));
+}
+
 double TimeStepControl::scaled_safety(const Simulation& sim) const {
   return std::min(sim.options().safety_factor, sim.options().mass_scaling.safety_factor);
 }
@@ -158,7 +182,8 @@ double TimeStepControl::engaged_step_limit(const Simulation& sim, std::span<cons
     const double k = k_static_[i] + kappa_engaged_[i];
     kappa_engaged_[i] = 0;
     if (!(k > 0) || (!owned.empty() && !owned[i])) continue;
-    const double bound = std::sqrt(2.0 * inertia_[i] / k);
+    const double bound = omega2_static_ > 0 ? springs_bound(std::sqrt(2.0 * inertia_[i] / k))
+                                           : std::sqrt(2.0 * inertia_[i] / k);
     if (!scale) {
       limit = std::min(limit, bound);
       continue;

@@ -50,6 +50,14 @@ void add_solver(Table& t) {
                       "bond-loop records: single (double accumulation) or double");
   t.flag("reorder_points", "", [](O& o) -> bool& { return o.solver.reorder_points; }, "");
   t.flag("vectorize", "", [](O& o) -> bool& { return o.solver.vectorize; }, "");
+  t.choice<BondStepBound>(
+       "bond_step_bound", "--bond-step-bound", [](O& o) -> BondStepBound& { return o.solver.bond_step_bound; },
+       {{"estimate", BondStepBound::estimate}, {"measured", BondStepBound::measured}},
+       "what bounds the time step for the bonds: estimate (the PD estimate, 2.4-2.8x below the real limit on the "
+       "pipelines' samples) or measured (the bonds' highest frequency by Lanczos before the first step: fewer "
+       "steps, a different step than the results on record; not with --mass-scaling or --time-step; "
+       "docs/solver.md)")
+      .added_later(std::to_string(static_cast<int>(BondStepBound::estimate)));
 }
 
 void add_loading(Table& t) {

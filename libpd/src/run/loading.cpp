@@ -146,6 +146,9 @@ StopReason UniaxialTest::run_relaxation(const RelaxationOptions& ro,
                            " must be positive (default 5e-5)");
   if (options_.rate_schedule.fast_factor != 1)
     throw geom::InputError("relaxation: the rate schedule is for the explicit integrator (adr has no rate)");
+  if (sim_.options().bond_step_bound == BondStepBound::measured)
+    throw geom::InputError("relaxation: the measured bond step bound is for the explicit integrator (adr steps "
+                           "with a fictitious density); use --bond-step-bound estimate");
   const double H0 = boundary_->initial_height();
   const double dd = ro.strain_increment * H0;
   // The boundary's time at which the approach is d (approach is non-decreasing in t).

@@ -105,12 +105,12 @@ TEST(OptionTable, EntriesCarryWhatTheCommandLineNeeds) {
 // The recorded text of a default run, as pdsolve wrote it before the table (1356634): result
 // files and checkpoints hold it, so it must not change, but for the keys added later at the
 // end of their group (confining_pressure, confining_ramp_time: 2026-12-24; fast_factor,
-// slow_at_broken, slow_down_time: 2026-12-25).
+// slow_at_broken, slow_down_time, bond_step_bound: 2026-12-25).
 TEST(CompressionOptionTable, EncodesADefaultRunAsBefore) {
   const std::string before =
       "horizon=0\ninfluence=0\npartial_volumes=1\nsurface_correction=1\ndamage=1\ninterface_critical_stretch=-1\n"
       "safety_factor=0.69999999999999996\ntime_step=0\nlps_step_limit=0\nprecision=0\nreorder_points=1\n"
-      "vectorize=1\nstrain_rate=0.01\nfriction=0.5\nramp_time=-1\nmax_strain=0.01\nmax_steps=0\n"
+      "vectorize=1\nbond_step_bound=0\nstrain_rate=0.01\nfriction=0.5\nramp_time=-1\nmax_strain=0.01\nmax_steps=0\n"
       "stop_after_peak=0.69999999999999996\nhistory_every=0\noutput_every=0\nbond_filter=1\nuse_contact=1\n"
       "confining_pressure=0\nconfining_ramp_time=-1\n"
       "fast_factor=1\nslow_at_broken=1.0000000000000001e-05\nslow_down_time=-1\n"
@@ -125,8 +125,8 @@ TEST(CompressionOptionTable, EncodesADefaultRunAsBefore) {
 }
 
 // A checkpoint from before the later keys: it ran without the LPS limit, with its initial
-// overlaps, the surface-normal direction, no cap, the estimated step bound, no mass scaling,
-// explicit dynamics and no confining pressure.
+// overlaps, the surface-normal direction, no cap, the estimated step bounds (contact and
+// bonds), no mass scaling, explicit dynamics and no confining pressure.
 TEST(CompressionOptionTable, AnOldCheckpointDecodesWithTheFallbacks) {
   const auto& t = pd::compression_option_table();
   pd::CompressionOptions o;
@@ -137,12 +137,14 @@ TEST(CompressionOptionTable, AnOldCheckpointDecodesWithTheFallbacks) {
   o.integrator = pd::Integrator::adr;
   o.confining_pressure = 2e6;
   o.confining_ramp_time = 1e-3;
+  o.solver.bond_step_bound = pd::BondStepBound::measured;
   std::string text, line;
   for (std::istringstream in(t.encode(o)); std::getline(in, line);) {
     const std::string key = line.substr(0, line.find('='));
     if (key == "lps_step_limit" || key.rfind("contact_touch", 0) == 0 || key == "contact_direction" ||
         key == "contact_stiffness_cap" || key == "contact_step_bound" || key.rfind("mass_scaling", 0) == 0 ||
-        key == "integrator" || key.rfind("adr_", 0) == 0 || key.rfind("confining_", 0) == 0)
+        key == "integrator" || key.rfind("adr_", 0) == 0 || key.rfind("confining_", 0) == 0 ||
+        key == "bond_step_bound")
       continue;
     text += line + "\n";
   }
@@ -157,6 +159,7 @@ TEST(CompressionOptionTable, AnOldCheckpointDecodesWithTheFallbacks) {
   EXPECT_FALSE(d.solver.mass_scaling.enabled);
   EXPECT_EQ(d.solver.mass_scaling.max_added_mass, pd::MassScaling{}.max_added_mass);
   EXPECT_EQ(d.integrator, pd::Integrator::verlet);
+  EXPECT_EQ(d.solver.bond_step_bound, pd::BondStepBound::estimate);
   EXPECT_EQ(d.relaxation.max_iterations, pd::RelaxationOptions{}.max_iterations);
   EXPECT_NE(input_error_of([&] { t.decode(text + "contact_distribution=1\n", "old.ckpt.h5"); }).find("indirect"),
             std::string::npos);
