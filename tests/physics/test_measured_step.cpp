@@ -82,8 +82,8 @@ TEST(MeasuredStep, FindsTheCoupledModeOfABodyBelowTheResolution) {
 }
 
 // Rigid platens' penalty springs (a spring to ground on each end point) enter the measured
-// operator as 2κ/ρ on its diagonal: the step lies between the bonds' alone and the sum of the
-// two top eigenvalues (Weyl's inequality, what the engaged contacts later add to).
+// operator as κ/ρ on its diagonal: the step lies between the bonds' alone and the one of the
+// sum of the two top eigenvalues (Weyl's inequality: the latter bounds the former).
 TEST(MeasuredStep, PlatenSpringsLieBetweenTheBondsAndWeylsSum) {
   const double h = 2.5e-3;
   pd::Model model = test::cylinder_sample(0.02, 0.03, h, test::cement(3 * h));
@@ -93,12 +93,42 @@ TEST(MeasuredStep, PlatenSpringsLieBetweenTheBondsAndWeylsSum) {
   const double bonds = sim.bonds_only_time_step(), both = sim.stable_time_step();
   std::vector<double> kappa(sim.points().size(), 0.0);
   platens->add_stiffness(sim, kappa);
-  double springs = 0;  // max 2κ/ρ
-  for (std::size_t i = 0; i < kappa.size(); ++i) springs = std::max(springs, 2 * kappa[i] / sim.points().density[i]);
+  double springs = 0;  // max κ/ρ
+  for (std::size_t i = 0; i < kappa.size(); ++i) springs = std::max(springs, kappa[i] / sim.points().density[i]);
   const double weyl = 2 / std::sqrt(4 / (bonds * bonds) + springs);
   std::printf("bonds %.5g s, bonds and platen springs %.5g s, Weyl's bound %.5g s\n", bonds, both, weyl);
   EXPECT_LT(both, bonds);
   EXPECT_GE(both, weyl);
+}
+
+// A two-point body below the resolution (points h/2 apart, one bond, far from a resolved
+// block) is the stiffest thing in the model: it sets the measured limit, as the 2-point
+// slivers of the smoke's and the 225k sample's do (docs/solver.md §5). With min_body_points
+// 4 its points keep no bonds and the limit is the block's own, within 1e-4 (other start
+// vectors: the Ritz value reaches a crowded top from below to about that, test_lanczos.cpp).
+TEST(MeasuredStep, BodiesBelowMinPointsLeaveTheStepToTheRest) {
+  const double h = 1e-3;
+  pd::Model model = test::one_body_model(test::lattice_box(6, 6, 6, h, 0.25, 5), h, test::cement(3 * h));
+  const pd::Model block = model;
+  const pd::Model pair = test::one_body_model({0.02, 0.003, 0.003, 0.0205, 0.003, 0.003}, 0.5 * h, test::cement(3 * h));
+  model.points.append(pair.points, 1);
+  model.bodies.kind.push_back(model.bodies.kind[0]);
+  model.bodies.material.push_back(0);
+  model.bodies.name.push_back("sliver");
+  model.bodies.surface.emplace_back();
+  model.bodies.volume_correction.push_back(1.0);
+  pd::SolverOptions opt = elastic(pd::SurfaceCorrection::affine, pd::BondStepBound::measured);
+  const double with_pair = pd::Simulation(model, opt).stable_time_step();
+  const double alone = pd::Simulation(block, opt).stable_time_step();
+  opt.min_body_points = 4;
+  pd::Simulation loose(model, opt);
+  std::printf("with the 2-point body %.5g s, the block alone %.5g s, the pair loose %.5g s\n", with_pair, alone,
+              loose.stable_time_step());
+  EXPECT_LT(with_pair, 0.5 * alone);
+  EXPECT_NEAR(loose.stable_time_step(), alone, 1e-4 * alone);
+  const std::size_t N = model.points.size();
+  for (std::size_t i = 0; i < N; ++i)
+    if (loose.points().body[i] == 1) EXPECT_EQ(loose.bonds().offset[i + 1] - loose.bonds().offset[i], 0u);
 }
 
 // The Lanczos start vector hashes the point index and its sums run in one fixed order: the

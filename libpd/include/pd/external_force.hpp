@@ -38,6 +38,12 @@ class ExternalForce {
   /// @param[in,out] kappa  #N stiffness densities [N/m⁴]
   virtual void add_stiffness(const Simulation& sim, std::span<double> kappa) const {}
 
+  /// Whether add_stiffness's springs tie each point to a prescribed body (a rigid platen:
+  /// the force depends on that point's own displacement only), not to another point. The
+  /// measured step bound then counts κ/ρ for them on the stiffness's diagonal, not a pair
+  /// spring's 2κ/ρ (BondStepBound::measured); the PD estimate treats both as pairs.
+  virtual bool springs_to_ground() const { return false; }
+
   /// Whether add_engaged_stiffness, not add_stiffness, bounds the time step of this force's
   /// stiffness: the simulation then lowers Δt whenever the springs engaged at a step need it
   /// (ContactStepBound::measured).

@@ -111,6 +111,7 @@ class RigidPlatens final : public LoadingBoundary {
 
   void add_forces(const Simulation& sim, const ForceEvaluation& ev, std::span<double> f) override;
   void add_stiffness(const Simulation& sim, std::span<double> kappa) const override;
+  bool springs_to_ground() const override { return true; }  ///< the platens are rigid and prescribed
   std::span<double> history() override { return tangential_; }
 
   PlatenReading reading() const override { return reading_; }

@@ -97,6 +97,11 @@ struct SolverOptions {
   /// estimate (the default: the results on record) or measured (2.4–2.8× larger steps on the
   /// pipelines' samples; not with mass scaling or an explicit time step)
   BondStepBound bond_step_bound = BondStepBound::estimate;
+  /// Bodies of fewer points keep no bonds (their points are loose grains, in contact only):
+  /// a body of 2–3 points below the resolution (a cement sliver, a rock corner cut off) is a
+  /// stiff spring that sets the measured step of the whole sample (4 points of the 225k
+  /// sample of docs/profile.md: 3.4× on its measured step). 0: every body keeps its bonds.
+  std::uint32_t min_body_points = 0;
 };
 
 /// The points in the simulation's internal order (see Simulation::input_index).

@@ -35,14 +35,16 @@ class TimeStepControl {
   /// @param[in] measure  empty: the bonds' PD estimate; else (BondStepBound::measured)
   ///            measure(κ) = ω_max² [1/s²] of M⁻¹K of the bonds plus diag(2κ_i/ρ_i) (κ empty:
   ///            the bonds alone), and the stable step is 2/ω_max of the bonds with the forces'
-  ///            static springs; engaged springs add their 2κ/ρ to that ω_max² (Weyl's
-  ///            inequality: it bounds the sum's top eigenvalue)
+  ///            static springs; engaged springs then lower it to the larger of the estimate's
+  ///            per-point bound and 2/sqrt(ω_max² + max 2κ_engaged/ρ) (Weyl's inequality: a
+  ///            rigorous bound of the sum's top eigenvalue)
   /// @throws geom::InputError when no finite Δt results, or the mass scaling's target needs
   ///         more than its cap
   void fix(const Simulation& sim, std::span<const std::shared_ptr<ExternalForce>> forces,
            std::span<const double> stable_bulk_modulus, const BondSpectrum& measure = {});
   /// Lowers Δt to safety × min over the engaged points of sqrt(2ρ'/(k + κ_engaged)), where
-  /// forces bound the step by their engaged springs; t then counts from the current step.
+  /// forces bound the step by their engaged springs (with measured bonds: or Weyl's bound, if
+  /// larger; see fix); t then counts from the current step.
   /// With mass scaling, the points that need it get heavier first (their momentum kept: v and
   /// a of the last evaluation scale by ρ/ρ'), and only those the cap keeps light bound Δt.
   /// @param[in]     sim     the Simulation, evaluated at `state`

@@ -23,6 +23,29 @@ namespace {
 
 using detail::num;
 
+// #B 1 for the bodies of fewer than min_points points over the whole run (a distributed run
+// counts its owned points and sums over the ranks); empty when none is, or min_points is 0.
+std::vector<std::uint8_t> loose_bodies(std::span<const int> body, std::size_t bodies, std::uint32_t min_points,
+                                       Subdomain* subdomain) {
+  if (min_points == 0) return {};
+  std::vector<double> count(bodies, 0.0);
+  const std::span<const std::uint8_t> owned = subdomain ? subdomain->owned() : std::span<const std::uint8_t>{};
+  for (std::size_t i = 0; i < body.size(); ++i)
+    if (owned.empty() || owned[i]) count[static_cast<std::size_t>(body[i])] += 1;
+  if (subdomain) {
+    const std::vector<double> all = subdomain->all_gather(count);
+    std::fill(count.begin(), count.end(), 0.0);
+    for (std::size_t k = 0; k < all.size(); ++k) count[k % bodies] += all[k];
+  }
+  std::vector<std::uint8_t> loose(bodies, 0);
+  bool any = false;
+  for (std::size_t b = 0; b < bodies; ++b) {
+    loose[b] = count[b] > 0 && count[b] < min_points;
+    any = any || loose[b];
+  }
+  return any ? loose : std::vector<std::uint8_t>{};
+}
+
 // The checks of the model's size and of the options (Simulation's @throws).
 void check_input(const Model& model, const SolverOptions& opt, const Subdomain* subdomain) {
   model.check("pdsolve input");
@@ -211,9 +234,13 @@ void Simulation::build_bond_rows(const Model& model, const BondFilter& allow_bon
   bo.horizon = horizon_;
   bo.partial_volumes = options_.partial_volumes;
   bo.influence = options_.influence;
+  const std::vector<std::uint8_t> loose = loose_bodies(P.body, body_kind_.size(), options_.min_body_points,
+                                                      subdomain_.get());
   BondFilter veto;
-  if (allow_bond)
+  if (allow_bond || !loose.empty())
     veto = [&](std::size_t i, std::size_t j) {
+      if (!loose.empty() && (loose[P.body[i]] || loose[P.body[j]])) return false;
+      if (!allow_bond) return true;
       const std::size_t a = order[i], b = order[j];
       return allow_bond(std::min(a, b), std::max(a, b));
     };

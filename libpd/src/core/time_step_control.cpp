@@ -29,17 +29,24 @@ void TimeStepControl::fix(const Simulation& sim, std::span<const std::shared_ptr
       pd::bond_stiffness_density(sim.bonds(), stable_bulk_modulus, sim.horizon(), opt.influence);
   if (measure) {
     // Measured: the bonds' ω_max², and that of the bonds with the static springs on the
-    // diagonal as 2κ/ρ (a pair spring's, as the estimate takes it; a spring to a rigid
-    // platen has half). The engaged springs then add to the latter (springs_bound).
+    // diagonal, 2κ/ρ for a pair spring (as the estimate takes every spring) and κ/ρ for one
+    // to a prescribed body (a rigid platen). The engaged springs then bound the step as in the estimate, or by
+    // their Weyl sum with the latter where that is larger (engaged_step_limit).
     const double omega2_bonds = measure({});
+    // measure takes pair springs (2κ/ρ): a spring to ground enters at half its κ.
+    std::vector<double> pair_kappa(N, 0.0), one(N);
+    for (const auto& f : forces) {
+      std::fill(one.begin(), one.end(), 0.0);
+      f->add_stiffness(sim, one);
+      const double share = f->springs_to_ground() ? 0.5 : 1.0;
+      for (std::size_t i = 0; i < N; ++i) pair_kappa[i] += share * one[i];
+    }
     double kappa_max = 0;
-    for (double k : kappa) kappa_max = std::max(kappa_max, k);
+    for (double k : pair_kappa) kappa_max = std::max(kappa_max, k);
     if (subdomain) kappa_max = subdomain->max(kappa_max);
-    omega2_static_ = kappa_max > 0 ? measure(kappa) : omega2_bonds;
+    omega2_static_ = kappa_max > 0 ? measure(pair_kappa) : omega2_bonds;
     stable_dt_bonds_ = 2.0 / std::sqrt(omega2_bonds);
     stable_dt_ = 2.0 / std::sqrt(omega2_static_);
-    std::fill(k_bonds.begin(), k_bonds.end(), 0.0);
-    std::fill(kappa.begin(), kappa.end(), 0.0);
   } else {
     stable_dt_ = pd::stable_time_step(sim.points().density, k_bonds, kappa);
     stable_dt_bonds_ = pd::stable_time_step(sim.points().density, k_bonds);
@@ -178,12 +185,15 @@ double TimeStepControl::engaged_step_limit(const Simulation& sim, std::span<cons
   // A ghost's κ holds only the contacts known here: its owner bounds it.
   const std::span<const std::uint8_t> owned = subdomain ? subdomain->owned() : std::span<const std::uint8_t>{};
   std::vector<double> heavier;  // points that need more inertia: (index, ρ' needed, mass added, bound)
+  // Measured bonds: also Weyl's bound of the measured ω² and the engaged springs alone.
+  double weyl = std::numeric_limits<double>::infinity();
   for (std::uint32_t i : engaged_points_) {
     const double k = k_static_[i] + kappa_engaged_[i];
+    if (omega2_static_ > 0 && kappa_engaged_[i] > 0 && (owned.empty() || owned[i]))
+      weyl = std::min(weyl, springs_bound(std::sqrt(2.0 * inertia_[i] / kappa_engaged_[i])));
     kappa_engaged_[i] = 0;
     if (!(k > 0) || (!owned.empty() && !owned[i])) continue;
-    const double bound = omega2_static_ > 0 ? springs_bound(std::sqrt(2.0 * inertia_[i] / k))
-                                           : std::sqrt(2.0 * inertia_[i] / k);
+    const double bound = std::sqrt(2.0 * inertia_[i] / k);
     if (!scale) {
       limit = std::min(limit, bound);
       continue;
@@ -195,7 +205,16 @@ double TimeStepControl::engaged_step_limit(const Simulation& sim, std::span<cons
     heavier.insert(heavier.end(), {index, need, (need - inertia_[i]) * sim.points().volume[i], bound});
   }
   if (scale) limit = std::min(limit, spend_mass_cap(sim, state, heavier));
-  return subdomain ? subdomain->min(limit) : limit;
+  if (subdomain) limit = subdomain->min(limit);
+  if (omega2_static_ > 0) {
+    // The larger of the two bounds: the per-point estimate with the engaged springs (the
+    // default's rule, the bonds' PD estimate in k_static_) or Weyl's, which holds rigorously.
+    // Never below the estimate's own contact bound, and where the bonds' estimate is too bold
+    // (a body below the resolution), the measured static step caps the run anyway (fix).
+    if (subdomain) weyl = subdomain->min(weyl);
+    limit = std::max(limit, weyl);
+  }
+  return limit;
 }
 
 double TimeStepControl::spend_mass_cap(const Simulation& sim, SolverState& state, std::vector<double> heavier) {

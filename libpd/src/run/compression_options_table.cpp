@@ -58,6 +58,10 @@ void add_solver(Table& t) {
        "steps, a different step than the results on record; not with --mass-scaling or --time-step; "
        "docs/solver.md)")
       .added_later(std::to_string(static_cast<int>(BondStepBound::estimate)));
+  t.count("min_body_points", "--min-body-points", [](O& o) -> std::uint32_t& { return o.solver.min_body_points; },
+          "bodies of fewer points keep no bonds (loose grains in contact only): 2-3 point slivers below the "
+          "resolution are stiff springs that set the measured step (docs/solver.md; 0 = off)")
+      .added_later("0");
 }
 
 void add_loading(Table& t) {

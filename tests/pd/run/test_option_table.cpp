@@ -105,12 +105,12 @@ TEST(OptionTable, EntriesCarryWhatTheCommandLineNeeds) {
 // The recorded text of a default run, as pdsolve wrote it before the table (1356634): result
 // files and checkpoints hold it, so it must not change, but for the keys added later at the
 // end of their group (confining_pressure, confining_ramp_time: 2026-12-24; fast_factor,
-// slow_at_broken, slow_down_time, bond_step_bound: 2026-12-25).
+// slow_at_broken, slow_down_time, bond_step_bound, min_body_points: 2026-12-25).
 TEST(CompressionOptionTable, EncodesADefaultRunAsBefore) {
   const std::string before =
       "horizon=0\ninfluence=0\npartial_volumes=1\nsurface_correction=1\ndamage=1\ninterface_critical_stretch=-1\n"
       "safety_factor=0.69999999999999996\ntime_step=0\nlps_step_limit=0\nprecision=0\nreorder_points=1\n"
-      "vectorize=1\nbond_step_bound=0\nstrain_rate=0.01\nfriction=0.5\nramp_time=-1\nmax_strain=0.01\nmax_steps=0\n"
+      "vectorize=1\nbond_step_bound=0\nmin_body_points=0\nstrain_rate=0.01\nfriction=0.5\nramp_time=-1\nmax_strain=0.01\nmax_steps=0\n"
       "stop_after_peak=0.69999999999999996\nhistory_every=0\noutput_every=0\nbond_filter=1\nuse_contact=1\n"
       "confining_pressure=0\nconfining_ramp_time=-1\n"
       "fast_factor=1\nslow_at_broken=1.0000000000000001e-05\nslow_down_time=-1\n"
