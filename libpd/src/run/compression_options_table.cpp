@@ -55,8 +55,8 @@ void add_solver(Table& t) {
        {{"estimate", BondStepBound::estimate}, {"measured", BondStepBound::measured}},
        "what bounds the time step for the bonds: estimate (the PD estimate, 2.4-2.8x below the real limit on the "
        "pipelines' samples) or measured (the bonds' highest frequency by Lanczos before the first step: fewer "
-       "steps, a different step than the results on record; not with --mass-scaling or --time-step; "
-       "docs/solver.md)")
+       "steps, a different step than the results on record; with damage take --safety-factor 0.5, as UCS moves "
+       "near the limit; not with --mass-scaling or --time-step; docs/solver.md)")
       .added_later(std::to_string(static_cast<int>(BondStepBound::estimate)));
   t.count("min_body_points", "--min-body-points", [](O& o) -> std::uint32_t& { return o.solver.min_body_points; },
           "bodies of fewer points keep no bonds (loose grains in contact only): 2-3 point slivers below the "
