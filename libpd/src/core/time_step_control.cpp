@@ -23,24 +23,28 @@ void TimeStepControl::fix(const Simulation& sim, std::span<const std::shared_ptr
   const SolverOptions& opt = sim.options();
   Subdomain* subdomain = sim.subdomain();
   const std::size_t N = sim.points().size();
-  std::vector<double> kappa(N, 0.0);
-  for (const auto& f : forces) f->add_stiffness(sim, kappa);
-  std::vector<double> k_bonds =
+  // κ of the forces' static springs; measured, also as pair springs (measure's 2κ/ρ), where a
+  // spring to ground enters at half its κ.
+  std::vector<double> kappa(N, 0.0), pair_kappa, one;
+  if (measure) pair_kappa.assign(N, 0.0), one.resize(N);
+  for (const auto& f : forces) {
+    if (!measure) {
+      f->add_stiffness(sim, kappa);
+      continue;
+    }
+    std::fill(one.begin(), one.end(), 0.0);
+    f->add_stiffness(sim, one);
+    const double share = f->springs_to_ground() ? 0.5 : 1.0;
+    for (std::size_t i = 0; i < N; ++i) kappa[i] += one[i], pair_kappa[i] += share * one[i];
+  }
+  const std::vector<double> k_bonds =
       pd::bond_stiffness_density(sim.bonds(), stable_bulk_modulus, sim.horizon(), opt.influence);
   if (measure) {
     // Measured: the bonds' ω_max², and that of the bonds with the static springs on the
     // diagonal, 2κ/ρ for a pair spring (as the estimate takes every spring) and κ/ρ for one
-    // to a prescribed body (a rigid platen). The engaged springs then bound the step as in the estimate, or by
-    // their Weyl sum with the latter where that is larger (engaged_step_limit).
+    // to a prescribed body (a rigid platen). The engaged springs then bound the step as in
+    // the estimate, or by their Weyl sum with it where that is larger (engaged_step_limit).
     const double omega2_bonds = measure({});
-    // measure takes pair springs (2κ/ρ): a spring to ground enters at half its κ.
-    std::vector<double> pair_kappa(N, 0.0), one(N);
-    for (const auto& f : forces) {
-      std::fill(one.begin(), one.end(), 0.0);
-      f->add_stiffness(sim, one);
-      const double share = f->springs_to_ground() ? 0.5 : 1.0;
-      for (std::size_t i = 0; i < N; ++i) pair_kappa[i] += share * one[i];
-    }
     double kappa_max = 0;
     for (double k : pair_kappa) kappa_max = std::max(kappa_max, k);
     if (subdomain) kappa_max = subdomain->max(kappa_max);
