@@ -30,15 +30,14 @@ double Simulation::bond_frequency_squared(std::span<const double> kappa) {
   if (sub) h_min = sub->min(h_min);
   const double amplitude = 1e-3 * h_min;
   const std::vector<double> u_saved = state_.u;
-  std::vector<double> mass(N);
-  for (std::size_t i = 0; i < N; ++i) mass[i] = P.density[i] * P.volume[i];
-  std::vector<double> gathered_mass;
-  if (sub) gathered_mass = sub->gather_owned(mass, 1);
+  if (sub) gather_constants();  // ρ and V on rank 0, as the energies use them
   // ⟨a, b⟩ = Σ_i ρ_i V_i a_i·b_i over the owned points in global order: M⁻¹K is self-adjoint in it.
   auto dot = [&](std::span<const double> a, std::span<const double> b) {
-    const std::array<detail::SumInput, 3> in{{{mass, 1, sub ? &gathered_mass : nullptr}, {a, 3}, {b, 3}}};
+    const std::array<detail::SumInput, 4> in{
+        {{P.density, 1, &gathered_density_}, {P.volume, 1, &gathered_volume_}, {a, 3}, {b, 3}}};
     return detail::global_ordered_sum(sub, in, [](const auto& x, std::size_t i) {
-      return x[0][i] * (x[1][3 * i] * x[2][3 * i] + x[1][3 * i + 1] * x[2][3 * i + 1] + x[1][3 * i + 2] * x[2][3 * i + 2]);
+      return x[0][i] * x[1][i] *
+             (x[2][3 * i] * x[3][3 * i] + x[2][3 * i + 1] * x[3][3 * i + 1] + x[2][3 * i + 2] * x[3][3 * i + 2]);
     });
   };
   // out = M⁻¹K q = −f(s q)/(s ρ): the bonds alone, none breaking, the ghosts as their owners.
