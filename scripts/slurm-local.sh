@@ -44,6 +44,12 @@ SelectTypeParameters=CR_CPU
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 ReturnToService=2
+# sbatch --wait polls a job every 2 s, then 8, then 32 while MinJobAge (default 300 s) allows:
+# a 9 s sweep returned after 42 s. At 4 s it keeps polling every 2 s; a finished job's record
+# still lives ≥ 4 s (slurmctld purges once a minute), longer than a dependant waits for it.
+MinJobAge=4
+# A job whose dependency or array slot frees starts 1 s later, not 3 (the default delay).
+SchedulerParameters=batch_sched_delay=0
 SchedulerType=sched/backfill
 StateSaveLocation=$dir/state
 SlurmdSpoolDir=$dir/spool
