@@ -16,6 +16,10 @@ foreach(_suite geom pd physics tools)
   if(_src)
     add_executable(test_${_suite} ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(test_${_suite} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    # Six test files per compiler run: each test file alone spent ≈ 1.3 s of its ≈ 2.7 s on
+    # the headers common to all (measured: 230 → 131 CPU-s for the four suites). Their
+    # helpers in anonymous namespaces share one scope then: a name must be unique per suite.
+    set_target_properties(test_${_suite} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
     target_precompile_headers(test_${_suite} PRIVATE <gtest/gtest.h> <vector> <string> <cmath> <algorithm> <map> <functional> <filesystem>)
     target_link_libraries(test_${_suite} PRIVATE pdcore pdreport GTest::gtest_main HDF5::HDF5
       Eigen3::Eigen)

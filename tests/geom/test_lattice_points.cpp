@@ -15,7 +15,7 @@
 
 namespace {
 
-geom::LatticeOptions with_spacing(double h) {
+geom::LatticeOptions lattice_with_spacing(double h) {
   geom::LatticeOptions o;
   o.spacing = h;
   return o;
@@ -25,7 +25,7 @@ geom::LatticeOptions with_spacing(double h) {
 // exactly those within h of the surface with an outward unit normal (n points from p to its
 // closest surface point c: outward of the closest face, and out of the body through c when
 // c lies inside that face), interior points with zero normal.
-void check_sample(const geom::Mesh& m, const geom::PointSample& s, double h, const std::string& what) {
+void check_lattice_sample(const geom::Mesh& m, const geom::PointSample& s, double h, const std::string& what) {
   geom::SurfaceQuery q({m});
   std::size_t outside = 0, wrong_flag = 0, bad_normal = 0, surface = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -79,12 +79,12 @@ TEST(LatticePoints, VolumeWithinTwoPercent) {
     }
   for (auto& c : cases) {
     geom::validate_surface(c.mesh, c.name);
-    const geom::PointSample s = geom::lattice_points(c.mesh, with_spacing(c.h));
+    const geom::PointSample s = geom::lattice_points(c.mesh, lattice_with_spacing(c.h));
     const double V = geom::enclosed_volume(c.mesh);
     EXPECT_EQ(s.volume_correction, 1.0);
     EXPECT_NEAR(s.uncorrected_volume_error, (double(s.size()) * c.h * c.h * c.h - V) / V, 1e-12);
     EXPECT_LT(std::abs(s.uncorrected_volume_error), 0.02) << c.name;
-    check_sample(c.mesh, s, c.h, c.name);
+    check_lattice_sample(c.mesh, s, c.h, c.name);
   }
 }
 
@@ -92,17 +92,17 @@ TEST(LatticePoints, VolumeWithinTwoPercent) {
 TEST(LatticePoints, GridAlignedBoxIsExact) {
   const double lo[3] = {0, 0, 0}, hi[3] = {1, 0.5, 2};
   geom::Mesh b = fixture::box(lo, hi, 3);
-  const geom::PointSample s = geom::lattice_points(b, with_spacing(0.1));
+  const geom::PointSample s = geom::lattice_points(b, lattice_with_spacing(0.1));
   EXPECT_EQ(s.size(), 10u * 5u * 20u);
   EXPECT_NEAR(s.uncorrected_volume_error, 0.0, 1e-12);
   // First point: the cube centre nearest the origin, (h/2, h/2, h/2).
   EXPECT_DOUBLE_EQ(s.x[0], 0.05);
   EXPECT_DOUBLE_EQ(s.x[1], 0.05);
   EXPECT_DOUBLE_EQ(s.x[2], 0.05);
-  check_sample(b, s, 0.1, "box");
+  check_lattice_sample(b, s, 0.1, "box");
   // Shifting the origin by h/2 puts points on the box faces' planes ±h/2 away: 9·4·19 inside
   // is impossible to miss and 11·6·21 impossible to reach; the faces split the difference.
-  geom::LatticeOptions o = with_spacing(0.1);
+  geom::LatticeOptions o = lattice_with_spacing(0.1);
   o.origin = {0.05, 0.05, 0.05};
   const geom::PointSample t = geom::lattice_points(b, o);
   EXPECT_GE(t.size(), 9u * 4u * 19u);
@@ -113,9 +113,9 @@ TEST(LatticePoints, SameResultForOneAndTwoThreads) {
   geom::Mesh m = fixture::torus(1.0, 0.4, 48, 24);
   const int before = omp_get_max_threads();
   omp_set_num_threads(1);
-  const geom::PointSample a = geom::lattice_points(m, with_spacing(0.05));
+  const geom::PointSample a = geom::lattice_points(m, lattice_with_spacing(0.05));
   omp_set_num_threads(2);
-  const geom::PointSample b = geom::lattice_points(m, with_spacing(0.05));
+  const geom::PointSample b = geom::lattice_points(m, lattice_with_spacing(0.05));
   omp_set_num_threads(before);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.surface, b.surface);
@@ -124,8 +124,8 @@ TEST(LatticePoints, SameResultForOneAndTwoThreads) {
 
 TEST(LatticePoints, RefusesBadInput) {
   geom::Mesh s = fixture::sphere(1.0, 2);
-  EXPECT_THROW(geom::lattice_points(s, with_spacing(0.0)), geom::InputError);
-  EXPECT_THROW(geom::lattice_points(fixture::flipped(s), with_spacing(0.1)), geom::InputError);
-  EXPECT_THROW(geom::lattice_points(s, with_spacing(1e-5)), geom::InputError);  // 2^33 candidates
-  EXPECT_THROW(geom::lattice_points(s, with_spacing(5.0)), geom::InputError);   // none inside
+  EXPECT_THROW(geom::lattice_points(s, lattice_with_spacing(0.0)), geom::InputError);
+  EXPECT_THROW(geom::lattice_points(fixture::flipped(s), lattice_with_spacing(0.1)), geom::InputError);
+  EXPECT_THROW(geom::lattice_points(s, lattice_with_spacing(1e-5)), geom::InputError);  // 2^33 candidates
+  EXPECT_THROW(geom::lattice_points(s, lattice_with_spacing(5.0)), geom::InputError);   // none inside
 }

@@ -13,7 +13,7 @@
 namespace {
 
 // Expects read_surface(path) to throw InputError whose message holds `needle` and the path.
-void expect_input_error(const std::string& path, const std::string& needle) {
+void expect_surface_error(const std::string& path, const std::string& needle) {
   try {
     geom::read_surface(path);
     FAIL() << "no InputError for " << path;
@@ -109,7 +109,7 @@ TEST(ReadSurface, SeveralMeshes) {
     for (std::size_t f = 0; f < s2.num_faces(); ++f)
       out << "f " << s2.F[3 * f] + 1 + off << ' ' << s2.F[3 * f + 1] + 1 + off << ' ' << s2.F[3 * f + 2] + 1 + off << '\n';
   }
-  expect_input_error((dir / "two.obj").string(), "2 separate surfaces");
+  expect_surface_error((dir / "two.obj").string(), "2 separate surfaces");
   {
     std::ofstream out(dir / "halves.obj");
     out.precision(17);
@@ -131,9 +131,9 @@ TEST(ReadSurface, SeveralMeshes) {
 
 TEST(ReadSurface, BadFilesNameTheProblem) {
   const auto dir = test::scratch_dir("read_bad");
-  expect_input_error((dir / "missing.stl").string(), "not found");
+  expect_surface_error((dir / "missing.stl").string(), "not found");
   { std::ofstream((dir / "empty.stl").string()); }
-  expect_input_error((dir / "empty.stl").string(), "empty");
+  expect_surface_error((dir / "empty.stl").string(), "empty");
   for (const std::string name : {"random.stl", "random.obj", "random.ply", "random.bin"}) {
     std::mt19937_64 rng(7);
     std::ofstream out(dir / name, std::ios::binary);

@@ -21,7 +21,7 @@
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 geom::Mesh ellipsoid(double a, double b, double c, int level) {
   auto m = geom::icosphere(level);

@@ -19,7 +19,7 @@
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 // r(θ, φ) of the series with the single coefficient a_nm = value (m ≥ 0).
 double single(int n, int m, std::complex<double> value, double theta, double phi) {
@@ -76,7 +76,7 @@ std::string valid_file_text(int N) {
   return s;
 }
 
-void expect_input_error(const std::string& path, const std::string& needle) {
+void expect_sh_error(const std::string& path, const std::string& needle) {
   try {
     geom::read_sh_file(path);
     ADD_FAILURE() << path << ": expected an InputError containing '" << needle << "'";
@@ -245,37 +245,37 @@ TEST(ShFile, ReadsTheNistLayout) {
 }
 
 TEST(ShFile, NamesTheBadLine) {
-  expect_input_error("/nonexistent/x.dat", "cannot open");
-  expect_input_error(write_file("empty", ""), "no coefficients");
+  expect_sh_error("/nonexistent/x.dat", "cannot open");
+  expect_sh_error(write_file("empty", ""), "no coefficients");
   std::string t = valid_file_text(2);
   // Line 3 is (1, 0): swap its m for 1 → order error on line 3.
   {
     std::string bad = t;
     bad.replace(bad.find("   1   0"), 8, "   1   1");
-    expect_input_error(write_file("order", bad), "line 3");
+    expect_sh_error(write_file("order", bad), "line 3");
   }
   // Drop the last line: degree 2 incomplete.
-  expect_input_error(write_file("truncated", t.substr(0, t.rfind('\n', t.size() - 2) + 1)), "incomplete");
+  expect_sh_error(write_file("truncated", t.substr(0, t.rfind('\n', t.size() - 2) + 1)), "incomplete");
   // Flip the sign of Re a_{2,-1} (line 8; it is −0.03 = (−1)^1 Re a_21): symmetry broken.
   {
     std::string bad = t;
     bad.replace(bad.find("   2  -1       -0.0300000000"), 28, "   2  -1        0.0300000000");
-    expect_input_error(write_file("symmetry", bad), "line 8");
+    expect_sh_error(write_file("symmetry", bad), "line 8");
   }
   // Non-numeric field on line 2.
   {
     std::string bad = t;
     bad.replace(bad.find("0.0200000000"), 12, "0.02x0000000");
-    expect_input_error(write_file("garbage", bad), "line 2");
+    expect_sh_error(write_file("garbage", bad), "line 2");
   }
   // Five fields.
-  expect_input_error(write_file("fields", "   0   0  1.0  0.0  7\n"), "line 1");
+  expect_sh_error(write_file("fields", "   0   0  1.0  0.0  7\n"), "line 1");
   // Im a_00 ≠ 0.
-  expect_input_error(write_file("imag", "   0   0  1.0  0.5\n"), "must be 0");
+  expect_sh_error(write_file("imag", "   0   0  1.0  0.5\n"), "must be 0");
   // Blank line in the middle.
   {
     std::string bad = t;
     bad.insert(bad.find("   1   1"), "\n");
-    expect_input_error(write_file("blank", bad), "blank line");
+    expect_sh_error(write_file("blank", bad), "blank line");
   }
 }

@@ -21,7 +21,7 @@ double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.e
 // Σ volume = enclosed volume (after the correction: only rounding of N additions, 1e-9),
 // every point strictly inside the input surface, radii > 0, volumes > 0, surface normals unit
 // and outward, interior normals zero, both kinds present.
-void check_sample(const geom::Mesh& m, const geom::PointSample& s, const geom::TetOptions& opt,
+void check_tet_sample(const geom::Mesh& m, const geom::PointSample& s, const geom::TetOptions& opt,
                   const std::string& what) {
   const double V = geom::enclosed_volume(m);
   ASSERT_GT(s.size(), 0u) << what;
@@ -57,7 +57,7 @@ void check_sample(const geom::Mesh& m, const geom::PointSample& s, const geom::T
   EXPECT_LT(surface, s.size()) << what;
 }
 
-geom::TetOptions with_spacing(double h) {
+geom::TetOptions tet_with_spacing(double h) {
   geom::TetOptions o;
   o.spacing = h;
   return o;
@@ -83,13 +83,13 @@ TEST(TetPoints, ClosedShapesConserveVolume) {
                              {"torus", fixture::torus(1.0, 0.4, 48, 24), 0.12, false}};
   for (auto& c : cases) {
     const geom::SurfaceReport rep = geom::validate_surface(c.mesh, c.name);
-    const geom::TetOptions opt = with_spacing(c.h);
+    const geom::TetOptions opt = tet_with_spacing(c.h);
     const geom::PointSample s = geom::tet_points(c.mesh, opt);
     RecordProperty(c.name + "_uncorrected_error", std::to_string(s.uncorrected_volume_error));
     const double bound =
         c.planar ? 1e-9 : opt.facet_distance_ratio * opt.spacing * rep.area / rep.volume;
     EXPECT_LT(std::abs(s.uncorrected_volume_error), bound) << c.name;
-    check_sample(c.mesh, s, opt, c.name);
+    check_tet_sample(c.mesh, s, opt, c.name);
   }
 }
 
@@ -101,11 +101,11 @@ TEST(TetPoints, NistParticlesConserveVolume) {
   for (const std::string id : {"00002", "00039", "00076"}) {
     geom::Mesh m = geom::read_surface(test::nist_stl(id), 1e-3);
     geom::validate_surface(m, id);
-    const geom::TetOptions opt = with_spacing(1.5e-3);
+    const geom::TetOptions opt = tet_with_spacing(1.5e-3);
     const geom::PointSample s = geom::tet_points(m, opt);
     EXPECT_LT(std::abs(s.uncorrected_volume_error), 0.01) << id;
     EXPECT_LT(s.uncorrected_volume_error, 0.0) << id << ": chords cut volume off";
-    check_sample(m, s, opt, id);
+    check_tet_sample(m, s, opt, id);
   }
 }
 
@@ -116,7 +116,7 @@ TEST(TetPoints, DeterministicAndThreadSafe) {
   std::vector<geom::Mesh> meshes = {fixture::sphere(1.0, 3), fixture::torus(1.0, 0.4, 32, 16),
                                     fixture::box(lo, hi, 2), fixture::sphere(0.5, 2, 1, 2, 3)};
   for (auto& m : meshes) geom::validate_surface(m, "m");
-  const geom::TetOptions opt = with_spacing(0.2);
+  const geom::TetOptions opt = tet_with_spacing(0.2);
   std::vector<geom::PointSample> serial(meshes.size()), again(meshes.size()), parallel(meshes.size());
   for (std::size_t i = 0; i < meshes.size(); ++i) serial[i] = geom::tet_points(meshes[i], opt);
   for (std::size_t i = 0; i < meshes.size(); ++i) again[i] = geom::tet_points(meshes[i], opt);
@@ -134,7 +134,7 @@ TEST(TetPoints, DeterministicAndThreadSafe) {
 
 TEST(TetPoints, RefusesBadInput) {
   geom::Mesh s = fixture::sphere(1.0, 2);
-  EXPECT_THROW(geom::tet_points(s, with_spacing(0.0)), geom::InputError);
-  EXPECT_THROW(geom::tet_points(s, with_spacing(-1.0)), geom::InputError);
-  EXPECT_THROW(geom::tet_points(fixture::flipped(s), with_spacing(0.3)), geom::InputError);
+  EXPECT_THROW(geom::tet_points(s, tet_with_spacing(0.0)), geom::InputError);
+  EXPECT_THROW(geom::tet_points(s, tet_with_spacing(-1.0)), geom::InputError);
+  EXPECT_THROW(geom::tet_points(fixture::flipped(s), tet_with_spacing(0.3)), geom::InputError);
 }

@@ -15,6 +15,9 @@
 
 namespace test {
 
+/// The contact tests' point spacing [m].
+inline constexpr double kH = 1e-3;
+
 /// Points of one body (no body index yet).
 struct BodyPoints {
   std::vector<double> x, volume, radius, normal;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -176,6 +177,12 @@ inline double max_displacement_after(const pd::Model& model, const std::vector<d
   double u_max = 0;
   for (double v : sim.state().u) u_max = std::isfinite(v) ? std::max(u_max, std::abs(v)) : INFINITY;
   return u_max;
+}
+
+/// Whether a and b hold the same values bit for bit (NaNs and signed zeros included).
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 }  // namespace test

@@ -54,18 +54,13 @@ struct ImpactRun {
   }
 };
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
 void expect_same(const pd::SolverSnapshot& a, const pd::SolverSnapshot& b) {
-  EXPECT_TRUE(same_bits(a.state.u, b.state.u));
-  EXPECT_TRUE(same_bits(a.state.v, b.state.v));
-  EXPECT_TRUE(same_bits(a.state.a, b.state.a));
-  EXPECT_TRUE(same_bits(a.intact, b.intact));
+  EXPECT_TRUE(test::same_bits(a.state.u, b.state.u));
+  EXPECT_TRUE(test::same_bits(a.state.v, b.state.v));
+  EXPECT_TRUE(test::same_bits(a.state.a, b.state.a));
+  EXPECT_TRUE(test::same_bits(a.intact, b.intact));
   ASSERT_EQ(a.force_history.size(), b.force_history.size());
-  for (std::size_t k = 0; k < a.force_history.size(); ++k) EXPECT_TRUE(same_bits(a.force_history[k], b.force_history[k]));
+  for (std::size_t k = 0; k < a.force_history.size(); ++k) EXPECT_TRUE(test::same_bits(a.force_history[k], b.force_history[k]));
 }
 
 constexpr int kSteps = 160;
@@ -77,7 +72,7 @@ struct Exercised {
   std::size_t heavier = 0;  // points the mass scaling made heavier
 };
 
-pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* e,
+pd::SolverSnapshot run_contact_on_threads(const pd::Model& m, int threads, Exercised* e,
                                     pd::ContactStepBound bound = pd::ContactStepBound::estimate,
                                     bool mass_scaling = false) {
   test::ScopedThreads scope(threads);
@@ -97,8 +92,8 @@ pd::SolverSnapshot run_with_threads(const pd::Model& m, int threads, Exercised* 
 TEST(ContactDeterminism, OneAndTwoThreadsGiveIdenticalBits) {
   const pd::Model m = impact_model();
   Exercised s1, s2;
-  const pd::SolverSnapshot one = run_with_threads(m, 1, &s1);
-  const pd::SolverSnapshot two = run_with_threads(m, 2, &s2);
+  const pd::SolverSnapshot one = run_contact_on_threads(m, 1, &s1);
+  const pd::SolverSnapshot two = run_contact_on_threads(m, 2, &s2);
   // The run exercises what it must: contacts, broken bonds pushing apart, active springs.
   ASSERT_GT(s1.max_contacts, 100u);
   ASSERT_GT(s1.max_repulsion, 0u);
@@ -115,8 +110,8 @@ TEST(ContactDeterminism, MeasuredStepBoundOnOneAndTwoThreads) {
   const pd::Model m = impact_model();
   Exercised s1, s2;
   const auto bound = pd::ContactStepBound::measured;
-  const pd::SolverSnapshot one = run_with_threads(m, 1, &s1, bound);
-  const pd::SolverSnapshot two = run_with_threads(m, 2, &s2, bound);
+  const pd::SolverSnapshot one = run_contact_on_threads(m, 1, &s1, bound);
+  const pd::SolverSnapshot two = run_contact_on_threads(m, 2, &s2, bound);
   ASSERT_GT(s1.max_contacts, 100u);
   ASSERT_GT(s1.step_changes, 0u);
   EXPECT_EQ(s1.step_changes, s2.step_changes);
@@ -131,15 +126,15 @@ TEST(ContactDeterminism, MassScalingOnOneAndTwoThreads) {
   const pd::Model m = impact_model();
   Exercised s1, s2;
   const auto bound = pd::ContactStepBound::measured;
-  const pd::SolverSnapshot one = run_with_threads(m, 1, &s1, bound, true);
-  const pd::SolverSnapshot two = run_with_threads(m, 2, &s2, bound, true);
+  const pd::SolverSnapshot one = run_contact_on_threads(m, 1, &s1, bound, true);
+  const pd::SolverSnapshot two = run_contact_on_threads(m, 2, &s2, bound, true);
   ASSERT_GT(s1.max_contacts, 100u);
   ASSERT_FALSE(one.inertia.empty());
   ASSERT_GT(s1.heavier, 0u);
   ASSERT_GT(one.added_mass, 0.0);
   ASSERT_GT(s1.step_changes, 0u);
   expect_same(one, two);
-  EXPECT_TRUE(same_bits(one.inertia, two.inertia));
+  EXPECT_TRUE(test::same_bits(one.inertia, two.inertia));
   EXPECT_EQ(one.added_mass, two.added_mass);
   EXPECT_EQ(s1.heavier, s2.heavier);
   EXPECT_EQ(s1.step_changes, s2.step_changes);

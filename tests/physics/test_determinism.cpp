@@ -47,23 +47,18 @@ RunResult run_with_threads(int threads, pd::SurfaceCorrection correction) {
   return r;
 }
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
 TEST(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
   for (auto correction : {pd::SurfaceCorrection::none, pd::SurfaceCorrection::affine}) {
     const RunResult one = run_with_threads(1, correction);
     const RunResult two = run_with_threads(2, correction);
     ASSERT_GT(one.history.back().broken_bonds, 0u) << "the run must break bonds to test them";
-    EXPECT_TRUE(same_bits(one.snapshot.state.u, two.snapshot.state.u));
-    EXPECT_TRUE(same_bits(one.snapshot.state.v, two.snapshot.state.v));
-    EXPECT_TRUE(same_bits(one.snapshot.state.a, two.snapshot.state.a));
-    EXPECT_TRUE(same_bits(one.snapshot.intact, two.snapshot.intact));
+    EXPECT_TRUE(test::same_bits(one.snapshot.state.u, two.snapshot.state.u));
+    EXPECT_TRUE(test::same_bits(one.snapshot.state.v, two.snapshot.state.v));
+    EXPECT_TRUE(test::same_bits(one.snapshot.state.a, two.snapshot.state.a));
+    EXPECT_TRUE(test::same_bits(one.snapshot.intact, two.snapshot.intact));
     ASSERT_EQ(one.snapshot.force_history.size(), 1u);
-    EXPECT_TRUE(same_bits(one.snapshot.force_history[0], two.snapshot.force_history[0]));
-    EXPECT_TRUE(same_bits(one.damage, two.damage));
+    EXPECT_TRUE(test::same_bits(one.snapshot.force_history[0], two.snapshot.force_history[0]));
+    EXPECT_TRUE(test::same_bits(one.damage, two.damage));
     ASSERT_EQ(one.history.size(), two.history.size());
     for (std::size_t k = 0; k < one.history.size(); ++k) {
       const pd::Measurement &a = one.history[k], &b = two.history[k];

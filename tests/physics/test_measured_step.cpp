@@ -127,8 +127,10 @@ TEST(MeasuredStep, BodiesBelowMinPointsLeaveTheStepToTheRest) {
   EXPECT_LT(with_pair, 0.5 * alone);
   EXPECT_NEAR(loose.stable_time_step(), alone, 1e-4 * alone);
   const std::size_t N = model.points.size();
-  for (std::size_t i = 0; i < N; ++i)
-    if (loose.points().body[i] == 1) EXPECT_EQ(loose.bonds().offset[i + 1] - loose.bonds().offset[i], 0u);
+  for (std::size_t i = 0; i < N; ++i) {
+    if (loose.points().body[i] != 1) continue;
+    EXPECT_EQ(loose.bonds().offset[i + 1] - loose.bonds().offset[i], 0u);
+  }
 }
 
 // The Lanczos start vector hashes the point index and its sums run in one fixed order: the

@@ -19,6 +19,10 @@ std::filesystem::path scratch_dir(const std::string& name);
 
 /// The message of the geom::InputError that `f` throws, or "" if it throws none.
 std::string input_error_of(const std::function<void()>& f);
+/// Whether `s` contains `part`.
+bool contains(const std::string& s, const std::string& part);
+/// The whole file at `path`, byte for byte ("" when it cannot be read).
+std::string read_file(const std::filesystem::path& path);
 
 /// A committed reference: the numbers of a run too slow for every CI run (a 0.01/s cylinder,
 /// twelve paper-size packings), kept in data/reference/NAME.csv (`key,value` rows under `#`

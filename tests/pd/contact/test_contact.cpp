@@ -23,7 +23,7 @@
 
 namespace {
 
-constexpr double kH = 1e-3;  // point spacing [m]
+using test::kH;
 constexpr double kV = kH * kH * kH;
 
 /// Two single-point bodies (or one body when `same_body`) as plain arrays.

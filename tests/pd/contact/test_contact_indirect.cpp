@@ -15,7 +15,7 @@
 
 namespace {
 
-constexpr double kH = 1e-3;  // point spacing [m]
+using test::kH;
 
 double dist(const double* a, const double* b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));

@@ -17,7 +17,7 @@
 
 namespace {
 
-constexpr double kH = 1e-3;
+using test::kH;
 
 // Two 6 × 6 × 3 cement blocks (h = 1 mm) on top of each other, touching; two bodies.
 std::string stacked_sample(const std::filesystem::path& dir) {

@@ -10,6 +10,9 @@
 
 namespace pd_test {
 
+/// The lattice tests' spacing and horizon [m].
+inline constexpr double kSpacing = 1e-3, kHorizon = 3e-3;
+
 struct Lattice {
   std::vector<double> x;  // #N×3 [m]
   pd::Bonds bonds;

@@ -13,7 +13,7 @@
 
 namespace {
 
-double dist(const double* a, const double* b) {
+double distance(const double* a, const double* b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
@@ -26,7 +26,7 @@ void expect_candidates_cover(const pd::CellGrid& grid, const std::vector<double>
   EXPECT_EQ(unique.size(), seen.size()) << "a candidate visited twice";
   for (std::uint32_t j : unique) EXPECT_TRUE(binned.count(j)) << "candidate " << j << " was never inserted";
   for (std::uint32_t j : binned) {
-    if (dist(&y[3 * j], q) > reach) continue;
+    if (distance(&y[3 * j], q) > reach) continue;
     EXPECT_TRUE(unique.count(j)) << "point " << j << " within reach missed";
   }
 }
@@ -82,8 +82,8 @@ TEST(CellGrid, PointsInsertedOneByOneOutsideTheBoxAreFound) {
     expect_candidates_cover(grid, y, q, reach, binned);
     // any_around agrees with a search of all points.
     bool brute = false;
-    for (std::uint32_t j : binned) brute = brute || dist(&y[3 * j], q) < reach;
-    EXPECT_EQ(grid.any_around(q, [&](std::uint32_t j) { return dist(&y[3 * j], q) < reach; }), brute);
+    for (std::uint32_t j : binned) brute = brute || distance(&y[3 * j], q) < reach;
+    EXPECT_EQ(grid.any_around(q, [&](std::uint32_t j) { return distance(&y[3 * j], q) < reach; }), brute);
   }
 }
 

@@ -28,7 +28,7 @@ TEST(CriticalStretch, FromEnergyReleaseRateByEquationNine) {
   EXPECT_THROW(pd::critical_stretch_from_energy_release_rate(760, K, G, std::nan("")), geom::InputError);
 }
 
-pd::Model box(double s_c) {
+pd::Model damage_block(double s_c) {
   return test::one_body_model(test::lattice_box(6, 6, 6, 1e-3), 1e-3, test::cement(3e-3, s_c));
 }
 
@@ -39,7 +39,7 @@ std::vector<double> stretch(const pd::Model& m, double s0) {
 }
 
 TEST(Damage, TensionOnlyAndAllOrNothingUnderUniformStretch) {
-  const pd::Model m = box(1e-4);
+  const pd::Model m = damage_block(1e-4);
   {
     pd::Simulation sim(m);
     sim.set_displacement(stretch(m, -1e-2));  // compression 100 × s_c: nothing breaks
@@ -75,7 +75,7 @@ TEST(Damage, TensionOnlyAndAllOrNothingUnderUniformStretch) {
 // stretch and break together, and φ = 1 − Σ intact V'/Σ V' per point.
 TEST(Damage, BreaksSymmetricallyAndMeasuresTheLostVolumeFraction) {
   for (auto correction : {pd::SurfaceCorrection::none, pd::SurfaceCorrection::affine}) {
-    const pd::Model m = box(1e-4);
+    const pd::Model m = damage_block(1e-4);
     pd::SolverOptions opt;
     opt.surface_correction = correction;
     pd::Simulation sim(m, opt);

@@ -11,7 +11,9 @@
 
 namespace {
 
-constexpr double kSpacing = 1e-3, kHorizon = 3e-3, kDensity = 2650, kBulk = 30e9;
+using pd_test::kHorizon;
+using pd_test::kSpacing;
+constexpr double kDensity = 2650, kBulk = 30e9;
 
 // Σ 1/|ξ| over a full family of a lattice point: the lattice offsets within the horizon.
 double full_family_inverse_length_sum() {

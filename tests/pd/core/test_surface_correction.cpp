@@ -11,7 +11,8 @@
 
 namespace {
 
-constexpr double kSpacing = 1e-3, kHorizon = 3e-3;
+using pd_test::kHorizon;
+using pd_test::kSpacing;
 
 // A general strain: every component nonzero and distinct.
 constexpr double kStrain[3][3] = {{1.0e-3, 2.0e-4, -3.0e-4}, {2.0e-4, -5.0e-4, 4.0e-4}, {-3.0e-4, 4.0e-4, 7.0e-4}};

@@ -20,18 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const geom::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
 // ---- A minimal XML reader: enough to check that the output is well formed and to walk it.
 struct Node {
   std::string tag;
@@ -429,34 +417,34 @@ TEST(Xdmf, BadDescriptionsAreNamedErrors) {
   const std::string xmf = (dir / "r.xmf").string();
   auto d = result_description(2);
   d.num_points = 0;
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "0 points"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "0 points"));
   d = result_description(2);
   d.h5_file = "C:result.h5";
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "contains ':'"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "contains ':'"));
   d = result_description(2);
   d.h5_file = "";
-  EXPECT_FALSE(error_of([&] { pd::write_xdmf(xmf, d); }).empty());
+  EXPECT_FALSE(test::input_error_of([&] { pd::write_xdmf(xmf, d); }).empty());
   d = result_description(2);
   d.frames[1].attributes[0].dataset = "frames/1/u";
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "must be absolute"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "must be absolute"));
   d = result_description(2);
   d.frames[1].attributes[1].name = "body";  // clashes with a static attribute
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "'body' appears twice"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "'body' appears twice"));
   d = result_description(2);
   d.frames[0].attributes[0].components = 2;
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "2 components"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "2 components"));
   d = result_description(2);
   d.frames[1].time = d.frames[0].time;
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "increase strictly"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "increase strictly"));
   d = result_description(2);
   d.static_attributes[0].name = "";
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "has no name"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "has no name"));
   d = result_description(2);
   d.connectivity = "/points/index";
   d.connectivity_number = pd::XdmfNumber::f8;
-  EXPECT_TRUE(has(error_of([&] { pd::write_xdmf(xmf, d); }), "i4 or i8"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_xdmf(xmf, d); }), "i4 or i8"));
   EXPECT_FALSE(fs::exists(xmf));  // nothing written on error
-  EXPECT_TRUE(has(error_of([&] {
+  EXPECT_TRUE(test::contains(test::input_error_of([&] {
                     pd::write_xdmf((dir / "no/such/dir/r.xmf").string(), result_description(1));
                   }),
                   "cannot write"));

@@ -7,6 +7,7 @@
 
 #include "geom/error.hpp"
 #include "pd/curve_analysis.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -16,18 +17,6 @@ namespace {
 constexpr double kRel = 1e-9;
 
 /// Message of the InputError that `f` throws ("" if none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const geom::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
 /// Linear rise σ = E0 ε to the peak at row `peak`, then a linear drop to half the peak.
 void linear_curve(double E0, double h, int peak, int after, std::vector<double>& eps,
                   std::vector<double>& sig) {
@@ -161,10 +150,10 @@ TEST(CurveAnalysis, OptionsMoveTheWindowAndTheDropThreshold) {
   EXPECT_FALSE(a.post_peak_drop);
   opt.window_low = 0.6;
   opt.window_high = 0.4;
-  EXPECT_TRUE(has(error_of([&] { pd::analyse_curve(eps, sig, opt); }), "modulus window"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::analyse_curve(eps, sig, opt); }), "modulus window"));
   opt = {};
   opt.clear_drop = 0;
-  EXPECT_TRUE(has(error_of([&] { pd::analyse_curve(eps, sig, opt); }), "clear-drop"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::analyse_curve(eps, sig, opt); }), "clear-drop"));
 }
 
 TEST(CurveAnalysis, PlateauPeakTakesTheFirstRowAndIsNotAnError) {
@@ -186,9 +175,9 @@ TEST(CurveAnalysis, CurveWithoutPeakIsANamedError) {
   }
   pd::CurveOptions opt;
   opt.source = "r.h5";
-  const std::string msg = error_of([&] { pd::analyse_curve(eps, sig, opt); });
-  EXPECT_TRUE(has(msg, "r.h5: no peak: the stress still rises at the last row")) << msg;
-  EXPECT_TRUE(has(msg, "--max-strain")) << msg;
+  const std::string msg = test::input_error_of([&] { pd::analyse_curve(eps, sig, opt); });
+  EXPECT_TRUE(test::contains(msg, "r.h5: no peak: the stress still rises at the last row")) << msg;
+  EXPECT_TRUE(test::contains(msg, "--max-strain")) << msg;
 }
 
 TEST(CurveAnalysis, NanAndInfAreNamedByRowAndArray) {
@@ -199,36 +188,36 @@ TEST(CurveAnalysis, NanAndInfAreNamedByRowAndArray) {
   opt.stress_name = "/history/stress";
   auto s = sig;
   s[3] = std::numeric_limits<double>::quiet_NaN();
-  std::string msg = error_of([&] { pd::analyse_curve(eps, s, opt); });
-  EXPECT_TRUE(has(msg, "result.h5: row 3 of /history/stress is NaN")) << msg;
+  std::string msg = test::input_error_of([&] { pd::analyse_curve(eps, s, opt); });
+  EXPECT_TRUE(test::contains(msg, "result.h5: row 3 of /history/stress is NaN")) << msg;
   auto e = eps;
   e[7] = std::numeric_limits<double>::infinity();
-  msg = error_of([&] { pd::analyse_curve(e, sig); });
-  EXPECT_TRUE(has(msg, "row 7 of strain is infinite")) << msg;
+  msg = test::input_error_of([&] { pd::analyse_curve(e, sig); });
+  EXPECT_TRUE(test::contains(msg, "row 7 of strain is infinite")) << msg;
 }
 
 TEST(CurveAnalysis, BadArraysAreNamedErrors) {
   const std::vector<double> none;
-  EXPECT_TRUE(has(error_of([&] { pd::analyse_curve(none, none); }), "empty"));
-  EXPECT_TRUE(has(error_of([&] { pd::analyse_curve({0, 1, 2}, {0, 1}); }),
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::analyse_curve(none, none); }), "empty"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::analyse_curve({0, 1, 2}, {0, 1}); }),
                   "strain has 3 rows but stress has 2"));
   // Tension-negative data: the peak is ≤ 0.
-  EXPECT_TRUE(has(error_of([&] { pd::analyse_curve({0, 1, 2}, {0, -1, -2}); }), "≤ 0"));
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::analyse_curve({0, 1, 2}, {0, -1, -2}); }), "≤ 0"));
 }
 
 TEST(CurveAnalysis, TooFewRowsInTheWindowSuggestMoreOutput) {
   // Coarse output: 0, 0.3 σ_c, σ_c, 0.5 σ_c: nothing between 0.4 and 0.6 before the peak.
   const std::string msg =
-      error_of([] { pd::analyse_curve({0, 1e-3, 2e-3, 3e-3}, {0, 30e6, 100e6, 50e6}); });
-  EXPECT_TRUE(has(msg, "0 row(s)")) << msg;
-  EXPECT_TRUE(has(msg, "--output-every")) << msg;
+      test::input_error_of([] { pd::analyse_curve({0, 1e-3, 2e-3, 3e-3}, {0, 30e6, 100e6, 50e6}); });
+  EXPECT_TRUE(test::contains(msg, "0 row(s)")) << msg;
+  EXPECT_TRUE(test::contains(msg, "--output-every")) << msg;
   // One row in the window is still too few.
-  EXPECT_TRUE(has(error_of([] {
+  EXPECT_TRUE(test::contains(test::input_error_of([] {
                     pd::analyse_curve({0, 1e-3, 2e-3, 3e-3}, {0, 50e6, 100e6, 50e6});
                   }),
                   "1 row(s)"));
   // Two rows at one strain: no slope.
-  EXPECT_TRUE(has(error_of([] {
+  EXPECT_TRUE(test::contains(test::input_error_of([] {
                     pd::analyse_curve({0, 1e-3, 1e-3, 3e-3, 4e-3}, {0, 45e6, 55e6, 100e6, 50e6});
                   }),
                   "same strain"));

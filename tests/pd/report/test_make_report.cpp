@@ -177,13 +177,6 @@ TEST(MakeReport, ReportsModuliFromPlatenAndExtensometerStrain) {
 namespace {
 
 /// The whole text of a file.
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 // The pipelines' samples are all samples/<scheme>/<fraction>/seed<k>/result.h5: each gets
@@ -209,7 +202,7 @@ TEST(MakeReport, SnapshotsOfResultsWithOneFileNameDoNotOverwriteEachOther) {
       ASSERT_TRUE(fs::exists(xmf)) << xmf;
       // Each refers to its own result.
       const std::string seed = name.substr(name.size() - 5);
-      EXPECT_NE(slurp(xmf).find("../samples/bonds/0.05/" + seed + "/result.h5:"), std::string::npos) << xmf;
+      EXPECT_NE(test::read_file(xmf).find("../samples/bonds/0.05/" + seed + "/result.h5:"), std::string::npos) << xmf;
     }
   EXPECT_EQ(pd::read_summary_csv((dir / "report" / "summary.csv").string())[1].file,
             "../samples/bonds/0.05/seed2/result.h5");
@@ -226,18 +219,18 @@ TEST(MakeReport, PeakSnapshotIsTheFrameAtThePeakRowOrSaysItIsNot) {
   opt.plots = false;
   const auto rep = pd::make_report({(dir / "at.h5").string(), (dir / "near.h5").string()},
                                    (dir / "report").string(), opt);
-  const std::string at = slurp(dir / "report" / "at_peak.xmf");
+  const std::string at = test::read_file(dir / "report" / "at_peak.xmf");
   EXPECT_NE(at.find("at at the peak: step 100, ε = 0.3 %, σ = 60 MPa"), std::string::npos) << at;
   EXPECT_NE(at.find("/frames/2/damage"), std::string::npos) << at;
   EXPECT_NE(at.find("<Information Name=\"shows\" Value=\"peak\"/>"), std::string::npos) << at;
   EXPECT_NE(at.find("<Time Value=\"0.1"), std::string::npos) << at;
-  const std::string near = slurp(dir / "report" / "near_peak.xmf");
+  const std::string near = test::read_file(dir / "report" / "near_peak.xmf");
   EXPECT_NE(near.find("near, frame nearest the peak: step 90"), std::string::npos) << near;
   EXPECT_NE(near.find("(peak: step 100,"), std::string::npos) << near;
   EXPECT_NE(near.find("/frames/3/damage"), std::string::npos) << near;  // frames 0, 30, 60, 90, …
   ASSERT_EQ(rep.warnings.size(), 1u);
   EXPECT_NE(rep.warnings[0].find("near.h5: no frame at the peak"), std::string::npos) << rep.warnings[0];
-  const std::string end = slurp(dir / "report" / "near_end.xmf");
+  const std::string end = test::read_file(dir / "report" / "near_end.xmf");
   EXPECT_NE(end.find("near at the end: step 150"), std::string::npos) << end;
 }
 

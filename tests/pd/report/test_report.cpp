@@ -18,25 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const geom::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::vector<std::string> lines(const std::string& s) {
   std::vector<std::string> out;
   std::istringstream in(s);
@@ -44,7 +25,7 @@ std::vector<std::string> lines(const std::string& s) {
   return out;
 }
 
-pd::ResultRow row(std::string file, std::string scheme, double phi, double ucs, double e,
+pd::ResultRow result_row(std::string file, std::string scheme, double phi, double ucs, double e,
                   double eps) {
   pd::ResultRow r;
   r.file = std::move(file);
@@ -59,13 +40,13 @@ pd::ResultRow row(std::string file, std::string scheme, double phi, double ucs, 
 /// Three sweep points: bonds 5 % (one sample), bonds 15 % (three), clogs 15 % (two).
 std::vector<pd::ResultRow> sweep() {
   std::vector<pd::ResultRow> rows{
-      row("c1.h5", "clogs", 0.15, 30e6, 6e9, 4e-3),
-      row("b1.h5", "bonds", 0.15, 10e6, 1e9, 2e-3),
-      row("b0.h5", "bonds", 0.05, 5e6, 0.5e9, 1e-3),
-      row("b2.h5", "bonds", 0.15, 12e6, 2e9, 3e-3),
-      row("c2.h5", "clogs", 0.15, 34e6, 8e9, 6e-3),
+      result_row("c1.h5", "clogs", 0.15, 30e6, 6e9, 4e-3),
+      result_row("b1.h5", "bonds", 0.15, 10e6, 1e9, 2e-3),
+      result_row("b0.h5", "bonds", 0.05, 5e6, 0.5e9, 1e-3),
+      result_row("b2.h5", "bonds", 0.15, 12e6, 2e9, 3e-3),
+      result_row("c2.h5", "clogs", 0.15, 34e6, 8e9, 6e-3),
       // 0.15 to 13 digits: the same sweep point as 0.15 when formatted with %.10g.
-      row("b3.h5", "bonds", 0.1500000000001, 14e6, 4e9, 4e-3),
+      result_row("b3.h5", "bonds", 0.1500000000001, 14e6, 4e9, 4e-3),
   };
   rows[0].extra = {{"seed", 10}, {"r_squared", 0.99}};
   rows[4].extra = {{"seed", 2}, {"r_squared", 0.97}};
@@ -128,13 +109,13 @@ TEST(Report, GroupByAnExtraColumnSortsNumbersNumerically) {
 
 TEST(Report, BadKeysAreNamedErrors) {
   const auto rows = sweep();
-  std::string msg = error_of([&] { pd::group_results(rows, {"scheme", "colour"}); });
-  EXPECT_TRUE(has(msg, "unknown --group-by key 'colour'")) << msg;
-  EXPECT_TRUE(has(msg, "cement_fraction")) << msg;
-  EXPECT_TRUE(has(msg, "r_squared")) << msg;  // extra columns are listed too
-  msg = error_of([&] { pd::group_results(rows, {"scheme", "scheme"}); });
-  EXPECT_TRUE(has(msg, "given twice")) << msg;
-  EXPECT_FALSE(error_of([&] { pd::group_results(rows, {}); }).empty());
+  std::string msg = test::input_error_of([&] { pd::group_results(rows, {"scheme", "colour"}); });
+  EXPECT_TRUE(test::contains(msg, "unknown --group-by key 'colour'")) << msg;
+  EXPECT_TRUE(test::contains(msg, "cement_fraction")) << msg;
+  EXPECT_TRUE(test::contains(msg, "r_squared")) << msg;  // extra columns are listed too
+  msg = test::input_error_of([&] { pd::group_results(rows, {"scheme", "scheme"}); });
+  EXPECT_TRUE(test::contains(msg, "given twice")) << msg;
+  EXPECT_FALSE(test::input_error_of([&] { pd::group_results(rows, {}); }).empty());
 }
 
 TEST(Report, SummaryCsvRoundTripsWithFixedColumns) {
@@ -146,7 +127,7 @@ TEST(Report, SummaryCsvRoundTripsWithFixedColumns) {
   const auto path = dir / "summary.csv";
   pd::write_summary_csv(path.string(), rows);
   EXPECT_FALSE(fs::exists(dir / "summary.csv.tmp"));
-  const auto text = lines(slurp(path));
+  const auto text = lines(test::read_file(path));
   ASSERT_EQ(text.size(), rows.size() + 1);
   EXPECT_EQ(text[0],
             "file,scheme,cement_fraction,ucs_pa,youngs_modulus_pa,strain_at_peak,seed,r_squared");
@@ -181,13 +162,13 @@ TEST(Report, SummaryRejectsBadExtraColumns) {
   auto rows = sweep();
   rows[0].extra.push_back({"ucs_pa", 1});
   const auto dir = test::scratch_dir("report_bad_extra");
-  EXPECT_TRUE(has(error_of([&] { pd::write_summary_csv((dir / "s.csv").string(), rows); }),
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_summary_csv((dir / "s.csv").string(), rows); }),
                   "repeats a fixed summary column"));
   rows = sweep();
   rows[0].extra.push_back({"seed", 3});
-  EXPECT_TRUE(has(error_of([&] { pd::write_summary_csv((dir / "s.csv").string(), rows); }),
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_summary_csv((dir / "s.csv").string(), rows); }),
                   "appears twice"));
-  EXPECT_TRUE(has(error_of([&] { pd::write_summary_csv((dir / "no/such/s.csv").string(), sweep()); }),
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::write_summary_csv((dir / "no/such/s.csv").string(), sweep()); }),
                   "cannot write"));
 }
 
@@ -198,7 +179,7 @@ TEST(Report, GroupsCsvHasFixedColumnsAndFullPrecision) {
   const auto path = dir / "groups.csv";
   pd::write_groups_csv(path.string(), keys, pd::group_results(rows, keys));
   EXPECT_FALSE(fs::exists(dir / "groups.csv.tmp"));
-  const auto text = lines(slurp(path));
+  const auto text = lines(test::read_file(path));
   ASSERT_EQ(text.size(), 4u);
   EXPECT_EQ(text[0],
             "scheme,cement_fraction,n,ucs_mean_pa,ucs_std_pa,youngs_modulus_mean_pa,"
@@ -209,7 +190,7 @@ TEST(Report, GroupsCsvHasFixedColumnsAndFullPrecision) {
   EXPECT_EQ(text[2], "bonds,0.15,3,12000000,2000000,2333333333,1527525232,0.003,0.001,,,,");
   EXPECT_EQ(text[3], "clogs,0.15,2,32000000,2828427.125,7000000000,1414213562,0.005,"
                      "0.001414213562,6,5.656854249,0.98,0.01414213562");
-  EXPECT_FALSE(error_of([&] {
+  EXPECT_FALSE(test::input_error_of([&] {
                  pd::write_groups_csv(path.string(), {"scheme"}, pd::group_results(rows, keys));
                }).empty());
 }
@@ -242,25 +223,25 @@ TEST(Report, MeasuredCsvErrorsNameLineAndColumn) {
   auto read = [&](const std::string& content) {
     const auto p = dir / "m.csv";
     std::ofstream(p, std::ios::binary) << content;
-    return error_of([&] { pd::read_measured_csv(p.string()); });
+    return test::input_error_of([&] { pd::read_measured_csv(p.string()); });
   };
   std::string msg = read("cement_fraction,ucs_pa\n0.1,1e6\n");
-  EXPECT_TRUE(has(msg, "no column 'youngs_modulus_pa' or 'modulus'")) << msg;
+  EXPECT_TRUE(test::contains(msg, "no column 'youngs_modulus_pa' or 'modulus'")) << msg;
   msg = read("cement_fraction,ucs_pa,youngs_modulus_pa\n0.1,1e6,2e9\n0.2,abc,2e9\n");
-  EXPECT_TRUE(has(msg, "line 3, column 'ucs_pa': 'abc' is not a finite number")) << msg;
+  EXPECT_TRUE(test::contains(msg, "line 3, column 'ucs_pa': 'abc' is not a finite number")) << msg;
   msg = read("cement_fraction,ucs_pa,youngs_modulus_pa\n15,1e6,2e9\n");
-  EXPECT_TRUE(has(msg, "not percent")) << msg;
+  EXPECT_TRUE(test::contains(msg, "not percent")) << msg;
   msg = read("cement_fraction,ucs_pa,youngs_modulus_pa\n0.1,1e6\n");
-  EXPECT_TRUE(has(msg, "line 2 has 2 cells but the header has 3")) << msg;
+  EXPECT_TRUE(test::contains(msg, "line 2 has 2 cells but the header has 3")) << msg;
   msg = read("cement_fraction,ucs_pa,youngs_modulus_pa\n0.1,,\n");
-  EXPECT_TRUE(has(msg, "neither UCS nor modulus")) << msg;
+  EXPECT_TRUE(test::contains(msg, "neither UCS nor modulus")) << msg;
   msg = read("cement_fraction,ucs_pa,youngs_modulus_pa\n0.1,-5,\n");
-  EXPECT_TRUE(has(msg, "> 0 Pa")) << msg;
+  EXPECT_TRUE(test::contains(msg, "> 0 Pa")) << msg;
   msg = read("cement_fraction,ucs_pa,youngs_modulus_pa\n");
-  EXPECT_TRUE(has(msg, "no data rows")) << msg;
+  EXPECT_TRUE(test::contains(msg, "no data rows")) << msg;
   msg = read("cement_fraction,ucs_pa,youngs_modulus_pa\n\"0.1,1e6,2e9\n");
-  EXPECT_TRUE(has(msg, "not closed")) << msg;
-  EXPECT_TRUE(has(error_of([&] { pd::read_measured_csv((dir / "missing.csv").string()); }),
+  EXPECT_TRUE(test::contains(msg, "not closed")) << msg;
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::read_measured_csv((dir / "missing.csv").string()); }),
                   "cannot open"));
 }
 
@@ -310,7 +291,7 @@ TEST(Report, CampaignTableHasEveryModulusWithItsOwnCount) {
 
   const auto dir = test::scratch_dir("report_campaign");
   pd::write_campaign_csv((dir / "campaign.csv").string(), c);
-  const auto text = lines(slurp(dir / "campaign.csv"));
+  const auto text = lines(test::read_file(dir / "campaign.csv"));
   ASSERT_EQ(text.size(), 4u);
   EXPECT_EQ(text[0],
             "scheme,cement_fraction,n,ucs_mean_pa,ucs_std_pa,youngs_modulus_mean_pa,youngs_modulus_std_pa,"

@@ -18,28 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const geom::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// Width and height from a PNG's IHDR chunk, or {0, 0} when the file is not a PNG.
 std::pair<unsigned, unsigned> png_size(const fs::path& p) {
-  const std::string s = slurp(p);
+  const std::string s = test::read_file(p);
   if (s.size() < 24 || s.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || s.compare(12, 4, "IHDR") != 0)
     return {0, 0};
   auto be32 = [&](std::size_t i) {
@@ -67,7 +48,7 @@ pd::CurveSeries curve(const std::string& label, double sc, double eps_p) {
   return c;
 }
 
-pd::ResultRow row(const std::string& scheme, double phi, double ucs, double e) {
+pd::ResultRow plot_row(const std::string& scheme, double phi, double ucs, double e) {
   pd::ResultRow r;
   r.file = scheme + std::to_string(phi) + ".h5";
   r.scheme = scheme;
@@ -84,10 +65,10 @@ std::vector<pd::ResultRow> sweep_rows() {
   for (double phi : phis)
     for (int s = 0; s < 3; ++s) {
       const double f = 1 + 0.05 * (s - 1);
-      rows.push_back(row("bonds", phi, f * 170e6 * phi, f * 40e9 * phi));
-      rows.push_back(row("clogs", phi, f * 110e6 * phi, f * 30e9 * phi));
+      rows.push_back(plot_row("bonds", phi, f * 170e6 * phi, f * 40e9 * phi));
+      rows.push_back(plot_row("clogs", phi, f * 110e6 * phi, f * 30e9 * phi));
     }
-  rows.push_back(row("clogs-defects", 0.165, 9e6, 3e9));  // a group of one: no error bar
+  rows.push_back(plot_row("clogs-defects", 0.165, 9e6, 3e9));  // a group of one: no error bar
   return rows;
 }
 
@@ -119,30 +100,30 @@ TEST(ReportPlot, DrawsThreePngsWithDataAndScripts) {
     EXPECT_FALSE(fs::exists(dir / (std::string(stem) + ".gnuplot.log")));
   }
   // Data in the plotted units: strain %, stress MPa; 3 blocks; one legend entry per label.
-  const std::string dat = slurp(dir / "stress_strain.dat");
-  EXPECT_TRUE(has(dat, "\n0.2 20\n")) << "peak of curve 0 at 0.2 %, 20 MPa";
-  const std::string gp = slurp(dir / "stress_strain.gp");
-  EXPECT_TRUE(has(gp, "index 2"));
-  EXPECT_TRUE(has(gp, "title 'clogs ''quoted'', φ = 30 %'"));
+  const std::string dat = test::read_file(dir / "stress_strain.dat");
+  EXPECT_TRUE(test::contains(dat, "\n0.2 20\n")) << "peak of curve 0 at 0.2 %, 20 MPa";
+  const std::string gp = test::read_file(dir / "stress_strain.gp");
+  EXPECT_TRUE(test::contains(gp, "index 2"));
+  EXPECT_TRUE(test::contains(gp, "title 'clogs ''quoted'', φ = 30 %'"));
   EXPECT_EQ(gp.find("title 'bonds"), gp.rfind("title 'bonds"));  // the label appears once
   // UCS data: bonds at 15 %: mean 25.5 MPa of (0.95, 1, 1.05)·25.5, sample std 0.05·25.5.
-  const std::string udat = slurp(dir / "ucs_vs_cement.dat");
-  EXPECT_TRUE(has(udat, "\n15 25.5 1.275 3\n")) << udat;
-  EXPECT_TRUE(has(udat, "\n16.5 9 NaN 1\n")) << udat;         // group of one: no bar
-  EXPECT_TRUE(has(udat, "# measured\n")) << udat;
+  const std::string udat = test::read_file(dir / "ucs_vs_cement.dat");
+  EXPECT_TRUE(test::contains(udat, "\n15 25.5 1.275 3\n")) << udat;
+  EXPECT_TRUE(test::contains(udat, "\n16.5 9 NaN 1\n")) << udat;         // group of one: no bar
+  EXPECT_TRUE(test::contains(udat, "# measured\n")) << udat;
   // Pure cement (85 MPa against CGM's 9–45) is named above the axes, not drawn on them.
-  EXPECT_FALSE(has(udat, "\n100 ")) << udat;
-  const std::string ugp = slurp(dir / "ucs_vs_cement.gp");
-  EXPECT_TRUE(has(ugp, "Pure materials, off these axes:\\nmeasured (φ = 100 %): 85 MPa")) << ugp;
-  EXPECT_TRUE(has(ugp, "title 'scheme 1: bonds (n = 3)'")) << ugp;
-  EXPECT_TRUE(has(ugp, "set key below")) << ugp;
+  EXPECT_FALSE(test::contains(udat, "\n100 ")) << udat;
+  const std::string ugp = test::read_file(dir / "ucs_vs_cement.gp");
+  EXPECT_TRUE(test::contains(ugp, "Pure materials, off these axes:\\nmeasured (φ = 100 %): 85 MPa")) << ugp;
+  EXPECT_TRUE(test::contains(ugp, "title 'scheme 1: bonds (n = 3)'")) << ugp;
+  EXPECT_TRUE(test::contains(ugp, "set key below")) << ugp;
   // Modulus in GPa; the 30 % measured point has no modulus and is left out.
-  const std::string edat = slurp(dir / "modulus_vs_cement.dat");
+  const std::string edat = test::read_file(dir / "modulus_vs_cement.dat");
   ASSERT_NE(edat.find("# measured"), std::string::npos);
   const std::string emeas = edat.substr(edat.find("# measured"));
-  EXPECT_TRUE(has(emeas, "\n15 5 0.5\n")) << emeas;
-  EXPECT_TRUE(has(slurp(dir / "modulus_vs_cement.gp"), "measured (φ = 100 %): 20 GPa")) << edat;
-  EXPECT_FALSE(has(emeas, "\n30 ")) << emeas;
+  EXPECT_TRUE(test::contains(emeas, "\n15 5 0.5\n")) << emeas;
+  EXPECT_TRUE(test::contains(test::read_file(dir / "modulus_vs_cement.gp"), "measured (φ = 100 %): 20 GPa")) << edat;
+  EXPECT_FALSE(test::contains(emeas, "\n30 ")) << emeas;
 }
 
 TEST(ReportPlot, ScriptRedrawsOnItsOwnAndBothTerminalsWork) {
@@ -168,9 +149,9 @@ TEST(ReportPlot, MissingOrFailingGnuplotIsANamedError) {
   const auto dir = test::scratch_dir("report_plot_errors");
   pd::PlotOptions opt;
   opt.gnuplot = (dir / "no-such-gnuplot").string();
-  std::string msg = error_of(
+  std::string msg = test::input_error_of(
       [&] { pd::plot_stress_strain((dir / "s.png").string(), {curve("a", 1e6, 1e-3)}, opt); });
-  EXPECT_TRUE(has(msg, "gnuplot not found: install gnuplot-nox")) << msg;
+  EXPECT_TRUE(test::contains(msg, "gnuplot not found: install gnuplot-nox")) << msg;
   EXPECT_TRUE(fs::exists(dir / "s.gp"));  // the script is there to run by hand later
 
   // A "gnuplot" that fails: its message reaches the error.
@@ -178,19 +159,19 @@ TEST(ReportPlot, MissingOrFailingGnuplotIsANamedError) {
   std::ofstream(fake) << "#!/bin/sh\necho 'line 3: undefined variable: boom' >&2\nexit 1\n";
   ::chmod(fake.c_str(), 0755);
   opt.gnuplot = fake.string();
-  msg = error_of(
+  msg = test::input_error_of(
       [&] { pd::plot_stress_strain((dir / "s.png").string(), {curve("a", 1e6, 1e-3)}, opt); });
-  EXPECT_TRUE(has(msg, "exited with status 1")) << msg;
-  EXPECT_TRUE(has(msg, "undefined variable: boom")) << msg;
+  EXPECT_TRUE(test::contains(msg, "exited with status 1")) << msg;
+  EXPECT_TRUE(test::contains(msg, "undefined variable: boom")) << msg;
   EXPECT_FALSE(fs::exists(dir / "s.png"));
 
-  EXPECT_TRUE(has(error_of([&] { pd::plot_stress_strain((dir / "s.png").string(), {}); }),
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::plot_stress_strain((dir / "s.png").string(), {}); }),
                   "no stress–strain curves"));
   pd::CurveSeries bad = curve("a", 1e6, 1e-3);
   bad.stress.pop_back();
-  EXPECT_TRUE(has(error_of([&] { pd::plot_stress_strain((dir / "s.png").string(), {bad}); }),
+  EXPECT_TRUE(test::contains(test::input_error_of([&] { pd::plot_stress_strain((dir / "s.png").string(), {bad}); }),
                   "same non-zero number"));
-  EXPECT_TRUE(has(error_of([&] {
+  EXPECT_TRUE(test::contains(test::input_error_of([&] {
                     pd::plot_vs_cement((dir / "u.png").string(), {}, pd::CementPlot::ucs);
                   }),
                   "nothing to plot"));
@@ -210,11 +191,11 @@ TEST(ReportPlot, CurvesOfAFamilyShareAColourAndDifferInDash) {
       curves.push_back(c);
     }
   pd::plot_stress_strain((dir / "s.png").string(), curves, {}, "scheme 1: bonds");
-  const std::string gp = slurp(dir / "s.gp");
-  EXPECT_TRUE(has(gp, "set title \"scheme 1: bonds\"")) << gp;
-  EXPECT_TRUE(has(gp, "index 0 using 1:2 with lines linetype 1 dashtype 1 title 'φ = 10 %, seed 1'")) << gp;
-  EXPECT_TRUE(has(gp, "index 2 using 1:2 with lines linetype 1 dashtype 3 title 'φ = 10 %, seed 3'")) << gp;
-  EXPECT_TRUE(has(gp, "index 4 using 1:2 with lines linetype 2 dashtype 2 title 'φ = 20 %, seed 2'")) << gp;
+  const std::string gp = test::read_file(dir / "s.gp");
+  EXPECT_TRUE(test::contains(gp, "set title \"scheme 1: bonds\"")) << gp;
+  EXPECT_TRUE(test::contains(gp, "index 0 using 1:2 with lines linetype 1 dashtype 1 title 'φ = 10 %, seed 1'")) << gp;
+  EXPECT_TRUE(test::contains(gp, "index 2 using 1:2 with lines linetype 1 dashtype 3 title 'φ = 10 %, seed 3'")) << gp;
+  EXPECT_TRUE(test::contains(gp, "index 4 using 1:2 with lines linetype 2 dashtype 2 title 'φ = 20 %, seed 2'")) << gp;
   // 9 entries: 3 rows, one more than fits the default height.
   const auto size = png_size(dir / "s.png");
   EXPECT_EQ(size.first, 1200u);

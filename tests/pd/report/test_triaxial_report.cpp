@@ -18,13 +18,6 @@
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // φ = 30°, c = 5 MPa: k = (1 + ½)/(1 − ½) = 3, σ_c' = 2c cos φ/(1 − sin φ) = 10 sqrt(3) MPa.
 TEST(MohrCoulombFit, RecoversFrictionAngleAndCohesionFromExactPeaks) {
   const double phi = std::numbers::pi / 6, c = 5e6;
@@ -77,7 +70,7 @@ TEST(TriaxialReport, EnvelopePlotDrawsPeaksAsMarkersAndTheFitAsALine) {
   std::vector<std::string> files, warnings;
   pd::write_triaxial_report(peaks, curves, dir.string(), true, {}, files, warnings);
   EXPECT_TRUE(warnings.empty());
-  const std::string gp = slurp(dir / "mohr_coulomb.gp");
+  const std::string gp = test::read_file(dir / "mohr_coulomb.gp");
   EXPECT_NE(gp.find("index 0 using 1:2 with points linetype 1 pointtype 7 title 'clogs, 26.5 %: peaks'"),
             std::string::npos)
       << gp;
@@ -85,12 +78,12 @@ TEST(TriaxialReport, EnvelopePlotDrawsPeaksAsMarkersAndTheFitAsALine) {
       << gp;
   EXPECT_EQ(gp.find("index 0 using 1:2 with lines"), std::string::npos) << gp;
   // Every peak is in the data, the envelope's line from σ₃ = 0 to the highest σ₃.
-  const std::string dat = slurp(dir / "mohr_coulomb.dat");
+  const std::string dat = test::read_file(dir / "mohr_coulomb.dat");
   for (const char* row : {"\n0 10.5\n", "\n0 9.5\n", "\n2 16.5\n", "\n2 15.5\n", "\n0 10\n2 16\n"})
     EXPECT_NE(dat.find(row), std::string::npos) << row << " in\n" << dat;
   EXPECT_TRUE(std::filesystem::file_size(dir / "mohr_coulomb.png") > 0);
   // The stress–strain plots keep their lines: q_strain.gp has no markers.
-  const std::string q = slurp(dir / "q_strain.gp");
+  const std::string q = test::read_file(dir / "q_strain.gp");
   EXPECT_EQ(q.find("with points"), std::string::npos) << q;
 }
 

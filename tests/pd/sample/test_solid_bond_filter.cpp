@@ -6,7 +6,7 @@
 namespace {
 
 /// Closed, outward box [lo, hi].
-geom::Mesh box(const double lo[3], const double hi[3]) {
+geom::Mesh box_mesh(const double lo[3], const double hi[3]) {
   geom::Mesh m;
   for (int k = 0; k < 8; ++k)
     m.V.insert(m.V.end(), {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]});
@@ -29,7 +29,7 @@ pd::Model two_boxes(double gap) {
     m.bodies.kind.push_back(1);
     m.bodies.material.push_back(0);
     m.bodies.name.push_back("box" + std::to_string(b));
-    m.bodies.surface.push_back(box(lo, hi));
+    m.bodies.surface.push_back(box_mesh(lo, hi));
     m.bodies.volume_correction.push_back(1.0);
     for (int i = 0; i < 10; ++i)
       for (int j = 0; j < 4; ++j)
