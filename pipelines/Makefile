@@ -27,6 +27,8 @@
 #   rate-study  the cylinder at RATES strain rates → $(OUT)/rate-study/rate_study.csv
 #   convergence the quickstart's samples at CONV_SPACINGS, recalibrated at each
 #               → $(OUT)/convergence/convergence.{csv,png}
+#   timestep-study the quickstart's samples × 3 seeds at TS_VARIANTS time steps
+#               → $(OUT)/timestep/timestep.{csv,txt}
 #   clean       remove $(OUT)
 #
 # SCHEDULER=slurm submits the sweeps (scheme1/2/3, paper, smoke, brazilian, triaxial) to Slurm as job arrays
@@ -200,7 +202,7 @@ CYLINDER_RESULT = $(OUT)/cylinder/pure-cement.h5
 GRANITE_RESULT  = $(OUT)/cylinder/granite.h5
 
 .PHONY: quickstart smoke particles packing cylinder calibrate scheme1 scheme2 scheme3 paper \
-        rate-study convergence quick-sweep smoke-paper smoke-brazilian clean
+        rate-study convergence timestep-study quick-sweep smoke-paper smoke-brazilian clean
 .DELETE_ON_ERROR:
 # What the pattern chains make on the way to a result (samples, packings, calibrations) is
 # kept: CHAIN_FILES, listed as .SECONDARY at the end of this file (not a bare `.SECONDARY:`).
@@ -379,6 +381,25 @@ $(OUT)/convergence/h%/quick-sweep/report/summary.csv: $(PACKINGS_DIR)/seed$(CONV
 	  SPACING=$* HORIZON=$(call conv_horizon,$*) PACKINGS_DIR=$(abspath $(PACKINGS_DIR)) \
 	  PACKING_SEED=$(CONV_PACKING) REDISCRETISE_ROCKS=1 REPLICATES=$(call conv_seeds,$*) \
 	  CAL_START_cement=$(CEMENT_SC) CAL_START_rock=$(ROCK_SC)
+
+# --- time-step study (docs/solver.md §5) ----------------------------------------------------
+# The quickstart's samples × REPLICATES (default 3 here) under each of TS_VARIANTS: a quick-sweep
+# each, with pdsolve's TS_FLAGS_<variant> added to SOLVE_FLAGS, all cut from the same packings
+# (PACKINGS_DIR). The paired changes are against TS_REFERENCE (the smallest step).
+# → $(OUT)/timestep/timestep.{csv,txt} (pipelines/timestep_study.sh)
+TS_VARIANTS      ?= est0.7 est0.5 est0.35 meas0.5
+TS_REFERENCE     ?= est0.35
+TS_FLAGS_est0.7  ?=
+TS_FLAGS_est0.5  ?= --safety-factor 0.5
+TS_FLAGS_est0.35 ?= --safety-factor 0.35
+TS_FLAGS_meas0.5 ?= --bond-step-bound measured --safety-factor 0.5 --min-body-points 4
+TS_REPLICATES    ?= 3
+timestep-study: $(OUT)/timestep/timestep.csv
+$(OUT)/timestep/timestep.csv: $(foreach v,$(TS_VARIANTS),$(OUT)/timestep/$(v)/quick-sweep/report/summary.csv)
+	$(ROOT)/pipelines/timestep_study.sh $(OUT)/timestep $(TS_REFERENCE) $(TS_VARIANTS)
+$(OUT)/timestep/%/quick-sweep/report/summary.csv: $(foreach k,$(shell seq 1 $(TS_REPLICATES)),$(PACKINGS_DIR)/seed$(k)/packing.h5)
+	$(MAKE) -f $(abspath $(firstword $(MAKEFILE_LIST))) quick-sweep OUT=$(OUT)/timestep/$* \
+	  PACKINGS_DIR=$(abspath $(PACKINGS_DIR)) REPLICATES=$(TS_REPLICATES) SOLVE_FLAGS="$(SOLVE_FLAGS) $(TS_FLAGS_$*)"
 
 # QUICK_SAMPLES × REPLICATES and the calibration they used → $(OUT)/quick-sweep/
 QUICK_SWEEP_RESULTS = $(foreach s,$(QUICK_SAMPLES),$(foreach k,$(seeds),$(OUT)/samples/$(s)/seed$(k)/result.h5))

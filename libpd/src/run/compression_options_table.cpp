@@ -35,7 +35,8 @@ void add_solver(Table& t) {
          "s_c of rock-cement bonds (< 0: the sample's /sample@interface_critical_stretch, set by cement "
          "--interface-factor; samples without it: the smaller of the two materials')");
   t.real("safety_factor", "--safety-factor", [](O& o) -> double& { return o.solver.safety_factor; }, "",
-         "time step = factor x stable estimate")
+         "time step = factor x stable estimate (0.5 to compare damage-heavy samples within a few %: at 0.7 "
+         "clogs-defects reads 3 % low; docs/solver.md §5)")
       .in({0, false, 1, true, "default 0.7"});
   t.real("time_step", "--time-step", [](O& o) -> double& { return o.solver.time_step; }, "s",
          "explicit time step [s] (0: from the safety factor)")
