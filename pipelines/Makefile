@@ -166,6 +166,8 @@ endif
 # More pdsolve options for the CGM samples, e.g. SOLVE_FLAGS="--mass-scaling bonds" for
 # fine, contact-dominated samples (3× fewer steps on a 210k-point sample, docs/solver.md §5).
 SOLVE_FLAGS   ?=
+# More cement options for the samples, e.g. CEMENT_FLAGS="--drop-unresolved" (docs/solver.md §5).
+CEMENT_FLAGS  ?=
 MEASURED      ?= $(ROOT)/data/experiments/paper_measured.csv
 
 # --- smoke: the whole chain, half size and coarse (≤ 5 min on 2 cores) ---------------------
@@ -285,7 +287,7 @@ cement_sample = $(BIN)/cement $< -o $@ --scheme $(call stem_word,$*,1) --cement-
   --spacing $(SPACING) --cement-method $(CEMENT_METHOD) --rock-method $(ROCK_METHOD) --cement-horizon $(HORIZON) \
   --cement-critical-stretch $(CEMENT_SC) --rock-critical-stretch $(ROCK_SC) \
   --interface-factor $(INTERFACE_FACTOR) --min-point-distance $(MIN_POINT_DISTANCE) \
-  $(call scheme_flags,$*) \
+  $(call scheme_flags,$*) $(CEMENT_FLAGS) \
   $(if $(filter 1,$(REDISCRETISE_ROCKS)),--rediscretise-rocks --rock-horizon $(HORIZON)) $(T) -q
 
 $(OUT)/samples/%/sample.h5: $(sample_packing) $(CALIBRATIONS)

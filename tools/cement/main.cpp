@@ -176,6 +176,9 @@ int main(int argc, char** argv) {
                  "drop cement bodies smaller than this x --spacing^3: below the resolution, their few fine "
                  "points are stiffer than the stable time step allows (0 = keep all) [-]")
       ->capture_default_str();
+  app.add_flag("--drop-unresolved", opt.drop_unresolved,
+               "drop the cut rock pieces and cement bodies that --spacing cannot point (they would get a finer "
+               "lattice): below the resolution, their fine points cut the measured time step");
   app.add_option("--seed", opt.seed, "seed: sample position, bond jitter, clogs, band")->capture_default_str();
   app.add_option("--initial-bond-fraction", c.initial_bond_fraction,
                  "clogs, clogs-defects: the bonds' fraction before the clogs grow [-]")
@@ -294,9 +297,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "cement: sample z0 = %.4g m (bed over the sample's disc: top %.4g m above the floor, dense interior "
                  "z %.4g..%.4g m at rock fraction %.3f, d = %.3g mm); rocks: %d in, %d inside, %d cut (%d pieces), "
-                 "%d dropped; %zu rock points\n",
+                 "%d dropped, %d pieces unresolved; %zu rock points\n",
                  s.sample_z0, s.packing_height, s.dense_bottom, s.dense_top, s.bed_plateau, 1e3 * s.mean_size,
-                 s.rocks_in, s.rocks_inside, s.rocks_cut, s.rock_pieces, s.rocks_dropped, s.rock_points);
+                 s.rocks_in, s.rocks_inside, s.rocks_cut, s.rock_pieces, s.rocks_dropped, s.rock_pieces_unresolved,
+                 s.rock_points);
     int kept = 0;
     for (auto k : g.bond_kept) kept += k;
     if (fill_voids)
@@ -305,10 +309,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "cement: %zu bonds (%d kept), bond factor %.4g, %zu clogs, clog factor %.4g; ",
                    g.bond_kept.size(), kept, g.bond_scale, g.clog_centre.size() / 3, g.clog_scale);
     std::fprintf(stderr,
-                 "%d cement bodies (%d at a finer spacing, %d too small dropped), %zu cement points (%zu thinned), %zu in a rock; %zu points "
+                 "%d cement bodies (%d at a finer spacing, %d too small dropped, %d unresolved dropped), %zu cement points (%zu thinned), %zu in a rock; %zu points "
                  "thinned between touching bodies, %zu above the grid's top layer, %zu of whole rocks beyond its end "
                  "layers\n",
-                 s.cement_bodies, s.cement_bodies_refined, s.cement_bodies_too_small, s.cement_points, s.cement_points_thinned,
+                 s.cement_bodies, s.cement_bodies_refined, s.cement_bodies_too_small, s.cement_bodies_unresolved, s.cement_points, s.cement_points_thinned,
                  s.cement_points_in_rock, s.points_thinned, s.points_above_top, s.whole_rock_points_clipped);
     std::fprintf(stderr,
                  "cement: fractions: cement %.4f (target %.4f, lattice check %.4f), rock %.4f, void %.4f; "

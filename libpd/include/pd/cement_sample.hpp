@@ -54,6 +54,13 @@ struct CementSampleOptions {
   /// docs/validation.md §7). 1/64 is one point of the spacing/4 lattice: in the campaign's 51
   /// samples it drops 0–4 bodies and ≤ 0.01 % of the cement. 0: none dropped.
   double min_cement_body = 1.0 / 64.0;
+  /// Drop every cut rock piece and cement body that the point method cannot point at
+  /// `spacing` (it would get points on a lattice halved until they come): below the resolution,
+  /// their fine points' modes set the measured bond step bound (in the quickstart's samples
+  /// one of 8 points at spacing/4 limits it to 1.10e-7 s against 5.73e-7 s for the rest:
+  /// docs/solver.md §5). Their space is left void; the cement's volume dropped is counted
+  /// (cement_volume_dropped). Off by default: every committed sample keeps them.
+  bool drop_unresolved = false;
   geom::CementOptions cement;    ///< scheme parameters; scheme and seed are set from here
   Material cement_material = default_material("cement");
   /// s_c of the rock–cement bonds = this × the cement's s_c (/sample@interface_critical_stretch,
@@ -87,6 +94,7 @@ struct CementSummary {
   int rocks_cut = 0;             ///< cut by the cylinder (re-discretised)
   int rocks_dropped = 0;         ///< outside, or only slivers inside
   int rock_pieces = 0;           ///< bodies made from cut rocks
+  int rock_pieces_unresolved = 0;  ///< cut pieces dropped by drop_unresolved
   /// Height of the bed's top over the floor, over the sample's disc [m]: where its rock
   /// fraction by height, smoothed over d̄, falls below half its plateau (bed_profile.hpp).
   double packing_height = 0;
@@ -108,6 +116,7 @@ struct CementSummary {
   /// Cement bodies dropped for a volume below min_cement_body × spacing³ (their volume is in
   /// cement_volume_dropped).
   int cement_bodies_too_small = 0;
+  int cement_bodies_unresolved = 0;  ///< cement bodies dropped by drop_unresolved
   std::size_t cement_points = 0, rock_points = 0;
   /// Cement points removed by min_point_distance, and the volume of bodies left without any.
   std::size_t cement_points_thinned = 0;

@@ -282,6 +282,7 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
                       double grid_top, CementSummary& sum) {
   std::vector<RockBody>& rocks = cut.rocks;
   std::vector<std::exception_ptr> error(rocks.size(), nullptr);
+  std::vector<int> refined(rocks.size(), 0);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < rocks.size(); ++k) {
     if (!repointed(rocks[k], opt)) continue;
@@ -293,21 +294,27 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
         if (rocks[k].whole) throw;
         throw InputError(std::string(e.what()) + " (the sample cylinder cut it badly: another --seed moves the sample)");
       }
-      rocks[k].points = points_for(rocks[k].surface, po, nullptr);
+      rocks[k].points = points_for(rocks[k].surface, po, &refined[k]);
     } catch (...) {
       error[k] = std::current_exception();
     }
   }
   for (auto& e : error)
     if (e) std::rethrow_exception(e);
+  // A piece that only a finer lattice could point is below the resolution: with
+  // drop_unresolved it loses its points and is dropped below, its space left void.
+  if (opt.drop_unresolved)
+    for (std::size_t k = 0; k < rocks.size(); ++k)
+      if (!rocks[k].whole && refined[k]) rocks[k].points = {}, ++sum.rock_pieces_unresolved;
   // The lattice's top layer (lattice_top): a few points above it of a fragment held the top
   // platen off the sample (a quickstart clogs sample carried no load until 1.6 % strain):
   // they are removed, and a piece left without points is dropped like a sliver.
-  if (opt.truncate && opt.rock_method == "lattice") {
+  const bool clip = opt.truncate && opt.rock_method == "lattice";
+  if (clip || opt.drop_unresolved) {
     std::vector<RockBody> left;
     std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
     for (auto& r : rocks) {
-      if (repointed(r, opt)) {
+      if (clip && repointed(r, opt)) {
         sum.points_above_top += clip_above(r.points, grid_top);
         if (r.whole && r.points.size() == 0) {
           --sum.rocks_inside, ++sum.rocks_dropped;

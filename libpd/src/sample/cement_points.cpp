@@ -106,6 +106,11 @@ std::vector<geom::PointSample> cement_points(const Model& in, const std::vector<
       if (e) std::rethrow_exception(e);
   }
   for (int r : refined) sum.cement_bodies_refined += r;
+  // A body that only a finer lattice could point is below the resolution: with
+  // drop_unresolved it gets none, and sample_model drops it and counts its volume.
+  if (opt.drop_unresolved)
+    for (std::size_t c = 0; c < cement_points.size(); ++c)
+      if (refined[c]) cement_points[c] = {}, ++sum.cement_bodies_unresolved;
   if (opt.truncate && opt.cement_method == "lattice")
     for (auto& cp : cement_points) sum.points_above_top += clip_above(cp, grid_top);
   if (opt.min_point_distance > 0) thin_at_rocks(cement_points, in, rocks, opt, sum);

@@ -93,8 +93,10 @@ ParticleOptions sample_particle_options(const CementSampleOptions& opt, const ge
 double lattice_top(const CementSampleOptions& opt, const geom::SampleCylinder& cyl);
 
 /// Points of the repointed rocks (validated surfaces; OpenMP over rocks), then on a truncated
-/// lattice sample their points above the lattice's top layer removed and the rocks left
-/// without points dropped. Writes points_above_top and corrects the rock counts.
+/// lattice sample their points above the lattice's top layer removed, with
+/// opt.drop_unresolved the pieces that needed a finer lattice emptied, and the rocks left
+/// without points dropped. Writes points_above_top, rock_pieces_unresolved and corrects the
+/// rock counts.
 /// @param[in,out] cut  truncate_rocks' result; rocks gain their points
 /// @throws geom::InputError for a surface the cut made invalid, or no rock left
 void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& opt, const ParticleOptions& po,
@@ -102,8 +104,9 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
 
 /// #solids point samples of the cement solids g (same rules as the rocks; a filled sample's
 /// one solid from fill_points), clipped at the lattice top and thinned at the rocks
-/// (opt.min_point_distance); a solid below opt.min_cement_body × spacing³ gets none. Writes
-/// cement_bodies_refined, cement_bodies_too_small, points_above_top, cement_points_thinned
+/// (opt.min_point_distance); a solid below opt.min_cement_body × spacing³ gets none, nor with
+/// opt.drop_unresolved one that needed a finer lattice. Writes cement_bodies_refined,
+/// cement_bodies_too_small, cement_bodies_unresolved, points_above_top, cement_points_thinned
 /// and cement_points_in_rock.
 /// @param[in] in        the packing (the whole rocks' points)
 /// @param[in] rocks     the sample's rocks with their points (discretise_rocks)

@@ -397,6 +397,38 @@ TEST(CementSample, BodiesBelowTheResolutionAreDropped) {
   EXPECT_THROW(pd::cement_sample(packing(), o), geom::InputError);
 }
 
+// With drop_unresolved the cut rock pieces and cement bodies that the lattice at h cannot
+// point (they would get a finer one) are dropped (docs/solver.md §5: their fine points set
+// the measured step bound): the pieces fall by the number dropped, no cut piece or cement
+// body is left with only sub-lattice points (each holds a point of at least h³/2; the whole
+// rocks keep the packing's points), the cement lost is counted, and the rock fraction falls
+// (the pieces' space is void).
+TEST(CementSample, DropUnresolvedLeavesNoBodyBelowTheLattice) {
+  auto o = options("clogs", 0.165);
+  o.height = 0.04;
+  o.cement_method = o.rock_method = "lattice";
+  pd::CementSummary all, kept;
+  const pd::Model a = pd::cement_sample(packing(), o, &all);
+  EXPECT_EQ(all.rock_pieces_unresolved + all.cement_bodies_unresolved, 0);
+  o.drop_unresolved = true;
+  const pd::Model b = pd::cement_sample(packing(), o, &kept);
+  ASSERT_GT(kept.rock_pieces_unresolved, 0) << "the fixture cuts no rock piece below the lattice: pick another seed";
+  ASSERT_GT(kept.cement_bodies_unresolved, 0) << "the fixture has no cement body below the lattice: pick another seed";
+  EXPECT_EQ(all.rock_pieces - kept.rock_pieces, kept.rock_pieces_unresolved);
+  EXPECT_GT(kept.cement_volume_dropped, all.cement_volume_dropped);
+  EXPECT_LT(b.sample->rock_fraction, a.sample->rock_fraction);
+  EXPECT_LT(b.sample->cement_fraction, a.sample->cement_fraction);
+  const double h3 = kSpacing * kSpacing * kSpacing;
+  std::vector<double> largest(b.bodies.size(), 0.0);
+  for (std::size_t i = 0; i < b.points.size(); ++i)
+    largest[b.points.body[i]] = std::max(largest[b.points.body[i]], b.points.volume[i]);
+  for (std::size_t k = 0; k < b.bodies.size(); ++k) {
+    const bool cut = b.bodies.kind[k] == 0 && b.bodies.name[k].find("#cut") != std::string::npos;
+    if (!cut && b.bodies.kind[k] != 1) continue;
+    EXPECT_GE(largest[k], 0.5 * h3) << b.bodies.name[k];
+  }
+}
+
 // Lattice samples end at the grid's top layer, z0 + ⌊H/h⌋·h, when H is not a whole number of
 // spacings (here 41 mm = 8.2 h): points of bodies at a finer spacing above it are removed, so
 // the top platen rests on the layer every coarse body reaches. (One clog fragment's point
