@@ -5,10 +5,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -157,12 +155,7 @@ class XmlReader {
   std::size_t i_ = 0;
 };
 
-std::unique_ptr<Node> parse_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return XmlReader(ss.str()).document();
-}
+std::unique_ptr<Node> parse_file(const fs::path& p) { return XmlReader(test::read_file(p)).document(); }
 
 std::string trimmed(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\n");
