@@ -178,8 +178,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--drop-unresolved", opt.drop_unresolved,
                "drop the cut rock pieces and cement bodies that --spacing cannot point (they would get a finer "
-               "lattice): below the resolution, their fine points break first and cut the measured time step "
-               "(docs/solver.md §5)");
+               "lattice), once the cement is made: below the resolution, their fine points cut the measured "
+               "time step (docs/solver.md §5)");
   app.add_option("--seed", opt.seed, "seed: sample position, bond jitter, clogs, band")->capture_default_str();
   app.add_option("--initial-bond-fraction", c.initial_bond_fraction,
                  "clogs, clogs-defects: the bonds' fraction before the clogs grow [-]")

@@ -55,12 +55,14 @@ struct CementSampleOptions {
   /// samples it drops 0–4 bodies and ≤ 0.01 % of the cement. 0: none dropped.
   double min_cement_body = 1.0 / 64.0;
   /// Drop every cut rock piece and cement body that the point method cannot point at
-  /// `spacing` (it would get points on a lattice halved until they come). Below the
-  /// resolution, their fine points break their bonds first and set the measured bond step
-  /// bound: the quickstart's nine samples without them read UCS 11 % (clogs) and 25 %
-  /// (clogs-defects) higher, and their bound rises from 1.10–5.73e-7 to 3.32–5.73e-7 s, for
-  /// ≤ 0.14 % of the cement fraction (docs/solver.md §5). Their space is left void; the
-  /// cement's volume dropped is counted (cement_volume_dropped). Off by default: every
+  /// `spacing` (it would get points on a lattice halved until they come), after the cement is
+  /// made: the cement's geometry is the default's, and only their points go. Below the
+  /// resolution their fine points set the measured bond step bound: without them it rises from
+  /// 1.10–5.73e-7 to 3.32–5.73e-7 s on the quickstart's nine samples, and `pdsolve
+  /// --bond-step-bound measured --safety-factor 0.5` takes 0.67× the default's steps. UCS moves
+  /// by +0.1 ± 0.7 % (bonds), −2.2 ± 0.7 % (clogs) and +4.1 ± 8.9 % (clogs-defects; one seed
+  /// +14 %), for ≤ 0.14 % of the cement fraction (docs/solver.md §5). Their space is left void;
+  /// the cement's volume dropped is counted (cement_volume_dropped). Off by default: every
   /// committed sample keeps them.
   bool drop_unresolved = false;
   geom::CementOptions cement;    ///< scheme parameters; scheme and seed are set from here

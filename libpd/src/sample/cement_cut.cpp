@@ -301,20 +301,15 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
   }
   for (auto& e : error)
     if (e) std::rethrow_exception(e);
-  // A piece that only a finer lattice could point is below the resolution: with
-  // drop_unresolved it loses its points and is dropped below, its space left void.
-  if (opt.drop_unresolved)
-    for (std::size_t k = 0; k < rocks.size(); ++k)
-      if (!rocks[k].whole && refined[k]) rocks[k].points = {}, ++sum.rock_pieces_unresolved;
   // The lattice's top layer (lattice_top): a few points above it of a fragment held the top
   // platen off the sample (a quickstart clogs sample carried no load until 1.6 % strain):
   // they are removed, and a piece left without points is dropped like a sliver.
-  const bool clip = opt.truncate && opt.rock_method == "lattice";
-  if (clip || opt.drop_unresolved) {
+  if (opt.truncate && opt.rock_method == "lattice") {
     std::vector<RockBody> left;
-    std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
-    for (auto& r : rocks) {
-      if (clip && repointed(r, opt)) {
+    std::vector<int> pieces_left(B, 0), pieces_before(B, 0), refined_left;
+    for (std::size_t k = 0; k < rocks.size(); ++k) {
+      RockBody& r = rocks[k];
+      if (repointed(r, opt)) {
         sum.points_above_top += clip_above(r.points, grid_top);
         if (r.whole && r.points.size() == 0) {
           --sum.rocks_inside, ++sum.rocks_dropped;
@@ -330,11 +325,32 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
         ++pieces_left[r.source];
       }
       left.push_back(std::move(r));
+      refined_left.push_back(refined[k]);
     }
     for (std::size_t b = 0; b < B; ++b)
       if (pieces_before[b] > 0 && pieces_left[b] == 0) --sum.rocks_cut, ++sum.rocks_dropped;
     rocks = std::move(left);
+    refined = std::move(refined_left);
     if (rocks.empty()) throw InputError("no rock lies in the sample cylinder: check the packing's coordinates");
+  }
+  // A piece that only a finer lattice could point is below the resolution. Under
+  // drop_unresolved it still shapes the cement (which rocks bond and how thick the clogs grow
+  // to the target fraction depend on every rock: dropping it before the cement moved the
+  // clogs of the whole sample), and gets no body: its space is left void.
+  if (opt.drop_unresolved) {
+    std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
+    for (std::size_t k = 0; k < rocks.size(); ++k) {
+      if (rocks[k].whole) continue;
+      ++pieces_before[rocks[k].source];
+      if (refined[k]) {
+        rocks[k].unresolved = true;
+        ++sum.rock_pieces_unresolved, --sum.rock_pieces;
+      } else {
+        ++pieces_left[rocks[k].source];
+      }
+    }
+    for (std::size_t b = 0; b < B; ++b)
+      if (pieces_before[b] > 0 && pieces_left[b] == 0) --sum.rocks_cut, ++sum.rocks_dropped;
   }
 }
 

@@ -46,6 +46,7 @@ Points points_of(const Points& all, int body, double zmin = -INFINITY, double zm
 // The sample's bodies before the platens: rocks, then cement.
 struct SampleBodies {
   Model model;                   // stage sample, no SampleInfo yet
+  std::vector<int> rock_body;    // #rocks model body of each rock (-1: unresolved, dropped)
   std::vector<int> cement_body;  // #solids model body of each cement solid (-1: dropped)
   double rock_total = 0;         // Σ enclosed volume of the rock bodies [m³]
   double cement_total = 0;       // Σ volume of the cement bodies kept [m³]
@@ -92,6 +93,11 @@ SampleBodies sample_bodies(const Model& in, const std::vector<RockBody>& rocks, 
   const bool clip_whole = opt.truncate && (opt.rock_method == "lattice" || opt.cement_method == "lattice");
   const double z_bottom = cyl.z0 - 1e-9 * opt.spacing;
   for (const auto& r : rocks) {
+    if (r.unresolved) {
+      out.rock_body.push_back(-1);
+      continue;
+    }
+    out.rock_body.push_back(static_cast<int>(m.bodies.size()));
     rock_total += geom::enclosed_volume(r.surface);
     if (!repointed(r, opt)) {
       // A rock left without points would leave its hole in the cement: kept as it is (one
@@ -154,7 +160,8 @@ Model sample_model(const Model& in, const std::vector<RockBody>& rocks, const ge
   // close as the cement's were to the rocks: the same gap for them (thin_close_points.hpp).
   if (opt.min_point_distance > 0) sum.points_thinned = thin_close_points(m, opt.min_point_distance * opt.spacing);
   if (m.packing) m.packing->contact_force.assign(3 * m.points.size(), 0.0);
-  sum.cement_bodies = static_cast<int>(m.bodies.size()) - static_cast<int>(rocks.size());
+  const auto rock_bodies = std::count_if(bodies.rock_body.begin(), bodies.rock_body.end(), [](int b) { return b >= 0; });
+  sum.cement_bodies = static_cast<int>(m.bodies.size()) - static_cast<int>(rock_bodies);
 
   SampleInfo s;
   s.scheme = opt.scheme;
@@ -184,7 +191,8 @@ Model sample_model(const Model& in, const std::vector<RockBody>& rocks, const ge
   std::vector<std::pair<int, int>> pairs;
   for (std::size_t c = 0; c < g.solids.size(); ++c)
     if (cement_body[c] >= 0)
-      for (int k = g.touch_offset[c]; k < g.touch_offset[c + 1]; ++k) pairs.emplace_back(g.touch_rock[k], cement_body[c]);
+      for (int k = g.touch_offset[c]; k < g.touch_offset[c + 1]; ++k)
+        if (const int rock = bodies.rock_body[g.touch_rock[k]]; rock >= 0) pairs.emplace_back(rock, cement_body[c]);
   std::sort(pairs.begin(), pairs.end());
   m.sample->bondable_pairs.clear();
   for (auto [a, b] : pairs) m.sample->bondable_pairs.insert(m.sample->bondable_pairs.end(), {a, b});

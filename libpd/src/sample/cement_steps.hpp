@@ -30,6 +30,9 @@ struct RockBody {
   geom::Mesh surface;
   std::string name;
   geom::PointSample points;  ///< pieces, and every rock under rediscretise_rocks
+  /// A piece only a finer lattice could point, under drop_unresolved: it shapes the cement
+  /// like any rock (bonds, clogs, thinning) and gets no body (sample_model).
+  bool unresolved = false;
 };
 
 /// Whether a rock gets new points here: the cut pieces, and with rediscretise_rocks every rock.
@@ -93,10 +96,10 @@ ParticleOptions sample_particle_options(const CementSampleOptions& opt, const ge
 double lattice_top(const CementSampleOptions& opt, const geom::SampleCylinder& cyl);
 
 /// Points of the repointed rocks (validated surfaces; OpenMP over rocks), then on a truncated
-/// lattice sample their points above the lattice's top layer removed, with
-/// opt.drop_unresolved the pieces that needed a finer lattice emptied, and the rocks left
-/// without points dropped. Writes points_above_top, rock_pieces_unresolved and corrects the
-/// rock counts.
+/// lattice sample their points above the lattice's top layer removed and the rocks left
+/// without points dropped; with opt.drop_unresolved the pieces that needed a finer lattice
+/// marked unresolved, kept for the cement's geometry and counted as dropped. Writes
+/// points_above_top, rock_pieces_unresolved and corrects the rock counts.
 /// @param[in,out] cut  truncate_rocks' result; rocks gain their points
 /// @throws geom::InputError for a surface the cut made invalid, or no rock left
 void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& opt, const ParticleOptions& po,

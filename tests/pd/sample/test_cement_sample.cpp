@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -402,7 +403,10 @@ TEST(CementSample, BodiesBelowTheResolutionAreDropped) {
 // the measured step bound): the pieces fall by the number dropped, no cut piece or cement
 // body is left with only sub-lattice points (each holds a point of at least h³/2; the whole
 // rocks keep the packing's points), the cement lost is counted, and the rock fraction falls
-// (the pieces' space is void).
+// (the pieces' space is void). The cement's geometry is the default's: every rock and cement
+// point left is one of the default sample's, bit for bit (a first version dropped the pieces
+// before the cement was made, and the clogs of the whole sample moved with them). The
+// platens, centred on the points' centroid, may gain or lose a rim point.
 TEST(CementSample, DropUnresolvedLeavesNoBodyBelowTheLattice) {
   auto o = options("clogs", 0.165);
   o.height = 0.04;
@@ -427,6 +431,15 @@ TEST(CementSample, DropUnresolvedLeavesNoBodyBelowTheLattice) {
     if (!cut && b.bodies.kind[k] != 1) continue;
     EXPECT_GE(largest[k], 0.5 * h3) << b.bodies.name[k];
   }
+  std::set<std::array<double, 4>> in_a;
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    in_a.insert({a.points.x[3 * i], a.points.x[3 * i + 1], a.points.x[3 * i + 2], a.points.volume[i]});
+  std::size_t foreign = 0;
+  for (std::size_t i = 0; i < b.points.size(); ++i)
+    foreign += b.bodies.kind[b.points.body[i]] != 2 &&
+               in_a.count({b.points.x[3 * i], b.points.x[3 * i + 1], b.points.x[3 * i + 2], b.points.volume[i]}) == 0;
+  EXPECT_EQ(foreign, 0u) << "of " << b.points.size() << " points";
+  EXPECT_LT(b.points.size(), a.points.size());
 }
 
 // Lattice samples end at the grid's top layer, z0 + ⌊H/h⌋·h, when H is not a whole number of
