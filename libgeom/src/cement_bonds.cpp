@@ -108,7 +108,7 @@ double chord(const SurfaceQuery& q, int body, const std::array<double, 3>& x, co
   return fallback;
 }
 
-void unit(double* v) {
+void make_unit(double* v) {
   const double n = tri::norm(v);
   for (int k = 0; k < 3; ++k) v[k] /= n;
 }
@@ -154,7 +154,7 @@ std::vector<Bond> find_bonds(const std::vector<Mesh>& rocks, const SurfaceQuery&
       const auto na = q.closest(p.xa.data(), kInf, a), nb = q.closest(p.xb.data(), kInf, b);
       for (int c = 0; c < 3; ++c) e[c] = na.normal[c] - nb.normal[c];
     }
-    unit(e);
+    make_unit(e);
     const double me[3] = {-e[0], -e[1], -e[2]};
     const double reach = 2.0 * std::max(esd[a], esd[b]);
     bond.chord_a = chord(q, a, p.xa, me, reach, 0.5 * esd[a]);
@@ -181,11 +181,11 @@ void set_bond_ends(Bond& bond, double depth_a, double depth_b) {
     bond.e[c] = bond.end_b[c] - bond.end_a[c];
   }
   bond.length = tri::norm(bond.e.data());
-  unit(bond.e.data());
+  make_unit(bond.e.data());
   double t[3] = {1, 0, 0};
   if (std::abs(bond.e[0]) > 0.8) t[0] = 0, t[1] = 1;
   tri::cross(bond.e.data(), t, bond.u.data());
-  unit(bond.u.data());
+  make_unit(bond.u.data());
   tri::cross(bond.e.data(), bond.u.data(), bond.w.data());
   bond.box = Box{};
   for (const auto& end : {bond.end_a, bond.end_b}) {

@@ -27,7 +27,7 @@ using detail::num;
 // touch candidates (ascending point index) reach.
 constexpr int kMaxBodies = 8;
 
-double median(std::vector<double> v) {
+double upper_median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
@@ -55,12 +55,12 @@ ContactScales contact_scales(const ContactOptions& opt, std::span<const double> 
   // Default: the factor × the median spacing, at least 1.25 × the largest touch distance.
   out.contact_radius = opt.contact_radius > 0
                            ? opt.contact_radius
-                           : std::max(opt.contact_radius_factor * median(h), 2.5 * out.max_radius);
+                           : std::max(opt.contact_radius_factor * upper_median(h), 2.5 * out.max_radius);
   // An eighth of the median radius: the forces do not depend on the skin (the lists are
   // supersets), only the cost does. Measured on the quickstart's clogs sample (1 thread, 1/s to
   // its post-peak stop): contact 17.5 s at r/2, 14.3 s at r/4, 12.5 s at r/8, 12.8 s at r/16;
   // a thinner skin searches more often, a thicker one tests more pairs each step.
-  out.skin = opt.skin > 0 ? opt.skin : 0.125 * median(r);
+  out.skin = opt.skin > 0 ? opt.skin : 0.125 * upper_median(r);
   return out;
 }
 

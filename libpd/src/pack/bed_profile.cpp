@@ -17,7 +17,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double ratio(std::size_t in, std::size_t n) { return n ? static_cast<double>(in) / static_cast<double>(n) : kNaN; }
 
 // Median of the finite values (NaN when none).
-double median(std::vector<double> v) {
+double finite_median(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   if (v.empty()) return kNaN;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
@@ -150,7 +150,7 @@ DenseInterior dense_interior(const std::vector<double>& profile, double z0, doub
   std::vector<double> v;
   for (int k = 0; k < n; ++k)
     if (centre(k) >= d.base + mean_size && centre(k) <= d.surface - mean_size) v.push_back(smooth[k]);
-  d.plateau = median(v);
+  d.plateau = finite_median(v);
   if (!std::isfinite(d.plateau)) d.plateau = p0;
   edges(0.5 * d.plateau);
   d.bottom = d.base + mean_size;
