@@ -58,10 +58,11 @@ struct CementSampleOptions {
   /// `spacing` (it would get points on a lattice halved until they come), after the cement is
   /// made: the cement's geometry is the default's, and only their points go. Below the
   /// resolution their fine points set the measured bond step bound: without them it rises from
-  /// 1.10–5.73e-7 to 3.32–5.73e-7 s on the quickstart's nine samples, and `pdsolve
-  /// --bond-step-bound measured --safety-factor 0.5` takes 0.67× the default's steps. UCS moves
+  /// 1.10–5.73e-7 to 5.71–5.73e-7 s on the quickstart's nine samples, and `pdsolve
+  /// --bond-step-bound measured --safety-factor 0.5` takes 0.67× the default's steps there. UCS moves
   /// by +0.1 ± 0.7 % (bonds), −2.2 ± 0.7 % (clogs) and +4.1 ± 8.9 % (clogs-defects; one seed
-  /// +14 %), for ≤ 0.14 % of the cement fraction (docs/solver.md §5). Their space is left void;
+  /// +14 %), for a cement fraction lower by 0.0005–0.0014 (absolute; docs/solver.md §5), and
+  /// on the smoke's samples the pair takes 1.30–1.44× the steps. Their space is left void;
   /// the cement's volume dropped is counted (cement_volume_dropped). Off by default: every
   /// committed sample keeps them.
   bool drop_unresolved = false;
