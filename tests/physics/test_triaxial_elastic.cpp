@@ -36,11 +36,14 @@ struct TriaxialRun {
 
 // p on the frictionless cylinder without damage: the isotropic stage (defaults: 20 transit
 // times of ramp, as many of hold), then axial loading at ε̇ = 2/s (quasi-static as in
-// test_elastic_cylinder.cpp) until the platen strain reaches max_strain.
+// test_elastic_cylinder.cpp) until the platen strain reaches max_strain. Stepped at the
+// measured bond bound (docs/solver.md §5): half the estimate's steps (2,937 against 5,761 to
+// the end), the same strains to 0.01 % (−0.76 % against −0.75 % below).
 TriaxialRun run_triaxial(double p, double max_strain) {
   pd::Model model = triaxial_cylinder();
   pd::SolverOptions opt;
   opt.damage = false;
+  opt.bond_step_bound = pd::BondStepBound::measured;
   pd::Simulation sim(model, opt);
   pd::RigidPlatenOptions po = test::elastic_platen_options(*model.sample);
   po.isotropic.pressure = p;
@@ -91,7 +94,7 @@ TriaxialRun run_triaxial(double p, double max_strain) {
 // error in ν by (p + σ₁)/|ε_lat E| ≈ 9, so it is taken with the E and ν of this lattice
 // cylinder, read from the same loading at p = 0 (E = σ₁/ε_a, ν = −ε_lat E/σ₁: 20.05 GPa and
 // 0.195, 2.5 % below the material's 0.2): what is left is the membrane's and the servo's
-// error. Tolerance 3 % (the issue's); measured −0.75 %. Against the material's E and ν the
+// error. Tolerance 3 % (the issue's); measured −0.76 %. Against the material's E and ν the
 // gap is −5.3 % (docs/validation.md §9), the 2.5 % in ν amplified: that check holds 6 %.
 TEST(TriaxialElastic, HydrostaticStageIsPOverKAndAxialLoadingIsHookes) {
   test::ScopedThreads threads(1);
