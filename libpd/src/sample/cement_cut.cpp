@@ -278,6 +278,17 @@ double lattice_top(const CementSampleOptions& opt, const geom::SampleCylinder& c
   return cyl.z0 + std::floor(cyl.height / opt.spacing + 1e-9) * opt.spacing + 1e-9 * opt.spacing;
 }
 
+namespace {
+
+// A cut rock whose every piece went (pieces_before[b] > 0, pieces_left[b] == 0) is dropped.
+void count_emptied_rocks(const std::vector<int>& pieces_before, const std::vector<int>& pieces_left,
+                         CementSummary& sum) {
+  for (std::size_t b = 0; b < pieces_before.size(); ++b)
+    if (pieces_before[b] > 0 && pieces_left[b] == 0) --sum.rocks_cut, ++sum.rocks_dropped;
+}
+
+}  // namespace
+
 void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& opt, const ParticleOptions& po,
                       double grid_top, CementSummary& sum) {
   std::vector<RockBody>& rocks = cut.rocks;
@@ -327,16 +338,15 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
       left.push_back(std::move(r));
       refined_left.push_back(refined[k]);
     }
-    for (std::size_t b = 0; b < B; ++b)
-      if (pieces_before[b] > 0 && pieces_left[b] == 0) --sum.rocks_cut, ++sum.rocks_dropped;
+    count_emptied_rocks(pieces_before, pieces_left, sum);
     rocks = std::move(left);
     refined = std::move(refined_left);
     if (rocks.empty()) throw InputError("no rock lies in the sample cylinder: check the packing's coordinates");
   }
   // A piece that only a finer lattice could point is below the resolution. Under
-  // drop_unresolved it still shapes the cement (which rocks bond and how thick the clogs grow
-  // to the target fraction depend on every rock: dropping it before the cement moved the
-  // clogs of the whole sample), and gets no body: its space is left void.
+  // drop_unresolved it still shapes the cement (which rocks bond, and where the clogs' centres
+  // fall among the void lattice's points, depend on every rock: dropping it before the cement
+  // moved the clogs of the whole sample), and gets no body: its space is left void.
   if (opt.drop_unresolved) {
     std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
     for (std::size_t k = 0; k < rocks.size(); ++k) {
@@ -349,8 +359,7 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
         ++pieces_left[rocks[k].source];
       }
     }
-    for (std::size_t b = 0; b < B; ++b)
-      if (pieces_before[b] > 0 && pieces_left[b] == 0) --sum.rocks_cut, ++sum.rocks_dropped;
+    count_emptied_rocks(pieces_before, pieces_left, sum);
   }
 }
 
