@@ -312,14 +312,19 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
   }
   for (auto& e : error)
     if (e) std::rethrow_exception(e);
+  // A piece that only a finer lattice could point is below the resolution. Under
+  // drop_unresolved it still shapes the cement (which rocks bond, and where the clogs' centres
+  // fall among the void lattice's points, depend on every rock: dropping it before the cement
+  // moved the clogs of the whole sample), and gets no body: its space is left void.
+  if (opt.drop_unresolved)
+    for (std::size_t k = 0; k < rocks.size(); ++k) rocks[k].unresolved = !rocks[k].whole && refined[k];
   // The lattice's top layer (lattice_top): a few points above it of a fragment held the top
   // platen off the sample (a quickstart clogs sample carried no load until 1.6 % strain):
   // they are removed, and a piece left without points is dropped like a sliver.
   if (opt.truncate && opt.rock_method == "lattice") {
     std::vector<RockBody> left;
-    std::vector<int> pieces_left(B, 0), pieces_before(B, 0), refined_left;
-    for (std::size_t k = 0; k < rocks.size(); ++k) {
-      RockBody& r = rocks[k];
+    std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
+    for (auto& r : rocks) {
       if (repointed(r, opt)) {
         sum.points_above_top += clip_above(r.points, grid_top);
         if (r.whole && r.points.size() == 0) {
@@ -336,28 +341,19 @@ void discretise_rocks(CutRocks& cut, std::size_t B, const CementSampleOptions& o
         ++pieces_left[r.source];
       }
       left.push_back(std::move(r));
-      refined_left.push_back(refined[k]);
     }
     count_emptied_rocks(pieces_before, pieces_left, sum);
     rocks = std::move(left);
-    refined = std::move(refined_left);
     if (rocks.empty()) throw InputError("no rock lies in the sample cylinder: check the packing's coordinates");
   }
-  // A piece that only a finer lattice could point is below the resolution. Under
-  // drop_unresolved it still shapes the cement (which rocks bond, and where the clogs' centres
-  // fall among the void lattice's points, depend on every rock: dropping it before the cement
-  // moved the clogs of the whole sample), and gets no body: its space is left void.
+  // The unresolved pieces left after the clip are counted as dropped.
   if (opt.drop_unresolved) {
     std::vector<int> pieces_left(B, 0), pieces_before(B, 0);
-    for (std::size_t k = 0; k < rocks.size(); ++k) {
-      if (rocks[k].whole) continue;
-      ++pieces_before[rocks[k].source];
-      if (refined[k]) {
-        rocks[k].unresolved = true;
-        ++sum.rock_pieces_unresolved, --sum.rock_pieces;
-      } else {
-        ++pieces_left[rocks[k].source];
-      }
+    for (const auto& r : rocks) {
+      if (r.whole) continue;
+      ++pieces_before[r.source];
+      if (r.unresolved) ++sum.rock_pieces_unresolved, --sum.rock_pieces;
+      else ++pieces_left[r.source];
     }
     count_emptied_rocks(pieces_before, pieces_left, sum);
   }
