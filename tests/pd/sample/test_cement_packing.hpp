@@ -3,7 +3,9 @@
 /// Test packings for `cement` until the `pack` tool lands (header-only, so that
 /// bench/bench_cement.cpp can use it too).
 ///
-/// What they are: rockgen rocks (the NIST-fitted shape model, 5,120-face meshes) deposited
+/// What they are: rockgen rocks (the NIST-fitted shape model, 1,280-face meshes: level 3, whose
+/// 0.7 mm edges lie far below the tests' 3–5 mm points; level 4's 5,120 faces cost the cement
+/// tests 27 % more CPU for the same outcomes, measured 2026-12-25) deposited
 /// one at a time into a cylindrical mould by a geometric rule, not by dynamics. Each rock
 /// tries `starts` random horizontal positions and orientations above the pile; from each it
 /// descends in steps (straight down, or down slopes of 45°, 20° or 5° in six directions) as
@@ -14,10 +16,10 @@
 /// "drop and roll" deposition without friction, compaction or rearrangement. Clearance is
 /// tested exactly for the meshes as drawn (StarRadius) on rockgen's level-3 vertex subset
 /// of each rock, both ways, with `clearance` as margin; edge-to-edge contacts between those
-/// vertices escape it, so neighbours end up at gaps of ≈ 0.05 mm or overlapping by up to
-/// ≈ 0.06 mm (measured: 62 overlapping pairs of 70 rocks) — like the small penetrations of
-/// a contact-model packing, which `cement` must handle. Rock fraction (measured, not
-/// tuned): 0.46 in the central region for 70 rocks of 14–20 mm in 50 mm (the paper's
+/// vertices escape it, so neighbours end up at gaps of ≈ 0.05 mm or overlapping a little
+/// (measured: 21 overlapping pairs of 70 rocks, the largest overlap 0.12 mm³; 64 pairs at
+/// level 4) — like the small penetrations of a contact-model packing, which `cement` must
+/// handle. Rock fraction (measured, not tuned): 0.45 in the central region for 70 rocks of 14–20 mm in 50 mm (the paper's
 /// dynamic packing: 0.52; this one is looser).
 #include <algorithm>
 #include <array>
@@ -50,7 +52,7 @@ struct PackingOptions {
   double clearance = 0.05e-3;   ///< least gap kept between rocks, wall and floor [m]
   int starts = 32;              ///< random starts (place and turn) per rock; the lowest is kept
   int turns = 30;               ///< rolling turns per start once settled
-  int level = 4;                ///< icosphere level of the rocks
+  int level = 3;                ///< icosphere level of the rocks (3: 1,280 faces)
   std::uint64_t seed = 7;
   double spacing = 0.003;       ///< point spacing of the rocks (mesh2points, tet) [m]
 };

@@ -78,7 +78,7 @@ Checked check_sample(const pd::Model& m, const pd::CementSummary& s, const pd::C
   // Target within ±0.5 % absolute (the tolerance; the void lattice gets it to ~0.05 %).
   EXPECT_NEAR(si.cement_fraction, o.cement.cement_fraction, 0.005);
   EXPECT_DOUBLE_EQ(si.target_cement_fraction, o.cement.cement_fraction);
-  // The fixture's rock fraction (0.46 in the central region) inside the paper's 0.50 ± 0.05.
+  // The fixture's rock fraction (0.45 in the central region) inside the paper's 0.50 ± 0.05.
   EXPECT_NEAR(si.rock_fraction, 0.50, 0.05);
   EXPECT_NEAR(si.void_fraction, 1 - si.rock_fraction - si.cement_fraction, 1e-12);
   EXPECT_DOUBLE_EQ(si.diameter, o.diameter);
