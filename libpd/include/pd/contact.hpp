@@ -412,6 +412,14 @@ class TouchAwareContact {
   std::vector<std::uint64_t> fam_offset_;       // #active+1
   std::vector<std::uint32_t> fam_;              // same-body bonded points within 2 r_c + 2 skin
   std::vector<std::uint32_t> fam_count_;        // #active valid entries (bonds break)
+  // Per near_ entry (i, j): the k ∈ {i} ∪ family of i that came within r_c + 2 skin of j at
+  // the search, as positions t in the family row (0: i itself, t: fam_[t − 1]), ascending; no
+  // other k can reach j before the next search. Renumbered as the family shrinks. The top bit
+  // (detail::kBondedAtSearch) marks a k bonded to j then: one not bonded then never is.
+  std::vector<std::uint64_t> cand_offset_;      // #near+1
+  std::vector<std::uint32_t> cand_;             // positions t, | kBondedAtSearch
+  std::vector<std::uint32_t> cand_count_;       // #near valid entries (bonds break)
+  std::vector<std::uint32_t> intact_at_search_;  // #N intact_row_count at the search
   std::vector<std::uint32_t> watched_;          // points the evaluations read (ascending)
 
   // Per evaluation.

@@ -27,6 +27,16 @@ inline bool intact_bond(const ContactFamilies& f, std::uint32_t k, std::uint32_t
   return std::binary_search(b, b + f.intact_count[k], j);
 }
 
+// The flag on a contact candidate (TouchAwareContact::cand_) bonded to its j at the search.
+inline constexpr std::uint32_t kBondedAtSearch = 1u << 31;
+
+// The intact bonds in the row intact_bond reads for k: bonds only break, so while this count
+// is unchanged, so is every intact_bond(f, k, ·).
+inline std::uint32_t intact_row_count(const ContactFamilies& f, std::uint32_t k) {
+  if (f.offset[k + 1] == f.offset[k] && !f.ghost_offset.empty()) return f.ghost_intact_count[k];
+  return f.intact_count[k];
+}
+
 // A point that can be a direct contact point (or the j* it touches): on its body's surface,
 // or exposed by a broken bond (a crack face).
 inline bool capable(const ContactPoints& p, const ContactFamilies& f, std::size_t i) {

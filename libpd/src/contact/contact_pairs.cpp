@@ -6,16 +6,6 @@
 #include <cmath>
 #include <vector>
 
-#if defined(__AVX512F__)
-// GCC 12's own AVX-512 headers trip -Wmaybe-uninitialized (their undefined pass-through
-// operands), as in core/simd.hpp.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
-#endif
-
 #include "pd/contact_law.hpp"
 #include "contact_detail.hpp"
 
@@ -26,54 +16,60 @@ using detail::intact_bond;
 
 namespace {
 
-// The k side of a contact's terms (contact_sum): positions, volumes and indices, #nk.
-struct KTerms {
-  const double *x, *y, *z, *v;
-  const std::uint32_t* k;
-  std::size_t n;
+// The k side of a contact's terms (contact_sum): i and its family row (same body, intact, within
+// 2 r_c + 2 skin of i at the search), positions t = 0 (i) and t ≥ 1 (fam[t − 1]); in_k[t] says
+// whether k lies within 2 r_c of i now (1), not (2) or is not yet known (0): no j lies within
+// r_c of both i and a farther k, and the results on record summed only the k within it.
+struct KSide {
+  const double *y, *vol;
+  std::uint32_t i;
+  const std::uint32_t* fam;
+  double four_rc2;
+  std::uint8_t* in_k;
+  const std::uint32_t* intact_at_search;  // #N intact_row_count at the search
+  std::uint32_t point(std::uint32_t t) const { return t == 0 ? i : fam[t - 1]; }
+  bool within(std::uint32_t t) const {
+    if (in_k[t] == 0) in_k[t] = t == 0 || dist2(&y[3 * fam[t - 1]], &y[3 * i]) < four_rc2 ? 1 : 2;
+    return in_k[t] == 1;
+  }
 };
 
+// |y_k − y_j|² as the results on record computed it: on AVX-512, eight k at a time as
+// fma(dz, dz, fma(dx, dx, dy²)); elsewhere the scalar loop as GCC contracts it.
+inline double reach_d2(double dx, double dy, double dz) {
+#if defined(__AVX512F__)
+  return std::fma(dz, dz, std::fma(dx, dx, dy * dy));
+#else
+  return dx * dx + dy * dy + dz * dz;
+#endif
+}
+
 // Q_j = Σ_k V_k/|y_k − y_j| over the k within r_c of j and, with kCheckBonds, not bonded to j
-// (eqs. 12–13), summed in k order: the results on record were made so, and a lane-wise sum
-// would change their last bits. The distances, the test and the terms go eight k at a time
-// with AVX-512 (the same operations as the scalar loop, d² = fma(dz, dz, fma(dx, dx, dy²))
-// as GCC contracts it there, and a correctly rounded sqrt and division); only the few in
-// reach are then added, in order. A term out of reach added +0 before, which changes no sum.
+// (eqs. 12–13), summed in k order: the results on record were made so. Only j's candidates
+// from the search (ascending t) are tested; every other k is out of reach and added nothing
+// before. The tests are the old vector loop's: d² < r_c² without the bond check, !(d² ≥ r_c²)
+// with it.
 // @param[out] in_reach  terms counted
 template <bool kCheckBonds>
-double reach_sum(const KTerms& K, const double yj[3], std::uint32_t j, double rc2, const ContactFamilies& f,
-                 std::uint64_t& in_reach) {
+double reach_sum(const KSide& K, const std::uint32_t* cand, std::uint32_t ncand, const double yj[3],
+                 std::uint32_t j, double rc2, const ContactFamilies& f, std::uint64_t& in_reach) {
   double Q = 0;
-  std::size_t q = 0;
-#if defined(__AVX512F__)
-  const __m512d jx = _mm512_set1_pd(yj[0]), jy = _mm512_set1_pd(yj[1]), jz = _mm512_set1_pd(yj[2]);
-  const __m512d r2 = _mm512_set1_pd(rc2);
-  alignas(64) double t[8];
-  for (; q < K.n; q += 8) {
-    const std::size_t left = K.n - q;
-    const __mmask8 live = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
-    const __m512d dx = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.x + q), jx);
-    const __m512d dy = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.y + q), jy);
-    const __m512d dz = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.z + q), jz);
-    const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
-    // The scalar loops' tests: d² < r_c² without the bond check, !(d² ≥ r_c²) with it.
-    unsigned in = _mm512_mask_cmp_pd_mask(live, d2, r2, kCheckBonds ? _CMP_NGE_UQ : _CMP_LT_OQ);
-    if (!in) continue;
-    _mm512_store_pd(t, _mm512_maskz_div_pd(__mmask8(in), _mm512_maskz_loadu_pd(live, K.v + q),
-                                           _mm512_sqrt_pd(d2)));
-    for (; in; in &= in - 1) {
-      const int lane = __builtin_ctz(in);
-      if (kCheckBonds && intact_bond(f, K.k[q + static_cast<std::size_t>(lane)], j)) continue;
-      Q += t[lane];
-      ++in_reach;
+  for (std::uint32_t c = 0; c < ncand; ++c) {
+    const std::uint32_t t = cand[c] & ~detail::kBondedAtSearch, k = K.point(t);
+    const double* yk = &K.y[3 * k];
+    const double d2 = reach_d2(yk[0] - yj[0], yk[1] - yj[1], yk[2] - yj[2]);
+    if (kCheckBonds) {
+      // Not bonded at the search: not bonded now. Bonded then and no bond of k broken since:
+      // bonded now. Otherwise the row tells.
+      if (d2 >= rc2) continue;
+      if ((cand[c] & detail::kBondedAtSearch) &&
+          (detail::intact_row_count(f, k) == K.intact_at_search[k] || intact_bond(f, k, j)))
+        continue;
+    } else if (!(d2 < rc2)) {
+      continue;
     }
-  }
-#endif
-  for (; q < K.n; ++q) {
-    const double dx = K.x[q] - yj[0], dy = K.y[q] - yj[1], dz = K.z[q] - yj[2];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    if (kCheckBonds ? (d2 >= rc2 || intact_bond(f, K.k[q], j)) : !(d2 < rc2)) continue;
-    Q += K.v[q] / std::sqrt(d2);
+    if (!K.within(t)) continue;
+    Q += K.vol[k] / std::sqrt(d2);
     ++in_reach;
   }
   return Q;
@@ -98,12 +94,12 @@ double TouchAwareContact::mu(int a, int b) const {
 struct TouchAwareContact::PairScratch {
   std::vector<double> lx, ly, lz, lv;
   std::vector<std::uint32_t> lj;
-  std::vector<double> kx, ky, kz, kv;
-  std::vector<std::uint32_t> kk;
-  // Room for n entries in each L array and m in each k array.
+  std::vector<std::uint64_t> le;  // j's near_ entry
+  std::vector<std::uint8_t> in_k;  // KSide::in_k
+  // Room for n entries in each L array and m in in_k.
   void fit(std::size_t n, std::size_t m) {
-    if (lj.size() < n) lx.resize(n), ly.resize(n), lz.resize(n), lv.resize(n), lj.resize(n);
-    if (kk.size() < m) kx.resize(m), ky.resize(m), kz.resize(m), kv.resize(m), kk.resize(m);
+    if (lj.size() < n) lx.resize(n), ly.resize(n), lz.resize(n), lv.resize(n), lj.resize(n), le.resize(n);
+    if (in_k.size() < m) in_k.resize(m);
   }
 };
 
@@ -156,33 +152,26 @@ double TouchAwareContact::contact_sum(const ContactPoints& p, const ContactFamil
     const std::uint32_t j = near_[e];
     if (p.body[j] != c.body || dist2(yi, &y[3 * j]) >= rc2) continue;
     s.lx[nl] = y[3 * j], s.ly[nl] = y[3 * j + 1], s.lz[nl] = y[3 * j + 2];
-    s.lv[nl] = vol[j], s.lj[nl] = j;
+    s.lv[nl] = vol[j], s.lj[nl] = j, s.le[nl] = e;
     ++nl;
   }
-  // k ∈ {i} ∪ H_i within 2 r_c of i (no j lies within r_c of both i and a farther k), from
-  // the family cached by the search.
-  const std::uint32_t* fam = &fam_[fam_offset_[c.active]];
-  std::size_t nk = 0;
-  for (std::uint32_t t = 0; t <= fam_n; ++t) {
-    const std::uint32_t k = t == 0 ? i : fam[t - 1];
-    if (t > 0 && !(dist2(&y[3 * k], yi) < 4 * rc2)) continue;
-    s.kx[nk] = y[3 * k], s.ky[nk] = y[3 * k + 1], s.kz[nk] = y[3 * k + 2];
-    s.kv[nk] = vol[k], s.kk[nk] = k;
-    ++nk;
-  }
+  // k ∈ {i} ∪ H_i, from the family cached by the search; whether within 2 r_c of i, on demand.
+  std::fill_n(s.in_k.begin(), std::size_t{fam_n} + 1, std::uint8_t{0});
+  const KSide K{y, vol, i, &fam_[fam_offset_[c.active]], 4 * rc2, s.in_k.data(), intact_at_search_.data()};
   // The terms (k, j), j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13): S = Σ_j V_j Σ_k V_k/|y_k − y_j|;
   // the bond check only where the two bodies can be bonded (reach_sum).
   const bool check_bonds = bondable(p.body[i], c.body);
   double S = 0;
-  const KTerms K{s.kx.data(), s.ky.data(), s.kz.data(), s.kv.data(), s.kk.data(), nk};
   for (std::size_t l = 0; l < nl; ++l) {
     std::uint64_t in_reach = 0;
     const double yj[3] = {s.lx[l], s.ly[l], s.lz[l]};
-    const double Q = check_bonds ? reach_sum<true>(K, yj, s.lj[l], rc2, f, in_reach)
-                                 : reach_sum<false>(K, yj, s.lj[l], rc2, f, in_reach);
+    const std::uint32_t* cand = &cand_[cand_offset_[s.le[l]]];
+    const std::uint32_t ncand = cand_count_[s.le[l]];
+    const double Q = check_bonds ? reach_sum<true>(K, cand, ncand, yj, s.lj[l], rc2, f, in_reach)
+                                 : reach_sum<false>(K, cand, ncand, yj, s.lj[l], rc2, f, in_reach);
     S += s.lv[l] * Q;
     terms += in_reach;
-    checks += nk;
+    checks += ncand;
   }
   return S;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "geom/error.hpp"
@@ -68,15 +69,15 @@ std::vector<std::uint32_t> near_other_bodies(const ContactPoints& p, std::size_t
   return out;
 }
 
-// CSR of per-query lists built in parallel, flattened in query order.
-template <class Query>
+// CSR of per-query lists built in parallel, each sorted by `less`, flattened in query order.
+template <class Query, class Less = std::less<>>
 void build_csr(std::size_t nq, Query&& query, std::vector<std::uint64_t>& offset,
-               std::vector<std::uint32_t>& entries) {
+               std::vector<std::uint32_t>& entries, Less less = {}) {
   std::vector<std::vector<std::uint32_t>> lists(nq);
 #pragma omp parallel for schedule(dynamic, 256) if (nq >= detail::kParallelMinPoints)
   for (std::size_t q = 0; q < nq; ++q) {
     query(q, lists[q]);
-    std::sort(lists[q].begin(), lists[q].end());
+    std::sort(lists[q].begin(), lists[q].end(), less);
   }
   offset.assign(nq + 1, 0);
   for (std::size_t q = 0; q < nq; ++q) offset[q + 1] = offset[q] + lists[q].size();
@@ -165,6 +166,30 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   fam_count_.resize(active_.size());
   for (std::size_t a = 0; a < active_.size(); ++a)
     fam_count_[a] = static_cast<std::uint32_t>(fam_offset_[a + 1] - fam_offset_[a]);
+  // The k that can reach each j (a term needs |y_k − y_j| < r_c; both move at most a skin
+  // before the next search; padded by 1e-9 relative against rounding): the evaluations test
+  // these instead of every k of the family (docs/contact.md §1). Same terms, same order.
+  std::vector<std::uint32_t> near_owner(near_.size());
+  for (std::size_t a = 0; a < active_.size(); ++a)
+    std::fill(near_owner.begin() + static_cast<std::ptrdiff_t>(near_offset_[a]),
+              near_owner.begin() + static_cast<std::ptrdiff_t>(near_offset_[a + 1]), static_cast<std::uint32_t>(a));
+  const double cand_r = (rc_ + 2 * skin_) * (1 + 1e-9), cand_r2 = cand_r * cand_r;
+  build_csr(near_.size(), [&](std::size_t e, std::vector<std::uint32_t>& out) {
+    const std::uint32_t a = near_owner[e], i = active_[a], j = near_[e];
+    const double* yj = &p.y[3 * j];
+    const bool check_bonds = bondable(p.body[i], p.body[j]);
+    for (std::uint32_t t = 0; t <= fam_count_[a]; ++t) {
+      const std::uint32_t k = t == 0 ? i : fam_[fam_offset_[a] + t - 1];
+      if (dist2(&p.y[3 * k], yj) < cand_r2) out.push_back(check_bonds && intact_bond(f, k, j) ? t | detail::kBondedAtSearch : t);
+    }
+  }, cand_offset_, cand_, [](std::uint32_t a, std::uint32_t b) {
+    return (a & ~detail::kBondedAtSearch) < (b & ~detail::kBondedAtSearch);  // by t: the sums' order
+  });
+  cand_count_.resize(near_.size());
+  for (std::size_t e = 0; e < near_.size(); ++e)
+    cand_count_[e] = static_cast<std::uint32_t>(cand_offset_[e + 1] - cand_offset_[e]);
+  intact_at_search_.resize(N);
+  for (std::size_t k = 0; k < N; ++k) intact_at_search_[k] = detail::intact_row_count(f, static_cast<std::uint32_t>(k));
   y_search_.assign(p.y.begin(), p.y.end());
   // The points the evaluations until the next search read: the points with candidates, their
   // candidates and their families.
@@ -202,13 +227,24 @@ void TouchAwareContact::refresh_bonds(const ContactFamilies& f) {
     intact_search_[a] = f.intact_count[i];
     for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e)
       touch_bonded_[e] = touch_bonded_[e] && intact_bond(f, i, touch_[e]) ? 1 : 0;
-    // The family shrinks to the members still bonded (in place, order kept).
+    // The family shrinks to the members still bonded (in place, order kept), and the
+    // candidates of i's near entries follow their new positions (0 → 0: i stays).
+    std::vector<std::uint32_t> moved_to(fam_count_[a] + 1, 0);
     std::uint32_t keep = 0;
     for (std::uint32_t q = 0; q < fam_count_[a]; ++q) {
       const std::uint32_t k = fam_[fam_offset_[a] + q];
-      if (intact_bond(f, i, k)) fam_[fam_offset_[a] + keep++] = k;
+      if (intact_bond(f, i, k)) fam_[fam_offset_[a] + keep++] = k, moved_to[q + 1] = keep;
     }
     fam_count_[a] = keep;
+    for (std::uint64_t e = near_offset_[a]; e < near_offset_[a + 1]; ++e) {
+      std::uint32_t* c = &cand_[cand_offset_[e]];
+      std::uint32_t n = 0;
+      for (std::uint32_t q = 0; q < cand_count_[e]; ++q) {
+        const std::uint32_t t = c[q] & ~detail::kBondedAtSearch, bonded = c[q] & detail::kBondedAtSearch;
+        if (t == 0 || moved_to[t] > 0) c[n++] = (t == 0 ? 0 : moved_to[t]) | bonded;
+      }
+      cand_count_[e] = n;
+    }
   }
 }
 

@@ -338,6 +338,106 @@ TEST(Contact, SurfaceNormalsDoNotDependOnWhenTheSearchRan) {
   for (std::size_t k = 0; k < force_early.size(); ++k) EXPECT_EQ(force_early[k], late.force()[k]) << k;
 }
 
+// The pair sums test, for each j, only the k that the search found within r_c + 2 skin of j,
+// and a k bonded to j then is checked again only after its row lost a bond (docs/contact.md
+// §1). Neither may change a force: two blocks (lattice ± 0.15 h) of bondable bodies (rock, cement)
+// facing across 0.95 h, half their facing pairs bonded, searched at rest, then evaluated with
+// block B moved towards A by 0.035–0.055 h (under the skin h/16) and with bonds broken in between — some
+// across the interface, some in A's families — give the forces, bit for bit, of a contact
+// searched at the moved configuration itself, as a restart does. Searching within r_c alone
+// (no skin) fails it (30 (i, j, k) come into reach as B moves: 248 terms for 269), and so
+// does keeping a bonded-at-search k skipped after its bond broke.
+TEST(Contact, PairSumsDoNotDependOnWhenTheSearchRan) {
+  const int n = 5, layers = 3;
+  const double delta = 3 * kH;
+  std::uint32_t seed = 11;
+  auto jitter = [&](double a) {
+    seed = seed * 1664525u + 1013904223u;
+    return a * kH * (static_cast<double>(seed >> 8) / 16777216.0 - 0.5);
+  };
+  std::vector<double> x;
+  std::vector<int> body;
+  for (int b = 0; b < 2; ++b)
+    for (int k = 0; k < layers; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const double z = b == 0 ? k * kH : (layers - 1 + 0.95 + k) * kH;
+          x.insert(x.end(), {i * kH + jitter(0.3), j * kH + jitter(0.3), z + jitter(0.3)});
+          body.push_back(b);
+        }
+  const std::size_t N = body.size();
+  auto d2 = [&](const std::vector<double>& y, std::size_t a, std::size_t b) {
+    double s = 0;
+    for (int q = 0; q < 3; ++q) s += (y[3 * a + q] - y[3 * b + q]) * (y[3 * a + q] - y[3 * b + q]);
+    return s;
+  };
+  // Bonds: within δ in a body; across, between facing points of which the lower has i + j
+  // even (within 1.2 h: the facing layers only).
+  auto bonded = [&](std::size_t a, std::size_t b) {
+    if (body[a] == body[b]) return d2(x, a, b) < delta * delta;
+    const std::size_t lo = body[a] == 0 ? a : b;
+    return (lo % n + (lo / n) % n) % 2 == 0 && d2(x, a, b) < 1.44 * kH * kH;
+  };
+  // Rows with the broken bonds of `broken` (pairs, both directions) after the intact ones.
+  auto rows = [&](const std::vector<std::pair<std::size_t, std::size_t>>& broken, std::vector<std::uint64_t>& offset,
+                  std::vector<std::uint32_t>& intact, std::vector<std::uint32_t>& neighbor) {
+    offset = {0}, intact.clear(), neighbor.clear();
+    for (std::size_t a = 0; a < N; ++a) {
+      std::vector<std::uint32_t> live, dead;
+      for (std::size_t b = 0; b < N; ++b) {
+        if (b == a || !bonded(a, b)) continue;
+        bool gone = false;
+        for (const auto& [p, q] : broken) gone = gone || (p == a && q == b) || (p == b && q == a);
+        (gone ? dead : live).push_back(static_cast<std::uint32_t>(b));
+      }
+      intact.push_back(static_cast<std::uint32_t>(live.size()));
+      neighbor.insert(neighbor.end(), live.begin(), live.end());
+      neighbor.insert(neighbor.end(), dead.begin(), dead.end());
+      offset.push_back(neighbor.size());
+    }
+  };
+  const std::size_t top = (layers - 1) * n * n, face = layers * n * n;  // A's top layer, B's bottom
+  std::vector<std::pair<std::size_t, std::size_t>> broken;
+  for (std::size_t a = top; a < top + n * n; ++a)
+    for (std::size_t b = face; b < face + n * n && broken.size() < 6; ++b)
+      if (bonded(a, b) && a % 3 == 0) broken.emplace_back(a, b);
+  const std::size_t across = broken.size();
+  broken.emplace_back(top + 6, top + 7);  // in A's families: k leaves i's family
+  broken.emplace_back(top + 12, top - n * n + 12);
+  ASSERT_GT(across, 2u);
+  std::vector<std::uint64_t> off0, off1;
+  std::vector<std::uint32_t> int0, nb0, int1, nb1;
+  rows({}, off0, int0, nb0);
+  rows(broken, off1, int1, nb1);
+  const pd::ContactFamilies whole{off0, int0, nb0, {}, {}, {}, {}}, cracked{off1, int1, nb1, {}, {}, {}, {}};
+  std::vector<double> moved = x;
+  for (std::size_t p = face; p < N; ++p) {
+    moved[3 * p] += jitter(0.02);
+    moved[3 * p + 1] += jitter(0.02);
+    moved[3 * p + 2] += -0.045 * kH + jitter(0.02);
+  }
+  std::vector<double> radius(N, kH / 2), volume(N, kV), density(N, 2300), K(N, 11.1e9), v(3 * N, 0.0);
+  std::vector<std::uint8_t> surface(N, 1);
+  std::vector<pd::BodyKind> kind{pd::BodyKind::rock, pd::BodyKind::cement};
+  const std::vector<int> bondable{0, 1};
+  const pd::ContactBodies bodies{kind, bondable};
+  const pd::NormalFunction to_partner = [](const pd::NormalRequest&, std::span<double> out) {
+    std::fill(out.begin(), out.end(), 0.0);
+  };
+  auto points = [&](const std::vector<double>& y) {
+    return pd::ContactPoints{x, y, v, radius, volume, density, K, body, surface};
+  };
+  pd::TouchAwareContact early(frictionless(), delta, bodies, points(x));
+  early.evaluate(points(x), whole, to_partner, 0);
+  early.evaluate(points(moved), cracked, to_partner, 0);
+  EXPECT_EQ(early.stats().searches, 1u);
+  pd::TouchAwareContact late(frictionless(), delta, bodies, points(moved));
+  late.evaluate(points(moved), cracked, to_partner, 0);
+  ASSERT_GT(late.stats().direct_contacts, 10u);
+  EXPECT_EQ(early.stats().pair_terms, late.stats().pair_terms);
+  for (std::size_t c = 0; c < 3 * N; ++c) ASSERT_EQ(early.force()[c], late.force()[c]) << "component " << c;
+}
+
 TEST(Contact, RejectsBadParameters) {
   TwoPoints t;
   auto bad = [&](auto change) {
