@@ -16,10 +16,15 @@ inline double dist2(const double* a, const double* b) {
   return dx * dx + dy * dy + dz * dz;
 }
 
+// Whether k's row lives among the ghosts' (a distributed run: its owner holds the real one).
+inline bool ghost_row(const ContactFamilies& f, std::uint32_t k) {
+  return f.offset[k + 1] == f.offset[k] && !f.ghost_offset.empty();
+}
+
 // Whether k and j share an intact bond: j in the intact (ascending) part of row k (a ghost's:
 // of its row among this process's points).
 inline bool intact_bond(const ContactFamilies& f, std::uint32_t k, std::uint32_t j) {
-  if (f.offset[k + 1] == f.offset[k] && !f.ghost_offset.empty()) {
+  if (ghost_row(f, k)) {
     const std::uint32_t* b = f.ghost_neighbor.data() + f.ghost_offset[k];
     return std::binary_search(b, b + f.ghost_intact_count[k], j);
   }
@@ -33,8 +38,7 @@ inline constexpr std::uint32_t kBondedAtSearch = 1u << 31;
 // The intact bonds in the row intact_bond reads for k: bonds only break, so while this count
 // is unchanged, so is every intact_bond(f, k, ·).
 inline std::uint32_t intact_row_count(const ContactFamilies& f, std::uint32_t k) {
-  if (f.offset[k + 1] == f.offset[k] && !f.ghost_offset.empty()) return f.ghost_intact_count[k];
-  return f.intact_count[k];
+  return ghost_row(f, k) ? f.ghost_intact_count[k] : f.intact_count[k];
 }
 
 // A point that can be a direct contact point (or the j* it touches): on its body's surface,
