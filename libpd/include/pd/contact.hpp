@@ -380,7 +380,7 @@ class TouchAwareContact {
   // Parts of pair_terms: a contact's S = Σ_k Σ_j V_k V_j/|y_k − y_j| over its terms; the law
   // on the pair; i's friction spring for body B (null: none free).
   double contact_sum(const ContactPoints& p, const ContactFamilies& f, const Contact& c, PairScratch& s,
-                     std::uint64_t& terms, std::uint64_t& checks) const;
+                     std::uint64_t& terms, std::uint64_t& checks);
   void apply_law(const ContactPoints& p, Contact& c, double S, double dt, bool* slot_used, std::size_t& exhausted);
   double* friction_slot(std::uint32_t i, int body, double dt, bool* slot_used);
   // Adds s·G to point k's force and marks it loaded.
@@ -389,6 +389,8 @@ class TouchAwareContact {
   void estimate_stiffness(const ContactPoints& p, const ContactFamilies& f, std::span<const double> reference_normal,
                           std::span<double> kappa) const;
   bool needs_search(const ContactPoints& p, const ContactFamilies& f) const;
+  // Makes the candidate lists of active point a (cand_store_[a]).
+  void candidates(std::size_t a, const ContactPoints& p, const ContactFamilies& f);
   bool bondable(int a, int b) const;
   double mu(int a, int b) const;
 
@@ -412,13 +414,17 @@ class TouchAwareContact {
   std::vector<std::uint64_t> fam_offset_;       // #active+1
   std::vector<std::uint32_t> fam_;              // same-body bonded points within 2 r_c + 2 skin
   std::vector<std::uint32_t> fam_count_;        // #active valid entries (bonds break)
-  // Per near_ entry (i, j): the k ∈ {i} ∪ family of i that came within r_c + 2 skin of j at
-  // the search, as positions t in the family row (0: i itself, t: fam_[t − 1]), ascending; no
-  // other k can reach j before the next search. Renumbered as the family shrinks. The top bit
-  // (detail::kBondedAtSearch) marks a k bonded to j then: one not bonded then never is.
-  std::vector<std::uint64_t> cand_offset_;      // #near+1
-  std::vector<std::uint32_t> cand_;             // positions t, | kBondedAtSearch
-  std::vector<std::uint32_t> cand_count_;       // #near valid entries (bonds break)
+  // Per near_ entry (i, j), made by candidates() at i's first evaluation after the search: the
+  // k ∈ {i} ∪ family of i that were within r_c + 2 skin of j at the search, as positions t in
+  // the family row (0: i itself, t: fam_[t − 1]), ascending; no other k can reach j before the
+  // next search. Renumbered as the family shrinks. The top bit (detail::kBondedAtSearch) marks
+  // a k bonded to j when the list was made: one not bonded then never is.
+  std::vector<std::uint8_t> cand_built_;                // #active: lists made since the search
+  std::vector<std::uint8_t> cand_dense_;                // #active: none kept, every k tested
+  std::vector<std::uint8_t> dense_hint_;                // #N: dense at the point's last lists
+  std::vector<std::vector<std::uint32_t>> cand_store_;  // #active: its entries' lists, in order
+  std::vector<std::uint32_t> cand_begin_;               // #near: first in its point's store
+  std::vector<std::uint32_t> cand_count_;               // #near valid entries (bonds break)
   std::vector<std::uint32_t> intact_at_search_;  // #N intact_row_count at the search
   std::vector<std::uint32_t> watched_;          // points the evaluations read (ascending)
 

@@ -6,6 +6,16 @@
 #include <cmath>
 #include <vector>
 
+#if defined(__AVX512F__)
+// GCC 12's own AVX-512 headers trip -Wmaybe-uninitialized (their undefined pass-through
+// operands), as in core/simd.hpp.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#endif
+
 #include "pd/contact_law.hpp"
 #include "contact_detail.hpp"
 
@@ -75,6 +85,58 @@ double reach_sum(const KSide& K, const std::uint32_t* cand, std::uint32_t ncand,
   return Q;
 }
 
+// The k side of a dense contact (contact_sum): i and its family within 2 r_c of i, copied
+// into arrays, #n.
+struct KTerms {
+  const double *x, *y, *z, *v;
+  const std::uint32_t* k;
+  std::size_t n;
+};
+
+// reach_sum over every k of K: for a point whose candidates are a large part of its family
+// (a rigid packing's thin shells: 44 %), testing all of them eight at a time is cheaper than
+// one candidate at a time. The distances, the test and the terms go eight k at a time with
+// AVX-512 (the same d² as reach_d2, a correctly rounded sqrt and division); only those in
+// reach are then added, in k order: the same terms in the same order as reach_sum.
+// @param[out] in_reach  terms counted
+template <bool kCheckBonds>
+double family_sum(const KTerms& K, const double yj[3], std::uint32_t j, double rc2, const ContactFamilies& f,
+                  std::uint64_t& in_reach) {
+  double Q = 0;
+  std::size_t q = 0;
+#if defined(__AVX512F__)
+  const __m512d jx = _mm512_set1_pd(yj[0]), jy = _mm512_set1_pd(yj[1]), jz = _mm512_set1_pd(yj[2]);
+  const __m512d r2 = _mm512_set1_pd(rc2);
+  alignas(64) double t[8];
+  for (; q < K.n; q += 8) {
+    const std::size_t left = K.n - q;
+    const __mmask8 live = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
+    const __m512d dx = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.x + q), jx);
+    const __m512d dy = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.y + q), jy);
+    const __m512d dz = _mm512_sub_pd(_mm512_maskz_loadu_pd(live, K.z + q), jz);
+    const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+    unsigned in = _mm512_mask_cmp_pd_mask(live, d2, r2, kCheckBonds ? _CMP_NGE_UQ : _CMP_LT_OQ);
+    if (!in) continue;
+    _mm512_store_pd(t, _mm512_maskz_div_pd(__mmask8(in), _mm512_maskz_loadu_pd(live, K.v + q),
+                                           _mm512_sqrt_pd(d2)));
+    for (; in; in &= in - 1) {
+      const int lane = __builtin_ctz(in);
+      if (kCheckBonds && intact_bond(f, K.k[q + static_cast<std::size_t>(lane)], j)) continue;
+      Q += t[lane];
+      ++in_reach;
+    }
+  }
+#endif
+  for (; q < K.n; ++q) {
+    const double dx = K.x[q] - yj[0], dy = K.y[q] - yj[1], dz = K.z[q] - yj[2];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    if (kCheckBonds ? (d2 >= rc2 || intact_bond(f, K.k[q], j)) : !(d2 < rc2)) continue;
+    Q += K.v[q] / std::sqrt(d2);
+    ++in_reach;
+  }
+  return Q;
+}
+
 }  // namespace
 
 bool TouchAwareContact::bondable(int a, int b) const {
@@ -96,10 +158,12 @@ struct TouchAwareContact::PairScratch {
   std::vector<std::uint32_t> lj;
   std::vector<std::uint64_t> le;  // j's near_ entry
   std::vector<std::uint8_t> in_k;  // KSide::in_k
-  // Room for n entries in each L array and m in in_k.
+  std::vector<double> kx, ky, kz, kv;  // KTerms
+  std::vector<std::uint32_t> kk;
+  // Room for n entries in each L array and m in in_k and the k arrays.
   void fit(std::size_t n, std::size_t m) {
     if (lj.size() < n) lx.resize(n), ly.resize(n), lz.resize(n), lv.resize(n), lj.resize(n), le.resize(n);
-    if (in_k.size() < m) in_k.resize(m);
+    if (in_k.size() < m) in_k.resize(m), kx.resize(m), ky.resize(m), kz.resize(m), kv.resize(m), kk.resize(m);
   }
 };
 
@@ -137,8 +201,10 @@ TouchAwareContact::PairCounts TouchAwareContact::pair_terms(const ContactPoints&
 }
 
 double TouchAwareContact::contact_sum(const ContactPoints& p, const ContactFamilies& f, const Contact& c,
-                                      PairScratch& s, std::uint64_t& terms, std::uint64_t& checks) const {
+                                      PairScratch& s, std::uint64_t& terms, std::uint64_t& checks) {
   const std::uint32_t i = c.point;
+  // The lists of i's neighbourhood entries, made once per search (one thread holds each i).
+  if (!cand_built_[c.active]) candidates(c.active, p, f);
   const double* yi = &p.y[3 * i];
   const double rc2 = rc_ * rc_;
   // L_i: points of B within r_c of i.
@@ -155,17 +221,41 @@ double TouchAwareContact::contact_sum(const ContactPoints& p, const ContactFamil
     s.lv[nl] = vol[j], s.lj[nl] = j, s.le[nl] = e;
     ++nl;
   }
-  // k ∈ {i} ∪ H_i, from the family cached by the search; whether within 2 r_c of i, on demand.
+  const bool check_bonds = bondable(p.body[i], c.body);
+  double S = 0;
+  if (cand_dense_[c.active]) {
+    // k ∈ {i} ∪ H_i within 2 r_c of i (no j lies within r_c of both i and a farther k), from
+    // the family cached by the search, every one tested (family_sum).
+    const std::uint32_t* fam = &fam_[fam_offset_[c.active]];
+    std::size_t nk = 0;
+    for (std::uint32_t t = 0; t <= fam_n; ++t) {
+      const std::uint32_t k = t == 0 ? i : fam[t - 1];
+      if (t > 0 && !(dist2(&y[3 * k], yi) < 4 * rc2)) continue;
+      s.kx[nk] = y[3 * k], s.ky[nk] = y[3 * k + 1], s.kz[nk] = y[3 * k + 2];
+      s.kv[nk] = vol[k], s.kk[nk] = k;
+      ++nk;
+    }
+    const KTerms K{s.kx.data(), s.ky.data(), s.kz.data(), s.kv.data(), s.kk.data(), nk};
+    for (std::size_t l = 0; l < nl; ++l) {
+      std::uint64_t in_reach = 0;
+      const double yj[3] = {s.lx[l], s.ly[l], s.lz[l]};
+      const double Q = check_bonds ? family_sum<true>(K, yj, s.lj[l], rc2, f, in_reach)
+                                   : family_sum<false>(K, yj, s.lj[l], rc2, f, in_reach);
+      S += s.lv[l] * Q;
+      terms += in_reach;
+      checks += nk;
+    }
+    return S;
+  }
+  // k ∈ {i} ∪ H_i, from j's candidates; whether within 2 r_c of i, on demand.
   std::fill_n(s.in_k.begin(), std::size_t{fam_n} + 1, std::uint8_t{0});
   const KSide K{y, vol, i, &fam_[fam_offset_[c.active]], 4 * rc2, s.in_k.data(), intact_at_search_.data()};
   // The terms (k, j), j ∈ L_i ∩ L_k not bonded to k (eqs. 12–13): S = Σ_j V_j Σ_k V_k/|y_k − y_j|;
-  // the bond check only where the two bodies can be bonded (reach_sum).
-  const bool check_bonds = bondable(p.body[i], c.body);
-  double S = 0;
+  // the bond check only where the two bodies can be bonded (reach_sum, family_sum).
   for (std::size_t l = 0; l < nl; ++l) {
     std::uint64_t in_reach = 0;
     const double yj[3] = {s.lx[l], s.ly[l], s.lz[l]};
-    const std::uint32_t* cand = &cand_[cand_offset_[s.le[l]]];
+    const std::uint32_t* cand = &cand_store_[c.active][cand_begin_[s.le[l]]];
     const std::uint32_t ncand = cand_count_[s.le[l]];
     const double Q = check_bonds ? reach_sum<true>(K, cand, ncand, yj, s.lj[l], rc2, f, in_reach)
                                  : reach_sum<false>(K, cand, ncand, yj, s.lj[l], rc2, f, in_reach);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <string>
 
 #include "geom/error.hpp"
@@ -69,20 +68,27 @@ std::vector<std::uint32_t> near_other_bodies(const ContactPoints& p, std::size_t
   return out;
 }
 
-// CSR of per-query lists built in parallel, each sorted by `less`, flattened in query order.
-template <class Query, class Less = std::less<>>
-void build_csr(std::size_t nq, Query&& query, std::vector<std::uint64_t>& offset,
-               std::vector<std::uint32_t>& entries, Less less = {}) {
+// Flattens per-query lists, those of the queries `keep` names (ascending) or all, into CSR.
+void flatten(const std::vector<std::vector<std::uint32_t>>& lists, const std::vector<std::uint32_t>* keep,
+             std::vector<std::uint64_t>& offset, std::vector<std::uint32_t>& entries) {
+  const std::size_t nq = keep ? keep->size() : lists.size();
+  const auto list = [&](std::size_t q) -> const std::vector<std::uint32_t>& { return lists[keep ? (*keep)[q] : q]; };
+  offset.assign(nq + 1, 0);
+  for (std::size_t q = 0; q < nq; ++q) offset[q + 1] = offset[q] + list(q).size();
+  entries.resize(offset[nq]);
+  for (std::size_t q = 0; q < nq; ++q) std::copy(list(q).begin(), list(q).end(), entries.begin() + offset[q]);
+}
+
+// CSR of per-query lists built in parallel, each sorted, flattened in query order.
+template <class Query>
+void build_csr(std::size_t nq, Query&& query, std::vector<std::uint64_t>& offset, std::vector<std::uint32_t>& entries) {
   std::vector<std::vector<std::uint32_t>> lists(nq);
 #pragma omp parallel for schedule(dynamic, 256) if (nq >= detail::kParallelMinPoints)
   for (std::size_t q = 0; q < nq; ++q) {
     query(q, lists[q]);
-    std::sort(lists[q].begin(), lists[q].end(), less);
+    std::sort(lists[q].begin(), lists[q].end());
   }
-  offset.assign(nq + 1, 0);
-  for (std::size_t q = 0; q < nq; ++q) offset[q + 1] = offset[q] + lists[q].size();
-  entries.resize(offset[nq]);
-  for (std::size_t q = 0; q < nq; ++q) std::copy(lists[q].begin(), lists[q].end(), entries.begin() + offset[q]);
+  flatten(lists, nullptr, offset, entries);
 }
 
 }  // namespace
@@ -125,17 +131,32 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   // superset of what any
   // later configuration within the skin needs: the forces do not depend on when the last
   // search ran (exact restarts).
-  build_csr(N, [&](std::size_t i, std::vector<std::uint32_t>& out) {
-    if (!searched[i]) return;
-    const double r2 = (p.radius[i] + touch_pad) * (p.radius[i] + touch_pad);
-    grid.around(&p.y[3 * i], [&](std::uint32_t j) {
-      if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < r2) out.push_back(j);
-    });
-  }, touch_offset_, touch_);
+  // With them, in the same walk of the grid, the candidates of the contact neighbourhood L_i
+  // (any point of another body within r_c) of the points that may touch: those with touch
+  // candidates.
+  const double near2 = near_r * near_r;
+  {
+    std::vector<std::vector<std::uint32_t>> touch(N), near(N);
+#pragma omp parallel for schedule(dynamic, 256) if (N >= detail::kParallelMinPoints)
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!searched[i]) continue;
+      const double r2 = (p.radius[i] + touch_pad) * (p.radius[i] + touch_pad);
+      grid.around(&p.y[3 * i], [&](std::uint32_t j) {
+        if (p.body[j] == p.body[i]) return;
+        const double d2 = dist2(&p.y[3 * i], &p.y[3 * j]);
+        if (d2 < r2) touch[i].push_back(j);
+        if (d2 < near2) near[i].push_back(j);
+      });
+      std::sort(touch[i].begin(), touch[i].end());
+      std::sort(near[i].begin(), near[i].end());
+    }
+    active_.clear();
+    for (std::size_t i = 0; i < N; ++i)
+      if (!touch[i].empty()) active_.push_back(static_cast<std::uint32_t>(i));
+    flatten(touch, nullptr, touch_offset_, touch_);
+    flatten(near, &active_, near_offset_, near_);
+  }
   touch_bonded_.resize(touch_.size());
-  active_.clear();
-  for (std::size_t i = 0; i < N; ++i)
-    if (touch_offset_[i + 1] > touch_offset_[i]) active_.push_back(static_cast<std::uint32_t>(i));
   intact_search_.resize(active_.size());
 #pragma omp parallel for schedule(static) if (active_.size() >= detail::kParallelMinPoints)
   for (std::size_t a = 0; a < active_.size(); ++a) {
@@ -144,15 +165,6 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
     for (std::uint64_t e = touch_offset_[i]; e < touch_offset_[i + 1]; ++e)
       touch_bonded_[e] = intact_bond(f, i, touch_[e]) ? 1 : 0;
   }
-  // Candidates of the contact neighbourhood L_i (any point of another body within r_c) of
-  // the points that may touch.
-  const double near2 = near_r * near_r;
-  build_csr(active_.size(), [&](std::size_t a, std::vector<std::uint32_t>& out) {
-    const std::uint32_t i = active_[a];
-    grid.around(&p.y[3 * i], [&](std::uint32_t j) {
-      if (p.body[j] != p.body[i] && dist2(&p.y[3 * i], &p.y[3 * j]) < near2) out.push_back(j);
-    });
-  }, near_offset_, near_);
   // The family of each touching point within 2 r_c + 2 skin: no point beyond it can come
   // within 2 r_c (the reach of a term) before the next search. Same body, intact, ascending.
   const double fam_r = 2 * rc_ + 2 * skin_, fam_r2 = fam_r * fam_r;
@@ -166,28 +178,20 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   fam_count_.resize(active_.size());
   for (std::size_t a = 0; a < active_.size(); ++a)
     fam_count_[a] = static_cast<std::uint32_t>(fam_offset_[a + 1] - fam_offset_[a]);
-  // The k that can reach each j (a term needs |y_k − y_j| < r_c; both move at most a skin
-  // before the next search; padded by 1e-9 relative against rounding): the evaluations test
-  // these instead of every k of the family (docs/contact.md §1). Same terms, same order.
-  std::vector<std::uint32_t> near_owner(near_.size());
+  // The k that can reach each j of a point's neighbourhood are listed at the point's first
+  // evaluation as a direct contact point (candidates): most points near another body never
+  // become one before the next search (a falling packing searches every few steps). A point
+  // found dense at its last listing is taken as dense again without listing; every eighth
+  // search lists anew. Either path adds the same terms in the same order.
+  cand_built_.resize(active_.size());
+  cand_dense_.resize(active_.size());
+  dense_hint_.resize(N, 0);
+  const bool hints = stats_.searches % 8 != 0;
   for (std::size_t a = 0; a < active_.size(); ++a)
-    std::fill(near_owner.begin() + static_cast<std::ptrdiff_t>(near_offset_[a]),
-              near_owner.begin() + static_cast<std::ptrdiff_t>(near_offset_[a + 1]), static_cast<std::uint32_t>(a));
-  const double cand_r = (rc_ + 2 * skin_) * (1 + 1e-9), cand_r2 = cand_r * cand_r;
-  build_csr(near_.size(), [&](std::size_t e, std::vector<std::uint32_t>& out) {
-    const std::uint32_t a = near_owner[e], i = active_[a], j = near_[e];
-    const double* yj = &p.y[3 * j];
-    const bool check_bonds = bondable(p.body[i], p.body[j]);
-    for (std::uint32_t t = 0; t <= fam_count_[a]; ++t) {
-      const std::uint32_t k = t == 0 ? i : fam_[fam_offset_[a] + t - 1];
-      if (dist2(&p.y[3 * k], yj) < cand_r2) out.push_back(check_bonds && intact_bond(f, k, j) ? t | detail::kBondedAtSearch : t);
-    }
-  }, cand_offset_, cand_, [](std::uint32_t a, std::uint32_t b) {
-    return (a & ~detail::kBondedAtSearch) < (b & ~detail::kBondedAtSearch);  // by t: the sums' order
-  });
-  cand_count_.resize(near_.size());
-  for (std::size_t e = 0; e < near_.size(); ++e)
-    cand_count_[e] = static_cast<std::uint32_t>(cand_offset_[e + 1] - cand_offset_[e]);
+    cand_built_[a] = cand_dense_[a] = hints && dense_hint_[active_[a]] ? 1 : 0;
+  cand_store_.resize(active_.size());
+  cand_begin_.assign(near_.size(), 0);
+  cand_count_.assign(near_.size(), 0);
   intact_at_search_.resize(N);
   for (std::size_t k = 0; k < N; ++k) intact_at_search_[k] = detail::intact_row_count(f, static_cast<std::uint32_t>(k));
   y_search_.assign(p.y.begin(), p.y.end());
@@ -206,6 +210,42 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   ++stats_.searches;
   stats_.touch_candidates = touch_.size();
   stats_.neighbourhood_candidates = near_.size();
+}
+
+void TouchAwareContact::candidates(std::size_t a, const ContactPoints& p, const ContactFamilies& f) {
+  // A term needs |y_k − y_j| < r_c; both points move at most a skin from their positions at
+  // the search, so the k within r_c + 2 skin of j there (padded by 1e-9 relative against
+  // rounding) are all that can reach j before the next search. The family is today's (bonds
+  // broken since the search are gone from it): the lists refresh_bonds would have made. The
+  // flag: bonded to j now, which only a break can change (contact_pairs.cpp).
+  const std::uint32_t i = active_[a];
+  const double* y0 = y_search_.data();
+  const double cand_r = (rc_ + 2 * skin_) * (1 + 1e-9), cand_r2 = cand_r * cand_r;
+  std::vector<std::uint32_t>& out = cand_store_[a];
+  out.clear();
+  for (std::uint64_t e = near_offset_[a]; e < near_offset_[a + 1]; ++e) {
+    const std::uint32_t j = near_[e];
+    const bool check_bonds = bondable(p.body[i], p.body[j]);
+    cand_begin_[e] = static_cast<std::uint32_t>(out.size());
+    for (std::uint32_t t = 0; t <= fam_count_[a]; ++t) {
+      const std::uint32_t k = t == 0 ? i : fam_[fam_offset_[a] + t - 1];
+      if (dist2(&y0[3 * k], &y0[3 * j]) < cand_r2)
+        out.push_back(check_bonds && intact_bond(f, k, j) ? t | detail::kBondedAtSearch : t);
+    }
+    cand_count_[e] = static_cast<std::uint32_t>(out.size() - cand_begin_[e]);
+  }
+  cand_built_[a] = 1;
+  // Where testing the whole family eight k at a time (family_sum) costs less than the lists'
+  // one candidate at a time, drop them. The estimated cost of an evaluation, in candidate
+  // tests: 2 per family member copied, 4/3 per eight-wide test of each j. Chosen on two
+  // cases where one path is clearly faster (docs/contact.md §1): the smoke's rigid packing
+  // (lists of 44 % of the pairs) ran in 17.0 s through the lists and 15.6 s with this choice;
+  // the quickstart's bonds sample spent 12.1 s in the contact without lists, 7.1 s with this
+  // choice (6.95 s with lists everywhere, 7.25 s with a copy cost of 2/3); the lists of its
+  // clogs sample hold 10 % of the pairs.
+  const std::uint64_t nj = near_offset_[a + 1] - near_offset_[a], m = std::uint64_t{fam_count_[a]} + 1;
+  cand_dense_[a] = dense_hint_[i] = 6 * m + 4 * nj * ((m + 7) / 8) < 3 * out.size() ? 1 : 0;
+  if (cand_dense_[a]) out.clear();
 }
 
 bool TouchAwareContact::search_due(const ContactPoints& p, const ContactFamilies& f, ContactSearch when) {
@@ -236,8 +276,9 @@ void TouchAwareContact::refresh_bonds(const ContactFamilies& f) {
       if (intact_bond(f, i, k)) fam_[fam_offset_[a] + keep++] = k, moved_to[q + 1] = keep;
     }
     fam_count_[a] = keep;
+    if (!cand_built_[a] || cand_dense_[a]) continue;
     for (std::uint64_t e = near_offset_[a]; e < near_offset_[a + 1]; ++e) {
-      std::uint32_t* c = &cand_[cand_offset_[e]];
+      std::uint32_t* c = &cand_store_[a][cand_begin_[e]];
       std::uint32_t n = 0;
       for (std::uint32_t q = 0; q < cand_count_[e]; ++q) {
         const std::uint32_t t = c[q] & ~detail::kBondedAtSearch, bonded = c[q] & detail::kBondedAtSearch;
