@@ -32,7 +32,7 @@ inline bool intact_bond(const ContactFamilies& f, std::uint32_t k, std::uint32_t
   return std::binary_search(b, b + f.intact_count[k], j);
 }
 
-// The flag on a contact candidate (TouchAwareContact::cand_) bonded to its j at the search.
+// The flag on a contact candidate (TouchAwareContact::cand_store_) bonded to its j when listed.
 inline constexpr std::uint32_t kBondedAtSearch = 1u << 31;
 
 // The intact bonds in the row intact_bond reads for k: bonds only break, so while this count

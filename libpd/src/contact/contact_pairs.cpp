@@ -44,8 +44,8 @@ struct KSide {
   }
 };
 
-// |y_k − y_j|² as the results on record computed it: on AVX-512, eight k at a time as
-// fma(dz, dz, fma(dx, dx, dy²)); elsewhere the scalar loop as GCC contracts it.
+// |y_k − y_j|² as the results on record computed it: on AVX-512 as family_sum's eight-wide
+// fma(dz, dz, fma(dx, dx, dy²)); elsewhere the scalar expression as GCC contracts it.
 inline double reach_d2(double dx, double dy, double dz) {
 #if defined(__AVX512F__)
   return std::fma(dz, dz, std::fma(dx, dx, dy * dy));
@@ -128,8 +128,7 @@ double family_sum(const KTerms& K, const double yj[3], std::uint32_t j, double r
   }
 #endif
   for (; q < K.n; ++q) {
-    const double dx = K.x[q] - yj[0], dy = K.y[q] - yj[1], dz = K.z[q] - yj[2];
-    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double d2 = reach_d2(K.x[q] - yj[0], K.y[q] - yj[1], K.z[q] - yj[2]);
     if (kCheckBonds ? (d2 >= rc2 || intact_bond(f, K.k[q], j)) : !(d2 < rc2)) continue;
     Q += K.v[q] / std::sqrt(d2);
     ++in_reach;

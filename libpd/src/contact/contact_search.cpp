@@ -128,9 +128,8 @@ void TouchAwareContact::search(const ContactPoints& p, const ContactFamilies& f)
   // Touch candidates of every point: points of other bodies within r_i + r_max + 2 skin. Every
   // point near another body is searched (not only the surface points of now) so that a point
   // exposed later by a broken bond is covered without a new search, and the lists are a
-  // superset of what any
-  // later configuration within the skin needs: the forces do not depend on when the last
-  // search ran (exact restarts).
+  // superset of what any later configuration within the skin needs: the forces do not depend
+  // on when the last search ran (exact restarts).
   // With them, in the same walk of the grid, the candidates of the contact neighbourhood L_i
   // (any point of another body within r_c) of the points that may touch: those with touch
   // candidates.
